@@ -11,6 +11,18 @@ function(mm_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "core")
 endfunction()
 
+# mm_add_benchmark(NAME source...): a Google Benchmark program (not run by ctest; see
+# docs/performance.md for how the figures are produced). Built only with METAMORPH_BUILD_BENCHMARKS.
+find_package(benchmark QUIET)
+function(mm_add_benchmark name)
+  if(NOT METAMORPH_BUILD_BENCHMARKS OR NOT benchmark_FOUND)
+    return()
+  endif()
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE metamorph::core benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE MM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
 # One folder of tests per module, each with its own CMakeLists.txt.
 file(GLOB mm_test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT mm_test_dirs)
