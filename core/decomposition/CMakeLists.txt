@@ -1,0 +1,1 @@
+target_sources(metamorph_core PRIVATE decomposition.cpp)

@@ -1,0 +1,114 @@
+#include "core/project/json_reader.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/base/error.h"
+
+namespace mm {
+
+namespace {
+const char* type_name(const nlohmann::json& j) {
+  if (j.is_null()) return "null";
+  if (j.is_boolean()) return "a boolean";
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_array()) return "an array";
+  return "an object";
+}
+}  // namespace
+
+void JsonReader::fail(const std::string& message) const {
+  throw Error(cat(file_, ": ", path_.empty() ? std::string("top level") : path_, ": ", message));
+}
+
+void JsonReader::expect_object() const {
+  if (!value_->is_object()) fail(cat("expected an object, found ", type_name(*value_)));
+}
+
+void JsonReader::expect_array() const {
+  if (!value_->is_array()) fail(cat("expected an array, found ", type_name(*value_)));
+}
+
+void JsonReader::keys(std::initializer_list<const char*> allowed) const {
+  expect_object();
+  for (const auto& [key, v] : value_->items()) {
+    bool known = false;
+    for (const char* a : allowed) known |= key == a;
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += cat(list.empty() ? "" : ", ", a);
+      fail(cat("unknown key `", key, "` (expected: ", list, ")"));
+    }
+  }
+}
+
+JsonReader JsonReader::at(const char* key) const {
+  expect_object();
+  auto it = value_->find(key);
+  if (it == value_->end()) fail(cat("missing required key `", key, "`"));
+  return JsonReader(*it, file_, path_.empty() ? std::string(key) : path_ + "." + key);
+}
+
+std::optional<JsonReader> JsonReader::optional(const char* key) const {
+  expect_object();
+  auto it = value_->find(key);
+  if (it == value_->end() || it->is_null()) return std::nullopt;
+  return JsonReader(*it, file_, path_.empty() ? std::string(key) : path_ + "." + key);
+}
+
+JsonReader JsonReader::index(size_t i) const {
+  expect_array();
+  if (i >= value_->size()) fail(cat("index ", i, " out of range"));
+  return JsonReader((*value_)[i], file_, cat(path_, "[", i, "]"));
+}
+
+size_t JsonReader::size() const {
+  expect_array();
+  return value_->size();
+}
+
+std::string JsonReader::string() const {
+  if (!value_->is_string()) fail(cat("expected a string, found ", type_name(*value_)));
+  return value_->get<std::string>();
+}
+
+double JsonReader::number() const {
+  if (!value_->is_number()) fail(cat("expected a number, found ", type_name(*value_)));
+  const double d = value_->get<double>();
+  if (!std::isfinite(d)) fail("expected a finite number");
+  return d;
+}
+
+int JsonReader::integer() const {
+  if (!value_->is_number_integer()) fail(cat("expected an integer, found ", type_name(*value_)));
+  const auto v = value_->get<long long>();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) fail("integer out of range");
+  return static_cast<int>(v);
+}
+
+bool JsonReader::boolean() const {
+  if (!value_->is_boolean()) fail(cat("expected true or false, found ", type_name(*value_)));
+  return value_->get<bool>();
+}
+
+Eigen::Vector3d JsonReader::vector3() const {
+  if (!value_->is_array() || value_->size() != 3) fail("expected an array of 3 numbers");
+  return {index(0).number(), index(1).number(), index(2).number()};
+}
+
+std::vector<std::string> JsonReader::string_list() const {
+  expect_array();
+  std::vector<std::string> out;
+  for (size_t i = 0; i < value_->size(); ++i) out.push_back(index(i).string());
+  return out;
+}
+
+std::vector<int> JsonReader::int_list() const {
+  expect_array();
+  std::vector<int> out;
+  for (size_t i = 0; i < value_->size(); ++i) out.push_back(index(i).integer());
+  return out;
+}
+
+}  // namespace mm

@@ -1,0 +1,274 @@
+#include "core/project/project.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "core/base/error.h"
+#include "core/project/json_reader.h"
+
+namespace mm {
+
+using nlohmann::json;
+
+namespace {
+
+json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+const char* feature_type_name(FeatureType t) {
+  switch (t) {
+    case FeatureType::kVertex: return "vertex";
+    case FeatureType::kLine: return "line";
+    case FeatureType::kLoop: return "loop";
+  }
+  return "vertex";
+}
+
+json feature_to_json(const FeatureSpec& f) { return {{"type", feature_type_name(f.type)}, {"vertices", f.vertices}}; }
+
+FeatureSpec feature_from_json(const JsonReader& r) {
+  r.keys({"type", "vertices"});
+  FeatureSpec f;
+  const std::string type = r.at("type").string();
+  if (type == "vertex") {
+    f.type = FeatureType::kVertex;
+  } else if (type == "line") {
+    f.type = FeatureType::kLine;
+  } else if (type == "loop") {
+    f.type = FeatureType::kLoop;
+  } else {
+    r.at("type").fail(cat("unknown feature type `", type, "`; use \"vertex\", \"line\" or \"loop\""));
+  }
+  f.vertices = r.at("vertices").int_list();
+  const size_t need = f.type == FeatureType::kVertex ? 1 : f.type == FeatureType::kLine ? 2 : 3;
+  if (f.type == FeatureType::kVertex ? f.vertices.size() != 1 : f.vertices.size() < need)
+    r.at("vertices").fail(f.type == FeatureType::kVertex ? std::string("a feature vertex has exactly one vertex")
+                                                         : cat("a feature ", type, " needs at least ", need, " vertices"));
+  for (size_t i = 0; i < f.vertices.size(); ++i)
+    if (f.vertices[i] < 0) r.at("vertices").index(i).fail("vertex indices are 0-based and not negative");
+  return f;
+}
+
+DecompositionEdit edit_from_json(const JsonReader& r) {
+  const std::string op = r.at("op").string();
+  auto name = [&](const char* key) {
+    std::string s = r.at(key).string();
+    if (s.empty()) r.at(key).fail("a component name must not be empty");
+    return s;
+  };
+  if (op == "cut") {
+    r.keys({"op", "component", "point", "normal", "seed", "above", "below"});
+    CutEdit e{name("component"), r.at("point").vector3(), r.at("normal").vector3(), r.at("seed").vector3(),
+              name("above"), name("below")};
+    if (e.normal.norm() == 0) r.at("normal").fail("the normal of a cutting plane must not be zero");
+    return e;
+  }
+  if (op == "assign") {
+    r.keys({"op", "component", "vertices", "inside", "outside"});
+    return AssignEdit{name("component"), r.at("vertices").int_list(), name("inside"), name("outside")};
+  }
+  if (op == "merge") {
+    r.keys({"op", "components", "name"});
+    auto names = r.at("components").string_list();
+    if (names.size() != 2) r.at("components").fail("a merge names exactly two components");
+    return MergeEdit{names[0], names[1], name("name")};
+  }
+  if (op == "pass") {
+    r.keys({"op", "component", "vertices"});
+    return PassEdit{name("component"), r.at("vertices").int_list()};
+  }
+  if (op == "split") {
+    r.keys({"op", "component"});
+    return SplitEdit{name("component")};
+  }
+  if (op == "rename") {
+    r.keys({"op", "component", "name"});
+    return RenameEdit{name("component"), name("name")};
+  }
+  r.at("op").fail(cat("unknown decomposition edit `", op, "`; use cut, assign, merge, pass, split or rename"));
+}
+
+MeshSpec mesh_from_json(const JsonReader& r) {
+  r.keys({"mesh", "decomposition", "colours"});
+  MeshSpec m;
+  m.mesh = r.at("mesh").string();
+  if (m.mesh.empty()) r.at("mesh").fail("the mesh path must not be empty");
+  if (auto d = r.optional("decomposition")) {
+    for (size_t i = 0; i < d->size(); ++i) m.decomposition.push_back(edit_from_json(d->index(i)));
+  }
+  if (auto c = r.optional("colours")) {
+    c->expect_object();
+    for (const auto& [key, value] : c->value().items()) {
+      auto v = c->at(key.c_str()).vector3();
+      if ((v.array() < 0).any() || (v.array() > 1).any()) c->at(key.c_str()).fail("colour channels are in [0, 1]");
+      m.colours[key] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json edit_to_json(const DecompositionEdit& edit) {
+  return std::visit(
+      [](const auto& e) -> json {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, CutEdit>) {
+          return {{"op", "cut"},           {"component", e.component}, {"point", vec3(e.point)}, {"normal", vec3(e.normal)},
+                  {"seed", vec3(e.seed)}, {"above", e.above},          {"below", e.below}};
+        } else if constexpr (std::is_same_v<T, AssignEdit>) {
+          return {{"op", "assign"}, {"component", e.component}, {"vertices", e.vertices}, {"inside", e.inside},
+                  {"outside", e.outside}};
+        } else if constexpr (std::is_same_v<T, MergeEdit>) {
+          return {{"op", "merge"}, {"components", {e.first, e.second}}, {"name", e.name}};
+        } else if constexpr (std::is_same_v<T, PassEdit>) {
+          return {{"op", "pass"}, {"component", e.component}, {"vertices", e.vertices}};
+        } else if constexpr (std::is_same_v<T, SplitEdit>) {
+          return {{"op", "split"}, {"component", e.component}};
+        } else {
+          return {{"op", "rename"}, {"component", e.component}, {"name", e.name}};
+        }
+      },
+      edit);
+}
+
+std::string describe(const DecompositionEdit& edit) {
+  return std::visit(
+      [](const auto& e) -> std::string {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, CutEdit>) {
+          return cat("cut `", e.component, "` into `", e.above, "` and `", e.below, "`");
+        } else if constexpr (std::is_same_v<T, AssignEdit>) {
+          return cat("assign `", e.inside, "` inside `", e.component, "`");
+        } else if constexpr (std::is_same_v<T, MergeEdit>) {
+          return cat("merge `", e.first, "` and `", e.second, "` into `", e.name, "`");
+        } else if constexpr (std::is_same_v<T, PassEdit>) {
+          return cat("pass triangles from `", e.component, "`");
+        } else if constexpr (std::is_same_v<T, SplitEdit>) {
+          return cat("split `", e.component, "` into connected parts");
+        } else {
+          return cat("rename `", e.component, "` to `", e.name, "`");
+        }
+      },
+      edit);
+}
+
+nlohmann::json project_to_json(const Project& p) {
+  auto mesh = [](const MeshSpec& m) {
+    json j = {{"mesh", m.mesh}};
+    json edits = json::array();
+    for (const auto& e : m.decomposition) edits.push_back(edit_to_json(e));
+    j["decomposition"] = edits;
+    json colours = json::object();
+    for (const auto& [name, c] : m.colours) colours[name] = {c[0], c[1], c[2]};
+    j["colours"] = colours;
+    return j;
+  };
+  json j = {{"format", "metamorph-project"}, {"version", kProjectVersion}};
+  j["source"] = mesh(p.source);
+  j["target"] = mesh(p.target);
+  json constraints = json::array();
+  for (const auto& c : p.constraints) constraints.push_back({{"source", c.source}, {"target", c.target}});
+  j["constraints"] = constraints;
+  json features = json::array();
+  for (const auto& f : p.features)
+    features.push_back({{"source", feature_to_json(f.source)}, {"target", feature_to_json(f.target)}});
+  j["features"] = features;
+  if (!p.skeleton.is_null()) j["skeleton"] = p.skeleton;
+  if (!p.keyframes.is_null()) j["keyframes"] = p.keyframes;
+  if (!p.interpolation.is_null()) j["interpolation"] = p.interpolation;
+  return j;
+}
+
+Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
+  JsonReader r(j, file_name);
+  r.expect_object();
+  r.keys({"format", "version", "source", "target", "constraints", "features", "skeleton", "keyframes", "interpolation"});
+  if (r.at("format").string() != "metamorph-project")
+    r.at("format").fail("this is not a Metamorph project (expected \"metamorph-project\")");
+  const int version = r.at("version").integer();
+  if (version < 1 || version > kProjectVersion)
+    r.at("version").fail(cat("version ", version, " is not supported; this Metamorph reads project version ",
+                             kProjectVersion, " (a newer Metamorph may have written it)"));
+  Project p;
+  p.source = mesh_from_json(r.at("source"));
+  p.target = mesh_from_json(r.at("target"));
+  if (auto cs = r.optional("constraints")) {
+    for (size_t i = 0; i < cs->size(); ++i) {
+      auto c = cs->index(i);
+      c.keys({"source", "target"});
+      Constraint constraint{c.at("source").string_list(), c.at("target").string_list()};
+      for (const char* side : {"source", "target"}) {
+        const auto& names = std::string(side) == "source" ? constraint.source : constraint.target;
+        if (names.empty()) c.at(side).fail("a constraint pairs non-empty groups of components");
+        if (std::set<std::string>(names.begin(), names.end()).size() != names.size())
+          c.at(side).fail("a component is listed twice");
+      }
+      p.constraints.push_back(std::move(constraint));
+    }
+  }
+  if (auto fs = r.optional("features")) {
+    for (size_t i = 0; i < fs->size(); ++i) {
+      auto f = fs->index(i);
+      f.keys({"source", "target"});
+      p.features.push_back({feature_from_json(f.at("source")), feature_from_json(f.at("target"))});
+    }
+  }
+  if (auto s = r.optional("skeleton")) p.skeleton = s->value();
+  if (auto k = r.optional("keyframes")) p.keyframes = k->value();
+  if (auto i = r.optional("interpolation")) p.interpolation = i->value();
+  return p;
+}
+
+Project read_project_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(cat(path.string(), ": cannot be opened (does the file exist?)"));
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error(cat(path.filename().string(), ": not valid JSON: ", e.what()));
+  }
+  return project_from_json(j, path.filename().string());
+}
+
+std::string project_text(const Project& project) { return project_to_json(project).dump(2) + "\n"; }
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const std::string temp = (dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error(cat(path.string(), ": cannot write here (", std::strerror(errno), "); choose another folder"));
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(temp.c_str());
+      throw Error(cat(path.string(), ": write failed (", std::strerror(err), "); the previous file is unchanged"));
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    ::unlink(temp.c_str());
+    throw Error(cat(path.string(), ": could not flush to disk; the previous file is unchanged"));
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(temp.c_str());
+    throw Error(cat(path.string(), ": could not replace the file (", std::strerror(err), "); the previous file is unchanged"));
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+}  // namespace mm

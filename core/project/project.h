@@ -1,0 +1,134 @@
+// The project document (DESIGN.md, "the one idea"): everything the user specified and nothing
+// derived. Saved as JSON (*.mmproj):
+//
+//   {"format": "metamorph-project", "version": 1,
+//    "source": {"mesh": "cow.obj",                       // relative to the project file
+//               "decomposition": [edit, ...],            // applied in order to the initial groups
+//               "colours": {"head": [0.8, 0.2, 0.1]}},   // optional user colours by component name
+//    "target": {...},
+//    "constraints": [{"source": ["head"], "target": ["head"]}, ...],   // in the order given
+//    "features": [{"source": {"type": "vertex", "vertices": [12]},
+//                  "target": {"type": "vertex", "vertices": [40]}}, ...],
+//    "skeleton": {...}, "keyframes": [...], "interpolation": {...}}     // kept for later stages
+//
+// Vertices are 0-based indices of the vertices in the mesh file. Components are named by their OBJ
+// group names unless renamed. Missing optional sections mean "nothing specified". Decomposition
+// edits (see DecompositionEdit) reference components by name as they are at that point of the list.
+// Constraints always name the components as they are after all edits: the editor rewrites them
+// when a split or merge changes the components (thesis 4.1.4.2).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace mm {
+
+enum class Side { kSource, kTarget };
+inline const char* side_name(Side s) { return s == Side::kSource ? "source" : "target"; }
+
+// Algorithm A.1: cut `component` by a plane. `above` names the part on the normal's side (with the
+// crossed triangles), `below` the rest. `seed` picks which crossing of the plane to cut along.
+struct CutEdit {
+  std::string component;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d seed = Eigen::Vector3d::Zero();
+  std::string above, below;
+  bool operator==(const CutEdit&) const = default;
+};
+// Algorithm A.2: the loop through `vertices` (file indices) bounds `inside`; the rest is `outside`.
+struct AssignEdit {
+  std::string component;
+  std::vector<int> vertices;
+  std::string inside, outside;
+  bool operator==(const AssignEdit&) const = default;
+};
+struct MergeEdit {
+  std::string first, second, name;
+  bool operator==(const MergeEdit&) const = default;
+};
+// Passing triangles: `vertices` (file indices) clicked counter-clockwise inside `component`, first
+// and last on the boundary with the component that receives the triangles.
+struct PassEdit {
+  std::string component;
+  std::vector<int> vertices;
+  bool operator==(const PassEdit&) const = default;
+};
+struct SplitEdit {
+  std::string component;
+  bool operator==(const SplitEdit&) const = default;
+};
+struct RenameEdit {
+  std::string component, name;
+  bool operator==(const RenameEdit&) const = default;
+};
+using DecompositionEdit = std::variant<CutEdit, AssignEdit, MergeEdit, PassEdit, SplitEdit, RenameEdit>;
+
+using Colour = std::array<float, 3>;  // linear RGB in [0, 1]
+
+struct MeshSpec {
+  std::string mesh;  // path as written in the project file (relative to it, or absolute)
+  std::vector<DecompositionEdit> decomposition;
+  std::map<std::string, Colour> colours;
+  bool operator==(const MeshSpec&) const = default;
+};
+
+// A global-level constraint <X, Y> (thesis 4.1.2): groups of component names.
+struct Constraint {
+  std::vector<std::string> source, target;
+  bool operator==(const Constraint&) const = default;
+};
+
+enum class FeatureType { kVertex, kLine, kLoop };
+// A local feature (thesis 4.2.1) as the user picked it: for a line or loop, the picked vertices; the
+// path between them is recomputed.
+struct FeatureSpec {
+  FeatureType type = FeatureType::kVertex;
+  std::vector<int> vertices;  // file indices, 0-based
+  bool operator==(const FeatureSpec&) const = default;
+};
+struct FeaturePairSpec {
+  FeatureSpec source, target;
+  bool operator==(const FeaturePairSpec&) const = default;
+};
+
+struct Project {
+  MeshSpec source, target;
+  std::vector<Constraint> constraints;
+  std::vector<FeaturePairSpec> features;
+  // Sections filled by later stages (skeletons, keyframes, interpolation settings); kept verbatim so
+  // that a project round-trips even when this build does not interpret them yet.
+  nlohmann::json skeleton, keyframes, interpolation;
+
+  MeshSpec& mesh(Side s) { return s == Side::kSource ? source : target; }
+  const MeshSpec& mesh(Side s) const { return s == Side::kSource ? source : target; }
+  bool operator==(const Project&) const = default;
+};
+
+inline constexpr int kProjectVersion = 1;
+
+// JSON conversion. Parsing throws mm::Error naming the file and the JSON path of the problem, e.g.
+// "demo.mmproj: source.decomposition[2].normal: expected an array of 3 numbers".
+nlohmann::json project_to_json(const Project& project);
+Project project_from_json(const nlohmann::json& json, const std::string& file_name);
+// Reads and parses a project file (no mesh loading).
+Project read_project_file(const std::filesystem::path& path);
+// The JSON text exactly as save writes it (stable key order, 2-space indent, trailing newline).
+std::string project_text(const Project& project);
+
+nlohmann::json edit_to_json(const DecompositionEdit& edit);
+// A one-line description of an edit for messages and the undo menu.
+std::string describe(const DecompositionEdit& edit);
+
+// Writes `text` to `path` atomically: a temporary file beside it, flushed to disk, then renamed over
+// the old file, so that a crash leaves either the old or the new file, never a torn one.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace mm
