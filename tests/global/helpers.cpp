@@ -56,10 +56,21 @@ std::string canonical_node(const ConstraintTree& tree, int node) {
     std::vector<std::string> s, t;
     for (ComponentId id : c.components[0]) s.push_back(name_of(tree, Side::kSource, id));
     for (ComponentId id : c.components[1]) t.push_back(name_of(tree, Side::kTarget, id));
-    return "{" + join(s) + "|" + join(t) + "|" + join(c.connections[0]) + "|" + join(c.connections[1]) + "}";
+    std::string text = "{";
+    bool first = true;
+    for (const std::string& part : {join(s), join(t), join(c.connections[0]), join(c.connections[1])}) {
+      if (!first) text += '|';
+      text += part;
+      first = false;
+    }
+    return text += '}';
   }
   const auto ch = tree.children(node);
-  return "(" + canonical_node(tree, ch[0]) + "," + canonical_node(tree, ch[1]) + ")";
+  std::string text = "(";
+  text += canonical_node(tree, ch[0]);
+  text += ',';
+  text += canonical_node(tree, ch[1]);
+  return text += ')';
 }
 
 bool in_group(const std::vector<ComponentId>& group, ComponentId id) {
@@ -174,8 +185,9 @@ void expect_valid_correspondence(const ConstraintTree& tree, const CommonGraph& 
   for (std::size_t n = 0; n < graph.nodes.size(); ++n) {
     const ComponentPair& node = graph.nodes[n];
     EXPECT_FALSE(node.source.empty() && node.target.empty()) << "node " << n << " pairs null with null";
-    if (!node.source.empty() && !node.target.empty())
+    if (!node.source.empty() && !node.target.empty()) {
       EXPECT_TRUE(node.source.size() == 1 && node.target.size() == 1) << "node " << n << " pairs groups";
+    }
     for (int k = 0; k < 2; ++k)
       for (ComponentId id : k == 0 ? node.source : node.target) {
         EXPECT_TRUE(g[k]->has_component(id));
@@ -238,7 +250,9 @@ void expect_valid_correspondence(const ConstraintTree& tree, const CommonGraph& 
     for (const ConnectionId& e : g[k]->connection_ids()) {
       const Connection& c = g[k]->connection(e);
       const int a = node_of[k].at(c.ends[0]), b = node_of[k].at(c.ends[1]);
-      if (graph.nodes[a].null() && graph.nodes[b].null()) EXPECT_EQ(a, b) << "adjacent null components not merged";
+      if (graph.nodes[a].null() && graph.nodes[b].null()) {
+        EXPECT_EQ(a, b) << "adjacent null components not merged";
+      }
     }
   }
   for (const ComponentPair& node : graph.nodes) {

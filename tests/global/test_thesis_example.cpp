@@ -325,9 +325,9 @@ TEST(ThesisExample, Figure4_8CalfCowMerge) {
 
 TEST(ThesisExample, ReportJson) {
   const ConstraintTree tree = figure_4_3();
-  EXPECT_EQ(constraints_json(tree), nlohmann::json::parse(R"([{"source": ["b", "d"], "target": ["p", "s"]},
+  EXPECT_EQ(nlohmann::json(constraints_json(tree)), nlohmann::json::parse(R"([{"source": ["b", "d"], "target": ["p", "s"]},
                                                                {"source": ["a", "b"], "target": ["s", "t", "u"]}])"));
-  EXPECT_EQ(leaves_json(tree)[2], nlohmann::json::parse(R"({"source": ["a"], "target": ["t", "u"],
+  EXPECT_EQ(nlohmann::json(leaves_json(tree)[2]), nlohmann::json::parse(R"({"source": ["a"], "target": ["t", "u"],
                                                              "source_connections": [], "target_connections": ["10"]})"));
 }
 
