@@ -598,6 +598,10 @@ EditReport Decomposition::pass_triangles(ComponentId c, const std::vector<Vertex
   if (!comp) throw Error(cat("cannot pass triangles: there is no component with id ", c));
   const std::string name = comp->name;
   if (picks.size() < 2) throw Error("passing triangles needs at least two picked vertices, the first and last on a boundary");
+  for (auto v : picks)
+    if (!v.is_valid() || v.idx() >= static_cast<int>(mesh_->n_vertices()) || !touches(c, v))
+      throw Error(cat("vertex ", v.is_valid() ? file_index(*mesh_, v) + 1 : 0, " is not on component `", name, "`; pick vertices of `",
+                      name, "`"));
   // The first and the last pick must lie on the same boundary loop of c.
   const auto loops = boundary_loops(c);
   auto loop_of = [&](VertexHandle v) {

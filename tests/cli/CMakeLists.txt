@@ -1,0 +1,3 @@
+mm_add_test(test_cli test_info.cpp)
+# The CLI tests run the built metamorph-cli.
+add_dependencies(test_cli metamorph-cli)

@@ -1,0 +1,97 @@
+// metamorph-cli as a user runs it: JSON on stdout; errors on stderr, exit code 1, nothing on stdout.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support.h"
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace test = mm::test;
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST(CliInfo, MeshReport) {
+  const auto r = test::run(test::cli() + " info " + quoted(test::asset("T.obj")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  EXPECT_EQ(j["vertices"], 20);
+  EXPECT_EQ(j["triangles"], 36);
+  EXPECT_EQ(j["genus"], 0);
+  EXPECT_EQ(j["closed"], true);
+  EXPECT_TRUE(j["repairs"].empty());
+  ASSERT_EQ(j["components"].size(), 3u);
+  EXPECT_EQ(j["components"][1]["name"], "central");
+  EXPECT_EQ(j["components"][1]["triangles"], 16);
+  EXPECT_EQ(j["components"][1]["boundaries"], 2);
+  EXPECT_EQ(j["components"][1]["genus"], 0);
+  ASSERT_EQ(j["connections"].size(), 2u);
+  EXPECT_EQ(j["connections"][0]["components"], json::array({"left", "central"}));
+  EXPECT_EQ(j["connections"][0]["edges"], 4);
+}
+
+TEST(CliInfo, RepairsOfTheCow) {
+  const auto r = test::run(test::cli() + " info " + quoted(test::asset("cow.obj")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  ASSERT_EQ(j["repairs"].size(), 1u);
+  EXPECT_EQ(j["repairs"][0]["kind"], "split_pinched_vertices");
+  EXPECT_EQ(j["vertices"], 2904);
+}
+
+TEST(CliInfo, ProjectReport) {
+  const auto r = test::run(test::cli() + " info " + quoted(test::asset("cow-triceratops.mmproj")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  EXPECT_EQ(j["source"]["components"].size(), 15u);
+  EXPECT_EQ(j["target"]["components"].size(), 9u);
+  EXPECT_EQ(j["source"]["connections"].size(), 14u);
+  EXPECT_EQ(j["constraints"], 2);
+}
+
+TEST(CliInfo, BadInputExitsOneWithAMessageAndNoStdout) {
+  const auto r = test::run(test::cli() + " info " + quoted(test::data("broken/two_pieces.obj")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("metamorph-cli: error: two_pieces.obj: the mesh has 2 disconnected pieces"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("terminate called")));
+}
+
+TEST(CliInfo, MissingArgumentAndHelp) {
+  const auto missing = test::run(test::cli() + " info");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_THAT(missing.err, HasSubstr("file is required"));
+  const auto help = test::run(test::cli() + " info --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("Print what Metamorph sees"));
+  const auto top = test::run(test::cli() + " --help");
+  EXPECT_EQ(top.exit_code, 0);
+  for (const char* sub : {"info", "decompose", "demo-assets"}) EXPECT_THAT(top.out, HasSubstr(sub));
+}
+
+TEST(CliDecompose, WritesOneGroupPerComponent) {
+  const auto dir = test::scratch_dir("cli-decompose");
+  const auto r = test::run(test::cli() + " decompose " + quoted(test::asset("cow-triceratops.mmproj")) + " --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto info = test::run(test::cli() + " info " + quoted(dir / "source.obj"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = json::parse(info.out);
+  EXPECT_EQ(j["components"].size(), 15u);
+  EXPECT_EQ(j["connections"].size(), 14u);
+  // The split pinch is written as two vertices at one position: reloading welds and splits it again.
+  EXPECT_EQ(j["vertices"], 2904);
+  ASSERT_EQ(j["repairs"].size(), 2u);
+  EXPECT_EQ(j["repairs"][0]["kind"], "welded_vertices");
+  EXPECT_EQ(j["repairs"][1]["kind"], "split_pinched_vertices");
+}
+
+TEST(CliDemoAssets, RegeneratesTheShippedFiles) {
+  const auto dir = test::scratch_dir("cli-demo-assets");
+  const auto r = test::run(test::cli() + " demo-assets --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_text(dir / "T.obj"), test::read_text(test::asset("T.obj")));
+  EXPECT_EQ(test::read_text(dir / "U.obj"), test::read_text(test::asset("U.obj")));
+}
