@@ -22,7 +22,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-const char* type_name(const json& j) { return j.type_name(); }
+const char* type_name(const json& j) {
+  return j.type_name();
+}
 
 const json& field(const json& object, const char* key, const std::string& where) {
   auto it = object.find(key);
@@ -32,8 +34,7 @@ const json& field(const json& object, const char* key, const std::string& where)
 
 std::string string_field(const json& object, const char* key, const std::string& where) {
   const json& value = field(object, key, where);
-  if (!value.is_string())
-    throw Error(cat(where, ": \"", key, "\" must be a string, not ", type_name(value)));
+  if (!value.is_string()) throw Error(cat(where, ": \"", key, "\" must be a string, not ", type_name(value)));
   return value.get<std::string>();
 }
 
@@ -162,7 +163,8 @@ std::string run_global(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw Error(cat(path, ": not valid JSON (", e.what(), ")"));
   }
-  if (!doc.is_object()) throw Error(cat(path, ": the input must be an object with \"source\", \"target\" and \"operations\""));
+  if (!doc.is_object())
+    throw Error(cat(path, ": the input must be an object with \"source\", \"target\" and \"operations\""));
   try {
     only_fields(doc, {"source", "target", "operations"}, "the input");
     ConstraintTree tree(parse_graph(doc, Side::kSource), parse_graph(doc, Side::kTarget));
@@ -236,7 +238,8 @@ std::string run_global(const std::string& path) {
           parts[k].id = tree.graph(side).unused_component_id() + k;
           parts[k].name = string_field(into[k], "name", at);
           parts[k].position = position_field(into[k], at);
-          for (const json& e : array_field(into[k], "connections", at)) parts[k].connections.push_back(connection_id(e, at));
+          for (const json& e : array_field(into[k], "connections", at))
+            parts[k].connections.push_back(connection_id(e, at));
         }
         const std::string new_connection = connection_id(field(op, "new_connection", where), where);
         try {

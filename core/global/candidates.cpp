@@ -66,11 +66,13 @@ LeafGroups compute_groups(const ConstraintTree& tree, LeafId leaf, Side side, st
 std::vector<int> selection_slots(const ConstraintTree& tree, Side side, const std::vector<ComponentId>& selection,
                                  const char* what) {
   const ConnectivityGraph& g = tree.graph(side);
-  if (selection.empty()) throw Error(cat("the ", what, " is empty; select at least one ", side_name(side), " component"));
+  if (selection.empty())
+    throw Error(cat("the ", what, " is empty; select at least one ", side_name(side), " component"));
   std::vector<int> slots;
   for (ComponentId id : selection) {
     if (!g.has_component(id))
-      throw Error(cat("the ", what, " names component id ", id, ", which the ", side_name(side), " mesh does not have"));
+      throw Error(
+          cat("the ", what, " names component id ", id, ", which the ", side_name(side), " mesh does not have"));
     slots.push_back(g.component_slot(id));
   }
   std::sort(slots.begin(), slots.end());

@@ -22,7 +22,7 @@ namespace mm {
 struct ComponentGroup {
   Side side = Side::kSource;
   LeafId leaf = -1;
-  std::vector<ComponentId> components;     // graph slot order
+  std::vector<ComponentId> components;      // graph slot order
   std::vector<LeafId> neighbouring_leaves;  // ascending LeafId
 };
 

@@ -37,18 +37,19 @@ ConstraintTree::ConstraintTree() : ConstraintTree(ConnectivityGraph{}, Connectiv
 ConstraintTree::ConstraintTree(ConnectivityGraph source, ConnectivityGraph target)
     : graphs_{std::move(source), std::move(target)} {
   root_ = new_node();
+  const LeafId all = new_leaf(root_);
   grow_index();
   for (Side side : {Side::kSource, Side::kTarget}) {
     const ConnectivityGraph& g = graphs_[index(side)];
     for (int s = 0; s < g.component_slots(); ++s)
       if (g.component_alive(s)) {
-        nodes_[root_].items[list(side, false)].push_back(s);
-        leaf_of_[list(side, false)][s] = root_;
+        leaves_[all].items[list(side, false)].push_back(s);
+        leaf_of_[list(side, false)][s] = all;
       }
     for (int s = 0; s < g.connection_slots(); ++s)
       if (g.connection_alive(s)) {
-        nodes_[root_].items[list(side, true)].push_back(s);
-        leaf_of_[list(side, true)][s] = root_;
+        leaves_[all].items[list(side, true)].push_back(s);
+        leaf_of_[list(side, true)][s] = all;
       }
   }
 }
@@ -73,36 +74,72 @@ int ConstraintTree::new_node() {
 }
 
 void ConstraintTree::free_node(int node) {
+  MM_ASSERT(nodes_[node].leaf < 0, "freeing a node that still holds leaf ", nodes_[node].leaf);
   nodes_[node] = Node{};
   nodes_[node].parent = -2;  // marks a free node for check_invariants
   free_nodes_.push_back(node);
 }
 
+LeafId ConstraintTree::new_leaf(int node) {
+  LeafId leaf;
+  if (!free_leaves_.empty()) {
+    leaf = free_leaves_.back();
+    free_leaves_.pop_back();
+  } else {
+    leaf = static_cast<LeafId>(leaves_.size());
+    leaves_.emplace_back();
+  }
+  leaves_[leaf].node = node;
+  nodes_[node].leaf = leaf;
+  return leaf;
+}
+
+void ConstraintTree::free_leaf(LeafId leaf) {
+  const int node = leaves_[leaf].node;
+  if (node >= 0 && nodes_[node].leaf == leaf) nodes_[node].leaf = -1;
+  for (auto& items : leaves_[leaf].items) items.clear();
+  leaves_[leaf].node = -1;
+  free_leaves_.push_back(leaf);
+}
+
+std::size_t ConstraintTree::leaf_size(LeafId leaf) const {
+  std::size_t size = 0;
+  for (const auto& items : leaves_[leaf].items) size += items.size();
+  return size;
+}
+
 bool ConstraintTree::node_empty(int node) const {
   const Node& n = nodes_[node];
   if (n.child[0] >= 0 || n.child[1] >= 0) return false;
-  for (const auto& items : n.items)
-    if (!items.empty()) return false;
-  return true;
+  return n.leaf < 0 || leaf_size(n.leaf) == 0;
 }
 
 void ConstraintTree::move_contents(int from, int to) {
-  MM_ASSERT(node_empty(to), "moving into a non-empty node");
-  Node& src = nodes_[from];
-  Node& dst = nodes_[to];
-  dst.child = src.child;
-  src.child = {-1, -1};
-  for (int c : dst.child)
+  MM_ASSERT(node_empty(to) && nodes_[to].leaf < 0, "moving into a non-empty node");
+  nodes_[to].child = nodes_[from].child;
+  nodes_[from].child = {-1, -1};
+  for (int c : nodes_[to].child)
     if (c >= 0) nodes_[c].parent = to;
-  for (int l = 0; l < 4; ++l) {
-    dst.items[l] = std::move(src.items[l]);
-    src.items[l].clear();
-    for (int s : dst.items[l]) leaf_of_[l][s] = to;
+  if (nodes_[from].leaf >= 0) {
+    nodes_[to].leaf = nodes_[from].leaf;
+    leaves_[nodes_[to].leaf].node = to;
+    nodes_[from].leaf = -1;
   }
 }
 
 std::vector<int> ConstraintTree::nodes_at_depth(int depth) const {
   std::vector<int> found;
+  if (depth == depth_ || depth == depth_ - 1) {
+    // The leaves, or their parents: no need to walk the tree (constrain and undoing the newest
+    // constraint then cost O(leaves), not O(nodes)).
+    for (const Leaf& leaf : leaves_)
+      if (leaf.node >= 0) found.push_back(depth == depth_ ? leaf.node : nodes_[leaf.node].parent);
+    if (depth != depth_) {
+      std::sort(found.begin(), found.end());
+      found.erase(std::unique(found.begin(), found.end()), found.end());
+    }
+    return found;
+  }
   std::vector<std::pair<int, int>> stack{{root_, 0}};
   while (!stack.empty()) {
     auto [n, d] = stack.back();
@@ -133,7 +170,9 @@ int ConstraintTree::find_record(ConstraintId id) const {
   return id - 1;  // records are never erased, so the id is the position in the history plus one
 }
 
-const ConstraintRecord& ConstraintTree::record(ConstraintId id) const { return history_[find_record(id)]; }
+const ConstraintRecord& ConstraintTree::record(ConstraintId id) const {
+  return history_[find_record(id)];
+}
 
 std::vector<ConstraintId> ConstraintTree::active_constraints() const {
   std::vector<ConstraintId> ids;
@@ -162,7 +201,8 @@ Constraint ConstraintTree::normalised(const Constraint& constraint) const {
                       " group is empty; a constraint pairs a non-empty group of each mesh"));
     for (ComponentId id : group)
       if (!g.has_component(id))
-        throw Error(cat("the constraint names component id ", id, ", which the ", side_name(side), " mesh does not have"));
+        throw Error(
+            cat("the constraint names component id ", id, ", which the ", side_name(side), " mesh does not have"));
     std::sort(group.begin(), group.end());
     auto dup = std::adjacent_find(group.begin(), group.end());
     if (dup != group.end())
@@ -255,10 +295,11 @@ std::pair<std::vector<ConnectionId>, std::vector<ConnectionId>> ConstraintTree::
 // reused for one of them, so no element moves unless it has to.
 std::pair<int, int> ConstraintTree::restrict_subtree(int node, const Membership& inside) {
   if (is_leaf(node)) {
+    const LeafId leaf = nodes_[node].leaf;
     std::array<std::vector<int>, 4> in_items;
     bool any_in = false, any_out = false;
     for (int l = 0; l < 4; ++l) {
-      auto& items = nodes_[node].items[l];
+      auto& items = leaves_[leaf].items[l];
       std::size_t kept = 0;
       for (int s : items) {
         if (inside[l][s])
@@ -271,18 +312,20 @@ std::pair<int, int> ConstraintTree::restrict_subtree(int node, const Membership&
       any_out |= kept > 0;
     }
     if (!any_in && !any_out) {
+      free_leaf(leaf);
       free_node(node);
       return {-1, -1};
     }
     if (!any_out) {
-      nodes_[node].items = std::move(in_items);
+      leaves_[leaf].items = std::move(in_items);  // everything inside: the leaf stays as it is
       return {node, -1};
     }
     if (!any_in) return {-1, node};
     const int in_node = new_node();
+    const LeafId in_leaf = new_leaf(in_node);
     for (int l = 0; l < 4; ++l)
-      for (int s : in_items[l]) leaf_of_[l][s] = in_node;
-    nodes_[in_node].items = std::move(in_items);
+      for (int s : in_items[l]) leaf_of_[l][s] = in_leaf;
+    leaves_[in_leaf].items = std::move(in_items);
     return {in_node, node};
   }
   const std::array<int, 2> child = nodes_[node].child;
@@ -337,19 +380,16 @@ int ConstraintTree::superimpose(int a, int b) {
   if (b < 0) return a;
   if (is_leaf(a)) {
     MM_ASSERT(is_leaf(b), "superimposing subtrees of different depths");
-    std::size_t size_a = 0, size_b = 0;
+    if (leaf_size(nodes_[a].leaf) < leaf_size(nodes_[b].leaf)) std::swap(a, b);  // move the smaller leaf
+    const LeafId into = nodes_[a].leaf, from = nodes_[b].leaf;
     for (int l = 0; l < 4; ++l) {
-      size_a += nodes_[a].items[l].size();
-      size_b += nodes_[b].items[l].size();
-    }
-    if (size_a < size_b) std::swap(a, b);  // move the smaller leaf's elements
-    for (int l = 0; l < 4; ++l) {
-      auto& dst = nodes_[a].items[l];
-      for (int s : nodes_[b].items[l]) {
+      auto& dst = leaves_[into].items[l];
+      for (int s : leaves_[from].items[l]) {
         dst.push_back(s);
-        leaf_of_[l][s] = a;
+        leaf_of_[l][s] = into;
       }
     }
+    free_leaf(from);
     free_node(b);
     return a;
   }
@@ -412,7 +452,7 @@ std::vector<LeafId> ConstraintTree::leaves() const {
     const int n = stack.back();
     stack.pop_back();
     if (is_leaf(n)) {
-      found.push_back(n);
+      found.push_back(nodes_[n].leaf);
       continue;
     }
     if (nodes_[n].child[1] >= 0) stack.push_back(nodes_[n].child[1]);
@@ -422,13 +462,13 @@ std::vector<LeafId> ConstraintTree::leaves() const {
 }
 
 LeafContents ConstraintTree::leaf_contents(LeafId leaf) const {
-  if (leaf < 0 || leaf >= static_cast<int>(nodes_.size()) || nodes_[leaf].parent == -2 || !is_leaf(leaf))
+  if (leaf < 0 || leaf >= static_cast<int>(leaves_.size()) || leaves_[leaf].node < 0)
     throw Error(cat("leaf ", leaf, " is not a leaf of the current constraint tree; leaf ids change with the tree"));
   LeafContents contents;
   for (Side side : {Side::kSource, Side::kTarget}) {
     const ConnectivityGraph& g = graph(side);
-    std::vector<int> comps = nodes_[leaf].items[list(side, false)];
-    std::vector<int> conns = nodes_[leaf].items[list(side, true)];
+    std::vector<int> comps = leaves_[leaf].items[list(side, false)];
+    std::vector<int> conns = leaves_[leaf].items[list(side, true)];
     std::sort(comps.begin(), comps.end());
     std::sort(conns.begin(), conns.end());
     for (int s : comps) contents.components[index(side)].push_back(g.component_at(s).id);
@@ -450,7 +490,7 @@ void ConstraintTree::split(Side side, ComponentId c, const std::array<Connectivi
   grow_index();
   // Splitting only replaces c in its leaf: the parts inherit c's membership in every constraint, the
   // connections keep their ends' memberships, and the new connection lies where c lay.
-  auto& comps = nodes_[leaf].items[list(side, false)];
+  auto& comps = leaves_[leaf].items[list(side, false)];
   comps.erase(std::find(comps.begin(), comps.end(), old_slot));
   leaf_of_[list(side, false)][old_slot] = -1;
   for (const auto& part : parts) {
@@ -459,7 +499,7 @@ void ConstraintTree::split(Side side, ComponentId c, const std::array<Connectivi
     leaf_of_[list(side, false)][s] = leaf;
   }
   const int e = g.connection_slot(new_connection);
-  nodes_[leaf].items[list(side, true)].push_back(e);
+  leaves_[leaf].items[list(side, true)].push_back(e);
   leaf_of_[list(side, true)][e] = leaf;
   for (ConstraintRecord& r : history_) {
     if (r.state == ConstraintState::kRemoved) continue;
@@ -499,6 +539,8 @@ MergeReport ConstraintTree::merge(Side side, ComponentId c1, ComponentId c2, Com
     // Step 1: the leaves of c1 and c2; Step 5 once they share one.
     int a = leaf_of_[comp_list][s1], b = leaf_of_[comp_list][s2];
     if (a == b) break;
+    a = leaves_[a].node;
+    b = leaves_[b].node;
     // Step 2: the nearest common ancestor, at level i.
     int level = depth_;
     while (a != b) {
@@ -532,12 +574,12 @@ MergeReport ConstraintTree::merge(Side side, ComponentId c1, ComponentId c2, Com
   grow_index();
   report.merged = merged_id;
   const int merged_slot = g.component_slot(merged_id);
-  auto& comps = nodes_[leaf].items[comp_list];
+  auto& comps = leaves_[leaf].items[comp_list];
   std::erase_if(comps, [&](int s) { return s == s1 || s == s2; });
   comps.push_back(merged_slot);
   leaf_of_[comp_list][s1] = leaf_of_[comp_list][s2] = -1;
   leaf_of_[comp_list][merged_slot] = leaf;
-  auto& conns = nodes_[leaf].items[list(side, true)];
+  auto& conns = leaves_[leaf].items[list(side, true)];
   for (int e : gone) {
     MM_ASSERT(leaf_of_[list(side, true)][e] == leaf, "a connection between merged components lies in another leaf");
     conns.erase(std::find(conns.begin(), conns.end(), e));
@@ -559,7 +601,7 @@ void ConstraintTree::check_invariants() const {
   std::vector<const Constraint*> level_constraint;
   for (ConstraintId id : active) level_constraint.push_back(&record(id).constraint);
 
-  std::size_t reached = 0;
+  std::size_t reached = 0, leaf_nodes = 0;
   std::array<std::size_t, 4> items_seen{};
   // Depth-first, carrying the inside/outside path from the root.
   struct Frame {
@@ -574,25 +616,31 @@ void ConstraintTree::check_invariants() const {
     const Node& n = nodes_[f.node];
     const int depth = static_cast<int>(f.path.size());
     if (is_leaf(f.node)) {
-      MM_ASSERT(depth == depth_, "leaf ", f.node, " at depth ", depth, " in a tree of depth ", depth_);
-      MM_ASSERT(f.node == root_ || !node_empty(f.node), "empty leaf ", f.node);
+      MM_ASSERT(depth == depth_, "leaf node ", f.node, " at depth ", depth, " in a tree of depth ", depth_);
+      MM_ASSERT(f.node == root_ || !node_empty(f.node), "empty leaf node ", f.node);
+      MM_ASSERT(n.child[0] < 0 && n.child[1] < 0, "leaf node ", f.node, " has children");
+      MM_ASSERT(leaves_[n.leaf].node == f.node, "leaf ", n.leaf, " does not know its node ", f.node);
+      ++leaf_nodes;
+      const auto& leaf_items = leaves_[n.leaf].items;
       for (Side side : {Side::kSource, Side::kTarget}) {
         const ConnectivityGraph& g = graph(side);
-        for (int s : n.items[list(side, false)]) {
-          MM_ASSERT(g.component_alive(s), "dead component slot ", s, " in leaf ", f.node);
-          MM_ASSERT(leaf_of_[list(side, false)][s] == f.node, "leaf index of component slot ", s, " is stale");
+        for (int s : leaf_items[list(side, false)]) {
+          MM_ASSERT(g.component_alive(s), "dead component slot ", s, " in leaf ", n.leaf);
+          MM_ASSERT(leaf_of_[list(side, false)][s] == n.leaf, "leaf index of component slot ", s, " is stale");
           const ComponentId id = g.component_at(s).id;
           for (int level = 0; level < depth_; ++level) {
-            const auto& group = side == Side::kSource ? level_constraint[level]->source : level_constraint[level]->target;
+            const auto& group =
+                side == Side::kSource ? level_constraint[level]->source : level_constraint[level]->target;
             MM_ASSERT(contains(group, id) == (f.path[level] == 1), "component '", g.component_at(s).name,
                       "' is on the wrong side of level ", level + 1);
           }
         }
-        for (int e : n.items[list(side, true)]) {
-          MM_ASSERT(g.connection_alive(e), "dead connection slot ", e, " in leaf ", f.node);
-          MM_ASSERT(leaf_of_[list(side, true)][e] == f.node, "leaf index of connection slot ", e, " is stale");
+        for (int e : leaf_items[list(side, true)]) {
+          MM_ASSERT(g.connection_alive(e), "dead connection slot ", e, " in leaf ", n.leaf);
+          MM_ASSERT(leaf_of_[list(side, true)][e] == n.leaf, "leaf index of connection slot ", e, " is stale");
           for (int level = 0; level < depth_; ++level) {
-            const auto& group = side == Side::kSource ? level_constraint[level]->source : level_constraint[level]->target;
+            const auto& group =
+                side == Side::kSource ? level_constraint[level]->source : level_constraint[level]->target;
             bool end_inside = false;
             for (int end : g.connection_end_slots(e)) end_inside |= contains(group, g.component_at(end).id);
             MM_ASSERT(end_inside == (f.path[level] == 1), "connection '", g.connection_at(e).id,
@@ -600,10 +648,10 @@ void ConstraintTree::check_invariants() const {
           }
         }
       }
-      for (int l = 0; l < 4; ++l) items_seen[l] += n.items[l].size();
+      for (int l = 0; l < 4; ++l) items_seen[l] += leaf_items[l].size();
       continue;
     }
-    for (const auto& items : n.items) MM_ASSERT(items.empty(), "internal node ", f.node, " holds elements");
+    MM_ASSERT(n.child[0] >= 0 || n.child[1] >= 0, "internal node ", f.node, " has no children");
     for (int k = 0; k < 2; ++k) {
       const int c = n.child[k];
       if (c < 0) continue;
@@ -614,6 +662,7 @@ void ConstraintTree::check_invariants() const {
     }
   }
   MM_ASSERT(reached + free_nodes_.size() == nodes_.size(), "unreachable nodes in the tree");
+  MM_ASSERT(leaf_nodes + free_leaves_.size() == leaves_.size(), "leaf records without a node");
   for (Side side : {Side::kSource, Side::kTarget}) {
     MM_ASSERT(items_seen[list(side, false)] == static_cast<std::size_t>(graph(side).component_count()),
               "a component is missing from the leaves, or appears twice");

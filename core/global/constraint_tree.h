@@ -15,7 +15,8 @@
 //
 // Identities: components and connections are named by the ids of the graphs (graph.h); constraints
 // by a ConstraintId that stays fixed for the lifetime of the tree (1, 2, ... in order of
-// specification); leaves by a LeafId, which is valid only until the next change of the tree.
+// specification); leaves by a LeafId, which is valid only until the next change of the tree
+// (in practice a leaf keeps its id until it is split or merged with another).
 #pragma once
 
 #include <array>
@@ -72,7 +73,7 @@ struct MergeReport {
 
 // Contents of one leaf <P_i, Q_i>: components and connections of each side, in graph slot order.
 struct LeafContents {
-  std::array<std::vector<ComponentId>, 2> components;   // indexed by index(Side)
+  std::array<std::vector<ComponentId>, 2> components;  // indexed by index(Side)
   std::array<std::vector<ConnectionId>, 2> connections;
 };
 
@@ -139,14 +140,18 @@ class ConstraintTree {
   std::vector<ConstraintId> separating_constraints(Side side, ComponentId a, ComponentId b) const;
 
   // ---- Tree structure, for tests and the constraint-tree view ----
+  // Nodes are numbered independently of leaves; a leaf node carries a LeafId.
   int root() const { return root_; }
   // Children of a node: [0] inside the constraint of the next level, [1] outside; -1 if empty.
   std::array<int, 2> children(int node) const { return nodes_[node].child; }
   int parent(int node) const { return nodes_[node].parent; }
-  bool is_leaf(int node) const { return nodes_[node].child[0] < 0 && nodes_[node].child[1] < 0; }
+  bool is_leaf(int node) const { return nodes_[node].leaf >= 0; }
+  LeafId node_leaf(int node) const { return nodes_[node].leaf; }  // -1 for an internal node
+  int leaf_node(LeafId leaf) const { return leaves_[leaf].node; }
   // Checks every structural invariant with MM_ASSERT (tests call it after each operation):
   // all leaves at depth m, parent links, no empty node, the element-to-leaf index, and that each
-  // connection lies inside a level's constraint iff one of its ends does.
+  // element lies inside a level's constraint iff it (a component) or one of its ends (a
+  // connection) is in the constraint's group.
   void check_invariants() const;
 
   // ---- Slot-level access for candidates.cpp and correspondence.cpp ----
@@ -154,10 +159,10 @@ class ConstraintTree {
   LeafId connection_leaf(Side side, int slot) const { return leaf_of_[list(side, true)][slot]; }
   // Component / connection slots of a leaf, in no particular order.
   const std::vector<int>& leaf_component_slots(LeafId leaf, Side side) const {
-    return nodes_[leaf].items[list(side, false)];
+    return leaves_[leaf].items[list(side, false)];
   }
   const std::vector<int>& leaf_connection_slots(LeafId leaf, Side side) const {
-    return nodes_[leaf].items[list(side, true)];
+    return leaves_[leaf].items[list(side, true)];
   }
 
  private:
@@ -169,16 +174,25 @@ class ConstraintTree {
   struct Node {
     int parent = -1;
     std::array<int, 2> child{-1, -1};
-    std::array<std::vector<int>, 4> items;  // only at leaves
+    LeafId leaf = -1;  // the contents of a leaf node; -1 for an internal node
+  };
+  // Leaf contents live apart from the nodes, so that moving a leaf to another node (when a level
+  // is inserted or removed above it) keeps its LeafId and needs no relabelling of its elements.
+  struct Leaf {
+    int node = -1;  // -1 for a free record
+    std::array<std::vector<int>, 4> items;
   };
 
   int new_node();
   void free_node(int node);
+  LeafId new_leaf(int node);
+  void free_leaf(LeafId leaf);
+  std::size_t leaf_size(LeafId leaf) const;
   bool node_empty(int node) const;
-  // Moves everything below/in `from` (children or items) into `to`, which must be empty.
+  // Moves everything below/in `from` (children or leaf) into `to`, which must be empty.
   void move_contents(int from, int to);
   std::vector<int> nodes_at_depth(int depth) const;
-  int level_of(ConstraintId id) const;  // 1-based level of an active constraint
+  int level_of(ConstraintId id) const;                        // 1-based level of an active constraint
   Constraint normalised(const Constraint& constraint) const;  // validates; throws mm::Error
   Membership membership(const Constraint& constraint) const;
   std::pair<int, int> restrict_subtree(int node, const Membership& inside);
@@ -193,9 +207,11 @@ class ConstraintTree {
   std::array<ConnectivityGraph, 2> graphs_;
   std::vector<Node> nodes_;
   std::vector<int> free_nodes_;
+  std::vector<Leaf> leaves_;
+  std::vector<int> free_leaves_;
   int root_ = -1;
   int depth_ = 0;
-  std::array<std::vector<int>, 4> leaf_of_;  // per list, per slot: leaf node, -1 for dead slots
+  std::array<std::vector<int>, 4> leaf_of_;  // per list, per slot: LeafId, -1 for dead slots
   std::vector<ConstraintRecord> history_;
   ConstraintId next_constraint_id_ = 1;
 };

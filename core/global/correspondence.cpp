@@ -1,6 +1,7 @@
 #include "core/global/correspondence.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <tuple>
@@ -11,13 +12,20 @@ namespace mm {
 
 const char* rule_name(PairRule rule) {
   switch (rule) {
-    case PairRule::kHeuristic1: return "heuristic 1";
-    case PairRule::kHeuristic2: return "heuristic 2";
-    case PairRule::kHeuristic3: return "heuristic 3";
-    case PairRule::kHeuristic4: return "heuristic 4";
-    case PairRule::kHeuristic5: return "heuristic 5";
-    case PairRule::kFallback: return "step 5";
-    case PairRule::kLastInLeaf: return "step 8";
+    case PairRule::kHeuristic1:
+      return "heuristic 1";
+    case PairRule::kHeuristic2:
+      return "heuristic 2";
+    case PairRule::kHeuristic3:
+      return "heuristic 3";
+    case PairRule::kHeuristic4:
+      return "heuristic 4";
+    case PairRule::kHeuristic5:
+      return "heuristic 5";
+    case PairRule::kFallback:
+      return "step 5";
+    case PairRule::kLastInLeaf:
+      return "step 8";
   }
   return "?";
 }
@@ -74,7 +82,8 @@ constexpr int kNull = 2;
 // the component pairs afterwards).
 class Completion {
  public:
-  explicit Completion(const ConstraintTree& tree) : tree_(tree) {
+  // `reference`: evaluate the heuristics by trying every pair instead of through indices.
+  Completion(const ConstraintTree& tree, bool reference) : tree_(tree), reference_(reference) {
     for (Side side : {Side::kSource, Side::kTarget}) {
       const int k = index(side);
       const ConnectivityGraph& g = tree.graph(side);
@@ -167,8 +176,8 @@ class Completion {
     const ConnectivityGraph& gt = tree_.graph(Side::kTarget);
     for (int s = 0; s < gs.component_slots(); ++s)
       if (state_[0][s] == kPaired)
-        nodes.push_back({{0, s},
-                         ComponentPair{{gs.component_at(s).id}, {gt.component_at(partner_[0][s]).id}, rule_[0][s]}});
+        nodes.push_back(
+            {{0, s}, ComponentPair{{gs.component_at(s).id}, {gt.component_at(partner_[0][s]).id}, rule_[0][s]}});
     for (Side side : {Side::kSource, Side::kTarget}) {
       const int k = index(side);
       const ConnectivityGraph& g = tree_.graph(side);
@@ -257,35 +266,122 @@ class Completion {
 
   // Heuristics 3 and 4 in one leaf: among unpaired source/target components with the same
   // neighbouring leaves, the pair with the closest numbers of neighbouring components (equal:
-  // Heuristic 3, else Heuristic 4), ties by PairKey.
+  // Heuristic 3, else Heuristic 4), ties by PairKey. This is the minimum of PairKey over all such
+  // pairs, found without trying them all: targets are bucketed by (neighbouring leaves, number of
+  // neighbouring components); for each source only the one or two buckets at the smallest
+  // difference matter, and in a bucket the best target is the nearest (positions) or the first by
+  // name, so a leaf of k components costs O(k log k), not O(k^2).
   std::optional<Candidate> heuristic34(int w) const {
     const std::vector<int> s = unpaired(w, Side::kSource), t = unpaired(w, Side::kTarget);
     if (s.empty() || t.empty()) return std::nullopt;
-    std::map<std::vector<int>, std::vector<int>> targets_by_leaves;
-    for (int y : t) targets_by_leaves[nl_[1][y]].push_back(y);
+    if (reference_) return heuristic34_reference(s, t);
+    const ConnectivityGraph& gt = tree_.graph(Side::kTarget);
+    struct Bucket {
+      std::vector<std::pair<double, int>> by_x;  // targets with a position, by x coordinate
+      int first_by_name = -1;                    // over all targets of the bucket
+    };
+    std::map<std::vector<int>, std::map<int, Bucket>> buckets;
+    for (int y : t) {
+      Bucket& b = buckets[nl_[1][y]][nc_[1][y]];
+      const Component& c = gt.component_at(y);
+      if (c.position) b.by_x.emplace_back(c.position->x(), y);
+      if (b.first_by_name < 0 || c.name < gt.component_at(b.first_by_name).name) b.first_by_name = y;
+    }
+    for (auto& [leaves, by_nc] : buckets)
+      for (auto& [nc, b] : by_nc) std::sort(b.by_x.begin(), b.by_x.end());
     std::optional<Candidate> best;
+    auto consider = [&](int x, int y, int measure) {
+      const PairKey k = key(measure, x, y);
+      if (!best || k < best->key)
+        best = Candidate{x, y, measure == 0 ? PairRule::kHeuristic3 : PairRule::kHeuristic4, k};
+    };
     for (int x : s) {
-      auto it = targets_by_leaves.find(nl_[0][x]);
-      if (it == targets_by_leaves.end()) continue;
-      for (int y : it->second) {
-        const PairKey k = key(std::abs(nc_[0][x] - nc_[1][y]), x, y);
-        if (!best || k < best->key)
-          best = Candidate{x, y, k.measure == 0 ? PairRule::kHeuristic3 : PairRule::kHeuristic4, k};
+      auto group = buckets.find(nl_[0][x]);
+      if (group == buckets.end()) continue;
+      const std::map<int, Bucket>& by_nc = group->second;
+      const int v = nc_[0][x];
+      auto above = by_nc.lower_bound(v);
+      int delta = std::numeric_limits<int>::max();
+      if (above != by_nc.end()) delta = above->first - v;
+      if (above != by_nc.begin()) delta = std::min(delta, v - std::prev(above)->first);
+      const auto& position = tree_.graph(Side::kSource).component_at(x).position;
+      for (auto it : {above, above == by_nc.begin() ? by_nc.end() : std::prev(above)}) {
+        if (it == by_nc.end() || std::abs(it->first - v) != delta) continue;
+        const Bucket& b = it->second;
+        if (!position || b.by_x.empty()) {
+          consider(x, b.first_by_name, delta);
+          continue;
+        }
+        // Nearest positioned target, ties by name: sweep outwards from x's coordinate while the
+        // coordinate gap alone does not exceed the best distance found.
+        const auto start = std::lower_bound(b.by_x.begin(), b.by_x.end(), std::pair{position->x(), -1});
+        double best_d = std::numeric_limits<double>::infinity();
+        int best_y = -1;
+        auto visit = [&](int y) {
+          const double d = (*position - *gt.component_at(y).position).norm();
+          if (d < best_d || (d == best_d && gt.component_at(y).name < gt.component_at(best_y).name)) {
+            best_d = d;
+            best_y = y;
+          }
+        };
+        for (auto r = start; r != b.by_x.end() && r->first - position->x() <= best_d; ++r) visit(r->second);
+        for (auto l = start; l != b.by_x.begin() && position->x() - std::prev(l)->first <= best_d; --l)
+          visit(std::prev(l)->second);
+        consider(x, best_y, delta);
       }
     }
     return best;
   }
 
+  // The same by trying every pair (the reference the tests compare with).
+  std::optional<Candidate> heuristic34_reference(const std::vector<int>& s, const std::vector<int>& t) const {
+    std::optional<Candidate> best;
+    for (int x : s)
+      for (int y : t) {
+        if (nl_[0][x] != nl_[1][y]) continue;
+        const PairKey k = key(std::abs(nc_[0][x] - nc_[1][y]), x, y);
+        if (!best || k < best->key)
+          best = Candidate{x, y, k.measure == 0 ? PairRule::kHeuristic3 : PairRule::kHeuristic4, k};
+      }
+    return best;
+  }
+
   // Heuristic 5 in one leaf: a source and a target component with at least one common
   // neighbouring leaf, every other neighbouring leaf of either holding exactly one component.
-  // Ties: more common neighbouring leaves first, then PairKey.
+  // Ties: more common neighbouring leaves first, then PairKey. Only targets sharing a neighbouring
+  // leaf with the source are tried (through an index), and when the source has a neighbouring leaf
+  // that does not hold exactly one component, only targets that have it too.
   std::optional<Candidate> heuristic5(int w) const {
     const std::vector<int> s = unpaired(w, Side::kSource), t = unpaired(w, Side::kTarget);
+    if (s.empty() || t.empty()) return std::nullopt;
+    std::map<int, std::vector<int>> targets_next_to;  // neighbouring leaf -> targets, ascending slot
+    if (!reference_)
+      for (int y : t)
+        for (int leaf : nl_[1][y]) targets_next_to[leaf].push_back(y);
     std::optional<Candidate> best;
+    std::vector<int> tried;
     for (int x : s) {
       const std::vector<int>& a = nl_[0][x];
       if (a.empty()) continue;
-      for (int y : t) {
+      const std::vector<int>* options = &t;
+      if (!reference_) {
+        tried.clear();
+        int crowded = -1;  // a neighbouring leaf of x that every partner must share
+        for (int leaf : a)
+          if (count(leaf) != 1) {
+            crowded = leaf;
+            break;
+          }
+        for (int leaf : a) {
+          if (crowded >= 0 && leaf != crowded) continue;
+          auto it = targets_next_to.find(leaf);
+          if (it != targets_next_to.end()) tried.insert(tried.end(), it->second.begin(), it->second.end());
+        }
+        std::sort(tried.begin(), tried.end());
+        tried.erase(std::unique(tried.begin(), tried.end()), tried.end());
+        options = &tried;
+      }
+      for (int y : *options) {
         const std::vector<int>& b = nl_[1][y];
         int common = 0;
         bool others_single = true;
@@ -335,23 +431,39 @@ class Completion {
     const std::vector<int>& theirs = side == Side::kSource ? t : s;
     const ConnectivityGraph& g = tree_.graph(side);
     const ConnectivityGraph& h = tree_.graph(other(side));
-    auto nearest = [&](int c) {  // negated distance to the nearest counterpart, 0 without positions
+    // Negated distance to the nearest counterpart; 0 for all when a position is missing. The
+    // counterparts are sorted by x so that a sweep finds the nearest without trying them all.
+    bool all_positioned = !theirs.empty();
+    std::vector<std::pair<double, int>> by_x;
+    for (int o : theirs) {
+      const auto& q = h.component_at(o).position;
+      all_positioned &= q.has_value();
+      if (q) by_x.emplace_back(q->x(), o);
+    }
+    std::sort(by_x.begin(), by_x.end());
+    auto nearest = [&](int c) {
       const auto& p = g.component_at(c).position;
-      if (!p || theirs.empty()) return 0.0;
-      double best = -1.0;
-      for (int o : theirs) {
-        const auto& q = h.component_at(o).position;
-        if (!q) return 0.0;
-        const double d = (*p - *q).norm();
-        if (best < 0 || d < best) best = d;
-      }
+      if (!p || !all_positioned) return 0.0;
+      double best = std::numeric_limits<double>::infinity();
+      const auto start = std::lower_bound(by_x.begin(), by_x.end(), std::pair{p->x(), -1});
+      for (auto r = start; r != by_x.end() && r->first - p->x() <= best; ++r)
+        best = std::min(best, (*p - *h.component_at(r->second).position).norm());
+      for (auto l = start; l != by_x.begin() && p->x() - std::prev(l)->first <= best; --l)
+        best = std::min(best, (*p - *h.component_at(std::prev(l)->second).position).norm());
       return -best;
     };
     int chosen = -1;
-    std::tuple<double, std::size_t, std::string> chosen_key;
+    double chosen_nearest = 0.0;
+    std::size_t chosen_adjacent = 0;
     for (int c : mine) {
-      std::tuple<double, std::size_t, std::string> k{nearest(c), adj_[index(side)][c].size(), g.component_at(c).name};
-      if (chosen < 0 || k < chosen_key) chosen = c, chosen_key = std::move(k);
+      const double near = nearest(c);
+      const std::size_t adjacent = adj_[index(side)][c].size();
+      if (chosen < 0 || std::tie(near, adjacent, g.component_at(c).name) <
+                            std::tie(chosen_nearest, chosen_adjacent, g.component_at(chosen).name)) {
+        chosen = c;
+        chosen_nearest = near;
+        chosen_adjacent = adjacent;
+      }
     }
     set_null(side, chosen, PairRule::kFallback);
   }
@@ -403,6 +515,7 @@ class Completion {
   }
 
   const ConstraintTree& tree_;
+  const bool reference_;
   std::array<std::vector<std::vector<int>>, 2> adj_;
   std::array<std::vector<int>, 2> leaf_;  // working leaf of each component slot, -1 if dead
   std::array<std::vector<int>, 2> state_;
@@ -410,7 +523,7 @@ class Completion {
   std::array<std::vector<PairRule>, 2> rule_;
   std::array<std::vector<std::vector<int>>, 2> nl_;  // neighbouring (working) leaves, ascending
   std::array<std::vector<int>, 2> nc_;               // number of neighbouring components
-  std::vector<Leaf> leaves_;                          // the user's leaves first, then assumed ones
+  std::vector<Leaf> leaves_;                         // the user's leaves first, then assumed ones
   int original_leaves_ = 0;
   std::vector<char> dirty34_, dirty5_;
   std::vector<std::optional<Candidate>> cache34_, cache5_;
@@ -457,10 +570,18 @@ ComponentNeighbourhood neighbourhood(const ConstraintTree& tree, Side side, Comp
 
 // Algorithm 4.3 (Compute_Complete_Component_Correspondence).
 std::vector<ComponentPair> compute_complete_component_correspondence(const ConstraintTree& tree) {
-  Completion completion(tree);
+  Completion completion(tree, /*reference=*/false);
   completion.run();
   return completion.result();
 }
+
+namespace detail {
+std::vector<ComponentPair> compute_complete_component_correspondence_by_brute_force(const ConstraintTree& tree) {
+  Completion completion(tree, /*reference=*/true);
+  completion.run();
+  return completion.result();
+}
+}  // namespace detail
 
 std::vector<ConnectionPair> compute_connection_correspondence(const ConstraintTree& tree,
                                                               const std::vector<ComponentPair>& components) {
@@ -498,7 +619,8 @@ std::vector<ConnectionPair> compute_connection_correspondence(const ConstraintTr
     // Nearest first: greedy over all pairs by (distance, source slot, target slot).
     std::vector<std::tuple<double, int, int>> options;
     for (int e : es)
-      for (int f : fs) options.emplace_back((*gs.connection_at(e).position - *gt.connection_at(f).position).norm(), e, f);
+      for (int f : fs)
+        options.emplace_back((*gs.connection_at(e).position - *gt.connection_at(f).position).norm(), e, f);
     std::sort(options.begin(), options.end());
     for (const auto& [d, e, f] : options)
       if (partner[e] < 0 && !target_used[f]) {
@@ -515,12 +637,14 @@ std::vector<ConnectionPair> compute_connection_correspondence(const ConstraintTr
     pairs.push_back(std::move(p));
   }
   for (int f = 0; f < gt.connection_slots(); ++f)
-    if (gt.connection_alive(f) && !target_used[f]) pairs.push_back(ConnectionPair{std::nullopt, gt.connection_at(f).id});
+    if (gt.connection_alive(f) && !target_used[f])
+      pairs.push_back(ConnectionPair{std::nullopt, gt.connection_at(f).id});
   return pairs;
 }
 
 // Algorithm 4.4 (Calculate_Common_Connectivity_Graph).
-CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree, const std::vector<ComponentPair>& components,
+CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
+                                                const std::vector<ComponentPair>& components,
                                                 const std::vector<ConnectionPair>& connections) {
   const std::array<std::vector<int>, 2> node_of = node_index(tree, components);
   CommonGraph graph;

@@ -89,10 +89,17 @@ std::vector<ConnectionPair> compute_connection_correspondence(const ConstraintTr
 
 // Algorithm 4.4 (Calculate_Common_Connectivity_Graph): one node per component pair, one edge per
 // connection pair, each edge incident to the nodes holding its connections' ends.
-CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree, const std::vector<ComponentPair>& components,
+CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
+                                                const std::vector<ComponentPair>& components,
                                                 const std::vector<ConnectionPair>& connections);
 
 // All of 4.1.6 at once.
 CommonGraph complete_correspondence(const ConstraintTree& tree);
+
+namespace detail {
+// Algorithm 4.3 with Heuristics 3-5 evaluated by trying every pair of a leaf instead of through
+// the indices compute_complete_component_correspondence uses: the same result, slower. For tests.
+std::vector<ComponentPair> compute_complete_component_correspondence_by_brute_force(const ConstraintTree& tree);
+}  // namespace detail
 
 }  // namespace mm

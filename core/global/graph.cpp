@@ -6,7 +6,9 @@
 
 namespace mm {
 
-const char* side_name(Side side) { return side == Side::kSource ? "source" : "target"; }
+const char* side_name(Side side) {
+  return side == Side::kSource ? "source" : "target";
+}
 
 int ConnectivityGraph::new_component_slot(ComponentId id, std::string name, std::optional<Eigen::Vector3d> position) {
   const int slot = static_cast<int>(components_.size());
@@ -70,8 +72,8 @@ void ConnectivityGraph::validate_split(ComponentId c, const std::array<SplitPart
   if (parts[0].id == parts[1].id)
     throw Error(cat("splitting '", split.name, "': both parts have the id ", parts[0].id, "; give them distinct ids"));
   if (parts[0].name == parts[1].name)
-    throw Error(cat("splitting '", split.name, "': both parts are named '", parts[0].name,
-                    "'; give them distinct names"));
+    throw Error(
+        cat("splitting '", split.name, "': both parts are named '", parts[0].name, "'; give them distinct names"));
   for (const SplitPart& part : parts) {
     if (part.name.empty()) throw Error(cat("splitting '", split.name, "': a part has an empty name"));
     if (part.id != c && has_component(part.id))
@@ -79,8 +81,8 @@ void ConnectivityGraph::validate_split(ComponentId c, const std::array<SplitPart
                       component(part.id).name, "'"));
     auto named = find_component(part.name);
     if (named && *named != c)
-      throw Error(cat("splitting '", split.name, "': the part name '", part.name,
-                      "' is already used by another component"));
+      throw Error(
+          cat("splitting '", split.name, "': the part name '", part.name, "' is already used by another component"));
   }
   if (new_connection.empty()) throw Error(cat("splitting '", split.name, "': the new connection needs an id"));
   if (has_connection(new_connection))
@@ -112,7 +114,8 @@ void ConnectivityGraph::split_component(ComponentId c, const std::array<SplitPar
   std::array<int, 2> part_slot{};
   for (int p = 0; p < 2; ++p) part_slot[p] = new_component_slot(parts[p].id, parts[p].name, parts[p].position);
   for (int p = 0; p < 2; ++p)
-    for (const ConnectionId& e : parts[p].connections) move_connection_end(connection_slot_.at(e), old_slot, part_slot[p]);
+    for (const ConnectionId& e : parts[p].connections)
+      move_connection_end(connection_slot_.at(e), old_slot, part_slot[p]);
   MM_ASSERT(incident_[old_slot].empty(), "split left connections on '", components_[old_slot].name, "'");
   alive_components_[old_slot] = 0;
   add_connection(new_connection, parts[0].id, parts[1].id);
@@ -218,7 +221,9 @@ std::vector<ConnectionId> ConnectivityGraph::connections_between(ComponentId a, 
   return ids;
 }
 
-bool ConnectivityGraph::adjacent(ComponentId a, ComponentId b) const { return !connections_between(a, b).empty(); }
+bool ConnectivityGraph::adjacent(ComponentId a, ComponentId b) const {
+  return !connections_between(a, b).empty();
+}
 
 int ConnectivityGraph::component_slot(ComponentId id) const {
   auto it = component_slot_.find(id);

@@ -25,8 +25,12 @@ namespace mm {
 // Which of the two meshes an element belongs to: M_s (source) or M_t (target).
 enum class Side : std::uint8_t { kSource = 0, kTarget = 1 };
 
-inline constexpr Side other(Side side) { return side == Side::kSource ? Side::kTarget : Side::kSource; }
-inline constexpr int index(Side side) { return static_cast<int>(side); }
+inline constexpr Side other(Side side) {
+  return side == Side::kSource ? Side::kTarget : Side::kSource;
+}
+inline constexpr int index(Side side) {
+  return static_cast<int>(side);
+}
 // "source" or "target", for messages and JSON.
 const char* side_name(Side side);
 
@@ -41,7 +45,7 @@ struct Component {
 
 struct Connection {
   ConnectionId id;
-  std::array<ComponentId, 2> ends{};  // two distinct components
+  std::array<ComponentId, 2> ends{};        // two distinct components
   std::optional<Eigen::Vector3d> position;  // boundary centroid in the aligned frame, or none
 };
 

@@ -40,7 +40,7 @@ nlohmann::ordered_json leaves_json(const ConstraintTree& tree) {
 }
 
 nlohmann::ordered_json candidates_json(const ConstraintTree& tree, Side side, const std::vector<ComponentId>& selection,
-                               const std::vector<ComponentId>& found) {
+                                       const std::vector<ComponentId>& found) {
   return {{"mesh", side_name(side)},
           {"components", names(tree.graph(side), selection)},
           {"candidates", names(tree.graph(other(side)), found)}};

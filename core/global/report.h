@@ -25,7 +25,7 @@ nlohmann::ordered_json removed_constraint_json(const RemovedConstraint& removed)
 nlohmann::ordered_json leaves_json(const ConstraintTree& tree);
 // {"mesh": "source", "components": [...], "candidates": [...]}: `selection` is of mesh `side`.
 nlohmann::ordered_json candidates_json(const ConstraintTree& tree, Side side, const std::vector<ComponentId>& selection,
-                               const std::vector<ComponentId>& found);
+                                       const std::vector<ComponentId>& found);
 // {"components": [{"source": [...], "target": [...]}, ...],
 //  "connections": [{"source": "1", "target": "6"}, {"source": "2", "target": null}, ...]}.
 nlohmann::ordered_json correspondence_json(const ConstraintTree& tree, const CommonGraph& graph);

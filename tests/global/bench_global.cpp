@@ -2,8 +2,8 @@
 // undo, redo, merge, candidates, the validity check and the complete correspondence on random
 // graphs of 10, 100 and 1000 components per mesh carrying 50 constraints.
 //
-// Operations that modify the tree run on a fresh copy per iteration; only the operation itself is
-// timed (manual timing), so the figures are the latency a user would see.
+// Operations that modify the tree run on a copy per iteration; only the operation itself is timed
+// (manual timing), so the figures are the latency a user would see.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -53,9 +53,9 @@ std::vector<ComponentId> random_group(std::mt19937& rng, const ConnectivityGraph
 }
 
 struct Problem {
-  ConstraintTree tree;          // with kConstraints - 1 constraints
-  Constraint last;              // the kConstraints-th
-  ConstraintTree full;          // with all kConstraints
+  ConstraintTree tree;  // with kConstraints - 1 constraints
+  Constraint last;      // the kConstraints-th
+  ConstraintTree full;  // with all kConstraints
 };
 
 Problem make_problem(int n, bool positions = true) {
@@ -74,10 +74,15 @@ Problem make_problem(int n, bool positions = true) {
   return p;
 }
 
+// Runs `operation` on a copy of `tree` per iteration, timing only the operation. The copy is
+// assigned into the same object every time, so its buffers keep the capacity earlier iterations
+// gave them, as a long-lived tree in the editor does (a fresh copy would make every operation pay
+// for first-touch page faults: MEASURED.md).
 template <typename Operation>
 void timed_on_copy(benchmark::State& state, const ConstraintTree& tree, Operation operation) {
+  ConstraintTree copy = tree;
   for (auto _ : state) {
-    ConstraintTree copy = tree;
+    copy = tree;
     const auto start = std::chrono::steady_clock::now();
     operation(copy);
     const auto stop = std::chrono::steady_clock::now();

@@ -27,7 +27,9 @@ std::vector<ComponentId> ids_of(const ConstraintTree& tree, Side side, const std
   return ids;
 }
 
-std::string name_of(const ConstraintTree& tree, Side side, ComponentId id) { return tree.graph(side).component(id).name; }
+std::string name_of(const ConstraintTree& tree, Side side, ComponentId id) {
+  return tree.graph(side).component(id).name;
+}
 
 std::set<std::string> names_of(const ConstraintTree& tree, Side side, const std::vector<ComponentId>& ids) {
   std::set<std::string> names;
@@ -52,7 +54,7 @@ std::string join(std::vector<std::string> items) {
 std::string canonical_node(const ConstraintTree& tree, int node) {
   if (node < 0) return "-";
   if (tree.is_leaf(node)) {
-    const LeafContents c = tree.leaf_contents(node);
+    const LeafContents c = tree.leaf_contents(tree.node_leaf(node));
     std::vector<std::string> s, t;
     for (ComponentId id : c.components[0]) s.push_back(name_of(tree, Side::kSource, id));
     for (ComponentId id : c.components[1]) t.push_back(name_of(tree, Side::kTarget, id));
@@ -97,7 +99,9 @@ std::vector<char> connection_vector(const ConstraintTree& tree, Side side, const
 
 }  // namespace
 
-std::string canonical(const ConstraintTree& tree) { return canonical_node(tree, tree.root()); }
+std::string canonical(const ConstraintTree& tree) {
+  return canonical_node(tree, tree.root());
+}
 
 Partition partition(const ConstraintTree& tree) {
   Partition p;
@@ -120,7 +124,8 @@ Partition brute_force_partition(const ConstraintTree& tree) {
     const ConnectivityGraph& g = tree.graph(side);
     for (ComponentId id : g.component_ids())
       classes[component_vector(tree, side, id)].insert(prefix + ":" + g.component(id).name);
-    for (const ConnectionId& e : g.connection_ids()) classes[connection_vector(tree, side, e)].insert(prefix + "e:" + e);
+    for (const ConnectionId& e : g.connection_ids())
+      classes[connection_vector(tree, side, e)].insert(prefix + "e:" + e);
   }
   Partition p;
   for (auto& [key, cls] : classes) p.insert(cls);
@@ -170,7 +175,7 @@ std::vector<ComponentId> brute_force_candidates(const ConstraintTree& tree, Side
 }
 
 std::set<std::pair<std::set<std::string>, std::set<std::string>>> pair_names(const ConstraintTree& tree,
-                                                                              const CommonGraph& graph) {
+                                                                             const CommonGraph& graph) {
   std::set<std::pair<std::set<std::string>, std::set<std::string>>> pairs;
   for (const ComponentPair& n : graph.nodes)
     pairs.insert({names_of(tree, Side::kSource, n.source), names_of(tree, Side::kTarget, n.target)});

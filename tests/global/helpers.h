@@ -50,6 +50,6 @@ void expect_valid_correspondence(const ConstraintTree& tree, const CommonGraph& 
 
 // Component pairs as (source names, target names).
 std::set<std::pair<std::set<std::string>, std::set<std::string>>> pair_names(const ConstraintTree& tree,
-                                                                              const CommonGraph& graph);
+                                                                             const CommonGraph& graph);
 
 }  // namespace mm::test

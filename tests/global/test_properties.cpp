@@ -274,6 +274,14 @@ TEST(GlobalProperties, CompleteCorrespondenceMeetsEveryRequirement) {
       with_nulls += n.null();
       with_merged_nulls += n.source.size() + n.target.size() > 1 && n.null();
     }
+    // The indexed heuristics choose exactly what trying every pair chooses.
+    const auto reference = detail::compute_complete_component_correspondence_by_brute_force(tree);
+    ASSERT_EQ(reference.size(), g.nodes.size());
+    for (std::size_t n = 0; n < reference.size(); ++n) {
+      ASSERT_EQ(reference[n].source, g.nodes[n].source) << "node " << n;
+      ASSERT_EQ(reference[n].target, g.nodes[n].target) << "node " << n;
+      ASSERT_EQ(reference[n].rule, g.nodes[n].rule) << "node " << n;
+    }
     // The result depends on the correspondence set only, not on the order of the constraints.
     std::vector<ConstraintId> order = tree.active_constraints();
     std::shuffle(order.begin(), order.end(), rng.engine());

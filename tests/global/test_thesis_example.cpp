@@ -94,10 +94,10 @@ TEST(ThesisExample, Figure4_3LeavesAfterEachConstraint) {
   tree.check_invariants();
   // Depth first, inside before outside: I = (in 1, in 2), III = (in 1, out 2), II = (out 1, in 2),
   // IV = (out 1, out 2), labelled as in Figures 4.9 and 4.11.
-  EXPECT_THAT(leaf_texts(tree), ElementsAre(LeafText{{"b"}, {"s"}, {"1", "2", "3"}, {"8", "9"}},
-                                            LeafText{{"d"}, {"p"}, {"4", "5"}, {"6", "7"}},
-                                            LeafText{{"a"}, {"t", "u"}, {}, {"10"}},
-                                            LeafText{{"c", "e", "f"}, {"q", "r"}, {}, {}}));
+  EXPECT_THAT(
+      leaf_texts(tree),
+      ElementsAre(LeafText{{"b"}, {"s"}, {"1", "2", "3"}, {"8", "9"}}, LeafText{{"d"}, {"p"}, {"4", "5"}, {"6", "7"}},
+                  LeafText{{"a"}, {"t", "u"}, {}, {"10"}}, LeafText{{"c", "e", "f"}, {"q", "r"}, {}, {}}));
   EXPECT_EQ(tree.depth(), 2);
   EXPECT_THAT(tree.active_constraints(), ElementsAre(1, 2));
 
@@ -114,8 +114,7 @@ TEST(ThesisExample, Figure4_3LeavesAfterEachConstraint) {
 
 TEST(ThesisExample, Figure4_5ConstraintTree) {
   const ConstraintTree tree = figure_4_3();
-  EXPECT_EQ(test::canonical(tree),
-            "(({b|s|1,2,3|8,9},{d|p|4,5|6,7}),({a|t,u||10},{c,e,f|q,r||}))");
+  EXPECT_EQ(test::canonical(tree), "(({b|s|1,2,3|8,9},{d|p|4,5|6,7}),({a|t,u||10},{c,e,f|q,r||}))");
 }
 
 TEST(ThesisExample, Figure4_6UndoingTheFirstConstraint) {
@@ -151,7 +150,9 @@ TEST(ThesisExample, Table4_1NeighbouringLeavesAndComponents) {
     std::sort(v.begin(), v.end());
     return v;
   };
-  auto nb = [&](Side side, const std::string& name) { return neighbourhood(tree, side, test::id_of(tree, side, name)); };
+  auto nb = [&](Side side, const std::string& name) {
+    return neighbourhood(tree, side, test::id_of(tree, side, name));
+  };
   EXPECT_EQ(nb(Side::kSource, "b").neighbouring_leaves, sorted({II, III, IV}));
   EXPECT_THAT(nb(Side::kSource, "b").neighbouring_components, IsEmpty());
   EXPECT_EQ(nb(Side::kTarget, "s").neighbouring_leaves, sorted({II, III}));
@@ -183,7 +184,7 @@ TEST(ThesisExample, Figure4_9Candidates) {
   // Groups of leaf IV and II.
   const auto leaves = tree.leaves();
   const auto iv = connected_groups(tree, leaves[3]);
-  ASSERT_EQ(iv.size(), 5u);  // {c}, {e}, {f} | {q}, {r}
+  ASSERT_EQ(iv.size(), 5u);                                              // {c}, {e}, {f} | {q}, {r}
   EXPECT_EQ(iv[1].neighbouring_leaves, std::vector<LeafId>{leaves[1]});  // {e}: {III}
   EXPECT_EQ(iv[0].neighbouring_leaves, std::vector<LeafId>{leaves[0]});  // {c}: {I}
   EXPECT_TRUE(similar_in_connectivity(iv[1], iv[3]));
@@ -214,13 +215,10 @@ TEST(ThesisExample, Table4_2CompleteCorrespondence) {
   EXPECT_EQ(test::canonical(tree), before) << "the user's tree must not change";
   test::expect_valid_correspondence(tree, g, "Figure 4.3");
   using Pair = std::pair<Names, Names>;
-  EXPECT_EQ(test::pair_names(tree, g), (std::set<Pair>{{{"b"}, {"s"}},
-                                                        {{"a"}, {"t"}},
-                                                        {{"d"}, {"p"}},
-                                                        {{"c"}, {}},
-                                                        {{}, {"u"}},
-                                                        {{"e"}, {"q"}},
-                                                        {{"f"}, {"r"}}}));
+  EXPECT_EQ(
+      test::pair_names(tree, g),
+      (std::set<Pair>{
+          {{"b"}, {"s"}}, {{"a"}, {"t"}}, {{"d"}, {"p"}}, {{"c"}, {}}, {{}, {"u"}}, {{"e"}, {"q"}}, {{"f"}, {"r"}}}));
   // Which heuristic produced each pair, as in Table 4.2.
   std::map<std::string, PairRule> rules;
   for (const ComponentPair& n : g.nodes)
@@ -301,8 +299,7 @@ TEST(ThesisExample, Figure4_8CalfCowMerge) {
   EXPECT_EQ(test::canonical(tree), "({tail|tail|tail-body|tail-body},{body,head|body,head|neck|neck})");
   // (b) pair the heads: three correspondences.
   tree.constrain(by_name(tree, {"head"}, {"head"}));
-  EXPECT_EQ(test::canonical(tree),
-            "((-,{tail|tail|tail-body|tail-body}),({head|head|neck|neck},{body|body||}))");
+  EXPECT_EQ(test::canonical(tree), "((-,{tail|tail|tail-body|tail-body}),({head|head|neck|neck},{body|body||}))");
   EXPECT_EQ(test::partition(tree).size(), 3u);
   // (c) merge the cow's head and body: the head constraint separates them and is removed.
   const ConnectivityGraph& cow = tree.graph(Side::kTarget);
@@ -325,7 +322,8 @@ TEST(ThesisExample, Figure4_8CalfCowMerge) {
 
 TEST(ThesisExample, ReportJson) {
   const ConstraintTree tree = figure_4_3();
-  EXPECT_EQ(nlohmann::json(constraints_json(tree)), nlohmann::json::parse(R"([{"source": ["b", "d"], "target": ["p", "s"]},
+  EXPECT_EQ(nlohmann::json(constraints_json(tree)),
+            nlohmann::json::parse(R"([{"source": ["b", "d"], "target": ["p", "s"]},
                                                                {"source": ["a", "b"], "target": ["s", "t", "u"]}])"));
   EXPECT_EQ(nlohmann::json(leaves_json(tree)[2]), nlohmann::json::parse(R"({"source": ["a"], "target": ["t", "u"],
                                                              "source_connections": [], "target_connections": ["10"]})"));
