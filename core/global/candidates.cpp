@@ -84,7 +84,7 @@ std::vector<int> selection_slots(const ConstraintTree& tree, Side side, const st
 }
 
 std::vector<int> candidate_slots(const ConstraintTree& tree, Side side, const std::vector<int>& selected) {
-  const Side other_side = other(side);
+  const Side other_side = opposite(side);
   std::vector<int> group_of(tree.graph(side).component_slots(), -1);
   std::vector<int> other_group_of(tree.graph(other_side).component_slots(), -1);
   std::map<LeafId, std::pair<LeafGroups, LeafGroups>> by_leaf;  // this side, other side
@@ -136,7 +136,7 @@ bool similar_in_connectivity(const ComponentGroup& a, const ComponentGroup& b) {
 
 std::vector<ComponentId> candidates(const ConstraintTree& tree, Side side, const std::vector<ComponentId>& selection) {
   const std::vector<int> selected = selection_slots(tree, side, selection, "selection");
-  const ConnectivityGraph& other_graph = tree.graph(other(side));
+  const ConnectivityGraph& other_graph = tree.graph(opposite(side));
   std::vector<ComponentId> ids;
   for (int s : candidate_slots(tree, side, selected)) ids.push_back(other_graph.component_at(s).id);
   return ids;

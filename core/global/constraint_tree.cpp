@@ -40,7 +40,7 @@ ConstraintTree::ConstraintTree(ConnectivityGraph source, ConnectivityGraph targe
   const LeafId all = new_leaf(root_);
   grow_index();
   for (Side side : {Side::kSource, Side::kTarget}) {
-    const ConnectivityGraph& g = graphs_[index(side)];
+    const ConnectivityGraph& g = graphs_[side_index(side)];
     for (int s = 0; s < g.component_slots(); ++s)
       if (g.component_alive(s)) {
         leaves_[all].items[list(side, false)].push_back(s);
@@ -55,8 +55,8 @@ ConstraintTree::ConstraintTree(ConnectivityGraph source, ConnectivityGraph targe
 }
 
 void ConstraintTree::set_position(Side side, ComponentId id, std::optional<Eigen::Vector3d> position) {
-  graphs_[index(side)].component(id);  // throws if unknown
-  graphs_[index(side)].set_position(id, position);
+  graphs_[side_index(side)].component(id);  // throws if unknown
+  graphs_[side_index(side)].set_position(id, position);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -156,8 +156,8 @@ std::vector<int> ConstraintTree::nodes_at_depth(int depth) const {
 
 void ConstraintTree::grow_index() {
   for (Side side : {Side::kSource, Side::kTarget}) {
-    leaf_of_[list(side, false)].resize(graphs_[index(side)].component_slots(), -1);
-    leaf_of_[list(side, true)].resize(graphs_[index(side)].connection_slots(), -1);
+    leaf_of_[list(side, false)].resize(graphs_[side_index(side)].component_slots(), -1);
+    leaf_of_[list(side, true)].resize(graphs_[side_index(side)].connection_slots(), -1);
   }
 }
 
@@ -471,8 +471,8 @@ LeafContents ConstraintTree::leaf_contents(LeafId leaf) const {
     std::vector<int> conns = leaves_[leaf].items[list(side, true)];
     std::sort(comps.begin(), comps.end());
     std::sort(conns.begin(), conns.end());
-    for (int s : comps) contents.components[index(side)].push_back(g.component_at(s).id);
-    for (int s : conns) contents.connections[index(side)].push_back(g.connection_at(s).id);
+    for (int s : comps) contents.components[side_index(side)].push_back(g.component_at(s).id);
+    for (int s : conns) contents.connections[side_index(side)].push_back(g.connection_at(s).id);
   }
   return contents;
 }
@@ -482,7 +482,7 @@ LeafContents ConstraintTree::leaf_contents(LeafId leaf) const {
 
 void ConstraintTree::split(Side side, ComponentId c, const std::array<ConnectivityGraph::SplitPart, 2>& parts,
                            const ConnectionId& new_connection) {
-  ConnectivityGraph& g = graphs_[index(side)];
+  ConnectivityGraph& g = graphs_[side_index(side)];
   g.validate_split(c, parts, new_connection);
   const int old_slot = g.component_slot(c);
   const int leaf = leaf_of_[list(side, false)][old_slot];
@@ -522,7 +522,7 @@ std::vector<ConstraintId> ConstraintTree::separating_constraints(Side side, Comp
 // Algorithm 4.2 (Update_Constraint_Tree_for_Merging).
 MergeReport ConstraintTree::merge(Side side, ComponentId c1, ComponentId c2, ComponentId merged_id,
                                   const std::string& merged_name, std::optional<Eigen::Vector3d> position) {
-  ConnectivityGraph& g = graphs_[index(side)];
+  ConnectivityGraph& g = graphs_[side_index(side)];
   g.validate_merge(c1, c2, merged_id, merged_name);
   const std::string name1 = g.component(c1).name, name2 = g.component(c2).name;
   const int s1 = g.component_slot(c1), s2 = g.component_slot(c2);

@@ -73,7 +73,7 @@ struct MergeReport {
 
 // Contents of one leaf <P_i, Q_i>: components and connections of each side, in graph slot order.
 struct LeafContents {
-  std::array<std::vector<ComponentId>, 2> components;  // indexed by index(Side)
+  std::array<std::vector<ComponentId>, 2> components;  // indexed by side_index(Side)
   std::array<std::vector<ConnectionId>, 2> connections;
 };
 
@@ -84,7 +84,7 @@ class ConstraintTree {
   // C = {<G_s, G_t>}: one leaf holding everything.
   ConstraintTree(ConnectivityGraph source, ConnectivityGraph target);
 
-  const ConnectivityGraph& graph(Side side) const { return graphs_[index(side)]; }
+  const ConnectivityGraph& graph(Side side) const { return graphs_[side_index(side)]; }
   // Sets a component's tie-breaking position (graph.h). Does not change the tree.
   void set_position(Side side, ComponentId id, std::optional<Eigen::Vector3d> position);
 
@@ -168,7 +168,7 @@ class ConstraintTree {
  private:
   // The four element lists of a leaf: source components, target components, source connections,
   // target connections.
-  static constexpr int list(Side side, bool connection) { return (connection ? 2 : 0) + index(side); }
+  static constexpr int list(Side side, bool connection) { return (connection ? 2 : 0) + side_index(side); }
   using Membership = std::array<std::vector<char>, 4>;  // per list, per slot: inside the constraint?
 
   struct Node {

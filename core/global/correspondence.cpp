@@ -85,7 +85,7 @@ class Completion {
   // `reference`: evaluate the heuristics by trying every pair instead of through indices.
   Completion(const ConstraintTree& tree, bool reference) : tree_(tree), reference_(reference) {
     for (Side side : {Side::kSource, Side::kTarget}) {
-      const int k = index(side);
+      const int k = side_index(side);
       const ConnectivityGraph& g = tree.graph(side);
       adj_[k] = adjacency(g);
       leaf_[k].assign(g.component_slots(), -1);
@@ -104,7 +104,7 @@ class Completion {
       std::pair<int, std::string> key{2, ""};
       for (Side side : {Side::kSource, Side::kTarget})
         for (int s : tree.leaf_component_slots(leaf, side)) {
-          const std::pair<int, std::string> candidate{index(side), tree.graph(side).component_at(s).name};
+          const std::pair<int, std::string> candidate{side_index(side), tree.graph(side).component_at(s).name};
           if (candidate < key) key = candidate;
         }
       if (key.first < 2) order.emplace_back(std::move(key), leaf);
@@ -116,8 +116,8 @@ class Completion {
       for (Side side : {Side::kSource, Side::kTarget}) {
         std::vector<int> members = tree.leaf_component_slots(leaf, side);
         std::sort(members.begin(), members.end());
-        for (int s : members) leaf_[index(side)][s] = w;
-        leaves_[w].members[index(side)] = std::move(members);
+        for (int s : members) leaf_[side_index(side)][s] = w;
+        leaves_[w].members[side_index(side)] = std::move(members);
       }
     }
     original_leaves_ = static_cast<int>(leaves_.size());
@@ -127,7 +127,7 @@ class Completion {
     cache5_.assign(original_leaves_, std::nullopt);
     for (Side side : {Side::kSource, Side::kTarget})
       for (int s = 0; s < tree.graph(side).component_slots(); ++s)
-        if (leaf_[index(side)][s] >= 0) update_neighbourhood(side, s);
+        if (leaf_[side_index(side)][s] >= 0) update_neighbourhood(side, s);
   }
 
   void run() {
@@ -137,8 +137,8 @@ class Completion {
         const Leaf& leaf = leaves_[w];
         if (count(w) != 1) continue;
         const Side side = leaf.members[0].empty() ? Side::kTarget : Side::kSource;
-        const int c = leaf.members[index(side)][0];
-        if (state_[index(side)][c] == kUnpaired) set_null(side, c, PairRule::kHeuristic1);
+        const int c = leaf.members[side_index(side)][0];
+        if (state_[side_index(side)][c] == kUnpaired) set_null(side, c, PairRule::kHeuristic1);
       }
       // Step 2: Heuristic 2 merges adjacent null components. Merging does not change any leaf's
       // components, so it is applied once at the end (merge_nulls), where it yields the null nodes.
@@ -179,7 +179,7 @@ class Completion {
         nodes.push_back(
             {{0, s}, ComponentPair{{gs.component_at(s).id}, {gt.component_at(partner_[0][s]).id}, rule_[0][s]}});
     for (Side side : {Side::kSource, Side::kTarget}) {
-      const int k = index(side);
+      const int k = side_index(side);
       const ConnectivityGraph& g = tree_.graph(side);
       // Union-find over null components joined by a connection.
       std::vector<int> root(g.component_slots());
@@ -228,14 +228,14 @@ class Completion {
 
   std::vector<int> unpaired(int w, Side side) const {
     std::vector<int> result;
-    for (int c : leaves_[w].members[index(side)])
-      if (state_[index(side)][c] == kUnpaired) result.push_back(c);
+    for (int c : leaves_[w].members[side_index(side)])
+      if (state_[side_index(side)][c] == kUnpaired) result.push_back(c);
     return result;
   }
 
   // Table 4.1 on the working leaves.
   void update_neighbourhood(Side side, int c) {
-    const int k = index(side);
+    const int k = side_index(side);
     std::vector<int>& nl = nl_[k][c];
     nl.clear();
     int nc = 0;
@@ -430,7 +430,7 @@ class Completion {
     const std::vector<int>& mine = side == Side::kSource ? s : t;
     const std::vector<int>& theirs = side == Side::kSource ? t : s;
     const ConnectivityGraph& g = tree_.graph(side);
-    const ConnectivityGraph& h = tree_.graph(other(side));
+    const ConnectivityGraph& h = tree_.graph(opposite(side));
     // Negated distance to the nearest counterpart; 0 for all when a position is missing. The
     // counterparts are sorted by x so that a sweep finds the nearest without trying them all.
     bool all_positioned = !theirs.empty();
@@ -457,7 +457,7 @@ class Completion {
     std::size_t chosen_adjacent = 0;
     for (int c : mine) {
       const double near = nearest(c);
-      const std::size_t adjacent = adj_[index(side)][c].size();
+      const std::size_t adjacent = adj_[side_index(side)][c].size();
       if (chosen < 0 || std::tie(near, adjacent, g.component_at(c).name) <
                             std::tie(chosen_nearest, chosen_adjacent, g.component_at(chosen).name)) {
         chosen = c;
@@ -477,37 +477,37 @@ class Completion {
   }
 
   void set_null(Side side, int c, PairRule rule) {
-    state_[index(side)][c] = kNull;
-    rule_[index(side)][c] = rule;
-    if (count(leaf_[index(side)][c]) > 1) isolate({{side, c}});
+    state_[side_index(side)][c] = kNull;
+    rule_[side_index(side)][c] = rule;
+    if (count(leaf_[side_index(side)][c]) > 1) isolate({{side, c}});
   }
 
   // Step 6: applies an assumed pair as a constraint (the pair's components leave their leaf for a
   // new one) and updates the neighbouring leaves and components that change.
   void isolate(std::initializer_list<std::pair<Side, int>> moved) {
-    const int old_leaf = leaf_[index(moved.begin()->first)][moved.begin()->second];
+    const int old_leaf = leaf_[side_index(moved.begin()->first)][moved.begin()->second];
     const int new_leaf = static_cast<int>(leaves_.size());
     leaves_.emplace_back();
     for (auto [side, c] : moved) {
-      auto& members = leaves_[old_leaf].members[index(side)];
+      auto& members = leaves_[old_leaf].members[side_index(side)];
       members.erase(std::find(members.begin(), members.end(), c));
-      leaves_[new_leaf].members[index(side)].push_back(c);
-      leaf_[index(side)][c] = new_leaf;
+      leaves_[new_leaf].members[side_index(side)].push_back(c);
+      leaf_[side_index(side)][c] = new_leaf;
     }
     dirty34_[old_leaf] = dirty5_[old_leaf] = 1;
     for (auto [side, c] : moved) {
       update_neighbourhood(side, c);
-      for (int y : adj_[index(side)][c]) {
+      for (int y : adj_[side_index(side)][c]) {
         update_neighbourhood(side, y);
-        mark_dirty(leaf_[index(side)][y]);
+        mark_dirty(leaf_[side_index(side)][y]);
       }
     }
     // Heuristic 5 asks whether a leaf holds exactly one component: a leaf left with one component
     // changes that answer for the leaves next to it.
     if (count(old_leaf) == 1)
       for (Side side : {Side::kSource, Side::kTarget})
-        for (int m : leaves_[old_leaf].members[index(side)])
-          for (int y : adj_[index(side)][m]) mark_dirty(leaf_[index(side)][y]);
+        for (int m : leaves_[old_leaf].members[side_index(side)])
+          for (int y : adj_[side_index(side)][m]) mark_dirty(leaf_[side_index(side)][y]);
   }
 
   void mark_dirty(int w) {
@@ -534,15 +534,15 @@ std::array<std::vector<int>, 2> node_index(const ConstraintTree& tree, const std
   std::array<std::vector<int>, 2> node_of;
   for (Side side : {Side::kSource, Side::kTarget}) {
     const ConnectivityGraph& g = tree.graph(side);
-    node_of[index(side)].assign(g.component_slots(), -1);
+    node_of[side_index(side)].assign(g.component_slots(), -1);
     for (std::size_t n = 0; n < components.size(); ++n)
       for (ComponentId id : side == Side::kSource ? components[n].source : components[n].target) {
-        int& slot_node = node_of[index(side)][g.component_slot(id)];
+        int& slot_node = node_of[side_index(side)][g.component_slot(id)];
         MM_ASSERT(slot_node < 0, side_name(side), " component '", g.component(id).name, "' is in two nodes");
         slot_node = static_cast<int>(n);
       }
     for (int s = 0; s < g.component_slots(); ++s)
-      MM_ASSERT(!g.component_alive(s) || node_of[index(side)][s] >= 0, side_name(side), " component '",
+      MM_ASSERT(!g.component_alive(s) || node_of[side_index(side)][s] >= 0, side_name(side), " component '",
                 g.component_at(s).name, "' is in no node");
   }
   return node_of;
@@ -595,9 +595,9 @@ std::vector<ConnectionPair> compute_connection_correspondence(const ConstraintTr
     for (int e = 0; e < g.connection_slots(); ++e) {
       if (!g.connection_alive(e)) continue;
       const auto& ends = g.connection_end_slots(e);
-      const int a = node_of[index(side)][ends[0]], b = node_of[index(side)][ends[1]];
+      const int a = node_of[side_index(side)][ends[0]], b = node_of[side_index(side)][ends[1]];
       if (components[a].null() || components[b].null()) continue;
-      between[{std::min(a, b), std::max(a, b)}][index(side)].push_back(e);
+      between[{std::min(a, b), std::max(a, b)}][side_index(side)].push_back(e);
     }
   }
   std::vector<int> partner(gs.connection_slots(), -1);
@@ -661,7 +661,7 @@ CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
       if (!id) continue;
       const ConnectivityGraph& g = tree.graph(side);
       const auto& ends = g.connection_end_slots(g.connection_slot(*id));
-      const std::array<int, 2> nodes{node_of[index(side)][ends[0]], node_of[index(side)][ends[1]]};
+      const std::array<int, 2> nodes{node_of[side_index(side)][ends[0]], node_of[side_index(side)][ends[1]]};
       if (!placed) {
         edge.nodes = nodes;
         placed = true;

@@ -25,10 +25,10 @@ namespace mm {
 // Which of the two meshes an element belongs to: M_s (source) or M_t (target).
 enum class Side : std::uint8_t { kSource = 0, kTarget = 1 };
 
-inline constexpr Side other(Side side) {
+inline constexpr Side opposite(Side side) {
   return side == Side::kSource ? Side::kTarget : Side::kSource;
 }
-inline constexpr int index(Side side) {
+inline constexpr int side_index(Side side) {
   return static_cast<int>(side);
 }
 // "source" or "target", for messages and JSON.

@@ -43,7 +43,7 @@ nlohmann::ordered_json candidates_json(const ConstraintTree& tree, Side side, co
                                        const std::vector<ComponentId>& found) {
   return {{"mesh", side_name(side)},
           {"components", names(tree.graph(side), selection)},
-          {"candidates", names(tree.graph(other(side)), found)}};
+          {"candidates", names(tree.graph(opposite(side)), found)}};
 }
 
 nlohmann::ordered_json correspondence_json(const ConstraintTree& tree, const CommonGraph& graph) {

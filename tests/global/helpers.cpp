@@ -160,7 +160,7 @@ std::vector<ComponentId> brute_force_candidates(const ConstraintTree& tree, Side
     return std::tuple{leaf, group, neighbours};
   };
   std::set<ComponentId> found;
-  const Side o = other(side);
+  const Side o = opposite(side);
   for (ComponentId x : selection) {
     const auto [leaf, group, neighbours] = analyse(side, x);
     for (ComponentId y : tree.graph(o).component_ids()) {

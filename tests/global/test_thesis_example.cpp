@@ -168,7 +168,7 @@ TEST(ThesisExample, Table4_1NeighbouringLeavesAndComponents) {
 TEST(ThesisExample, Figure4_9Candidates) {
   const ConstraintTree tree = figure_4_3();
   auto cand = [&](Side side, std::vector<std::string> names) {
-    return names_of(tree, other(side), candidates(tree, side, ids_of(tree, side, names)));
+    return names_of(tree, opposite(side), candidates(tree, side, ids_of(tree, side, names)));
   };
   EXPECT_EQ(cand(Side::kSource, {"e"}), (Names{"q", "r"}));
   EXPECT_EQ(cand(Side::kSource, {"c"}), Names{});
