@@ -331,3 +331,47 @@ TEST(ThesisExample, ReportJson) {
 
 }  // namespace
 }  // namespace mm
+
+namespace mm {
+namespace {
+
+TEST(GlobalEdgeCases, EmptyAndOneSidedProblems) {
+  const ConstraintTree empty;
+  empty.check_invariants();
+  EXPECT_EQ(empty.leaves().size(), 1u);
+  const CommonGraph none = complete_correspondence(empty);
+  EXPECT_TRUE(none.nodes.empty());
+  EXPECT_TRUE(none.edges.empty());
+
+  // Nothing on the target: every source component is null, connected ones in one node.
+  const ConstraintTree one_sided(test::make_graph({"a", "b", "c", "d"}, {{"1", "a", "b"}, {"2", "b", "c"}}),
+                                 ConnectivityGraph{});
+  const CommonGraph g = complete_correspondence(one_sided);
+  test::expect_valid_correspondence(one_sided, g, "one-sided");
+  using Pair = std::pair<Names, Names>;
+  EXPECT_EQ(test::pair_names(one_sided, g), (std::set<Pair>{{{"a", "b", "c"}, {}}, {{"d"}, {}}}));
+  EXPECT_THROW(ConstraintTree(one_sided).constrain({{0}, {0}}), Error);
+}
+
+TEST(GlobalEdgeCases, ParallelConnectionsArePairedByPosition) {
+  // A mug: handle joined to the body twice, on both meshes. With positions the upper joint pairs
+  // with the upper joint even though the ids say otherwise.
+  ConnectivityGraph gs, gt;
+  for (ConnectivityGraph* g : {&gs, &gt}) {
+    g->add_component(0, "body");
+    g->add_component(1, "handle");
+  }
+  gs.add_connection("top", 0, 1, Eigen::Vector3d(0, 1, 0));
+  gs.add_connection("bottom", 0, 1, Eigen::Vector3d(0, -1, 0));
+  gt.add_connection("a", 0, 1, Eigen::Vector3d(0, -1.1, 0));
+  gt.add_connection("b", 0, 1, Eigen::Vector3d(0, 0.9, 0));
+  ConstraintTree tree(gs, gt);
+  const CommonGraph g = complete_correspondence(tree);
+  test::expect_valid_correspondence(tree, g, "mug");
+  const nlohmann::json j = correspondence_json(tree, g);
+  EXPECT_EQ(j["connections"], nlohmann::json::parse(R"([{"source": "top", "target": "b"},
+                                                        {"source": "bottom", "target": "a"}])"));
+}
+
+}  // namespace
+}  // namespace mm
