@@ -1,6 +1,7 @@
 #include "core/mesh/paths.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 
@@ -10,6 +11,20 @@ namespace mm {
 
 EdgeCost edge_length_cost(const TriMesh& mesh) {
   return [&mesh](EdgeHandle e) { return edge_length(mesh, e); };
+}
+
+double dihedral_angle(const TriMesh& mesh, EdgeHandle e) {
+  auto h = mesh.halfedge_handle(e, 0);
+  FaceHandle f = mesh.face_handle(h), g = mesh.opposite_face_handle(h);
+  if (!f.is_valid() || !g.is_valid()) return M_PI;
+  const Eigen::Vector3d nf = face_normal(mesh, f), ng = face_normal(mesh, g);
+  // The angle between the normals is 0 for a flat edge; the dihedral angle is its supplement.
+  const double c = std::clamp(nf.dot(ng), -1.0, 1.0);
+  return M_PI - std::acos(c);
+}
+
+EdgeCost dihedral_cost(const TriMesh& mesh) {
+  return [&mesh](EdgeHandle e) { return edge_length(mesh, e) * dihedral_angle(mesh, e) / M_PI; };
 }
 
 std::vector<VertexHandle> shortest_path(const TriMesh& mesh, const std::vector<VertexHandle>& sources,

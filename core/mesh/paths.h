@@ -17,6 +17,14 @@ using EdgeFilter = std::function<bool(EdgeHandle)>;
 // Euclidean edge length, the cost of Algorithm A.2.
 EdgeCost edge_length_cost(const TriMesh& mesh);
 
+// The dihedral angle of an edge in [0, pi], measured so that a flat edge has pi and a sharp crease a
+// small angle (thesis 4.2.1); pi for an edge with fewer than two faces.
+double dihedral_angle(const TriMesh& mesh, EdgeHandle e);
+
+// Thesis 4.2.1: Cost(e) = len(e) * dihedral(e) / pi, so that paths prefer creases (Fig 4.12b).
+// Units: the mesh's length units.
+EdgeCost dihedral_cost(const TriMesh& mesh);
+
 // The cheapest path from any vertex of `sources` to any vertex of `targets`, as the vertex sequence
 // (first element in `sources`, last in `targets`). Empty if no target can be reached. If a vertex is
 // in both sets the path is that single vertex.

@@ -1,0 +1,1 @@
+target_sources(metamorph_core PRIVATE region_mesh.cpp layout.cpp)
