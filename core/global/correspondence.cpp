@@ -82,7 +82,8 @@ constexpr int kNull = 2;
 // the component pairs afterwards).
 class Completion {
  public:
-  // `reference`: evaluate the heuristics by trying every pair instead of through indices.
+  // `reference`: evaluate the heuristics by trying every pair instead of through indices, and
+  // without the per-leaf cache.
   Completion(const ConstraintTree& tree, bool reference) : tree_(tree), reference_(reference) {
     for (Side side : {Side::kSource, Side::kTarget}) {
       const int k = side_index(side);
@@ -407,7 +408,7 @@ class Completion {
   // Step 6). A leaf's result is cached until something it depends on changes.
   bool apply_first(Evaluate evaluate, std::vector<char>& dirty, std::vector<std::optional<Candidate>>& cache) {
     for (int w = 0; w < original_leaves_; ++w) {
-      if (dirty[w]) {
+      if (dirty[w] || reference_) {  // the reference re-evaluates every time, checking the cache
         cache[w] = (this->*evaluate)(w);
         dirty[w] = 0;
       }

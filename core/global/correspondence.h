@@ -97,8 +97,9 @@ CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
 CommonGraph complete_correspondence(const ConstraintTree& tree);
 
 namespace detail {
-// Algorithm 4.3 with Heuristics 3-5 evaluated by trying every pair of a leaf instead of through
-// the indices compute_complete_component_correspondence uses: the same result, slower. For tests.
+// Algorithm 4.3 with Heuristics 3-5 evaluated by trying every pair of every leaf at every step,
+// without the indices and the per-leaf cache compute_complete_component_correspondence uses: the
+// same result, slower. For tests.
 std::vector<ComponentPair> compute_complete_component_correspondence_by_brute_force(const ConstraintTree& tree);
 }  // namespace detail
 
