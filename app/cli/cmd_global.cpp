@@ -18,6 +18,8 @@
 #include "core/global/report.h"
 
 namespace mm::cli {
+
+using namespace mm::global;
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -195,7 +197,8 @@ std::string run_global(const std::string& path) {
         if (!n.is_number_integer() || n.get<long long>() < 1 ||
             n.get<long long>() > static_cast<long long>(active.size()))
           throw Error(cat(where, ": \"constraint\" must be a number from 1 to ", active.size(),
-                          " (the active constraints, in the order given), not ", n.dump()));
+                          " (the active constraints, in the order given), not ",
+                          n.is_structured() ? std::string(type_name(n)) : n.dump()));
         const ConstraintId id = active[n.get<long long>() - 1];
         tree.undo(id);
         undone.push_back(id);

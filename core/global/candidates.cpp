@@ -5,7 +5,7 @@
 
 #include "core/base/error.h"
 
-namespace mm {
+namespace mm::global {
 
 namespace {
 
@@ -170,4 +170,4 @@ ConstraintCheck check_constraint(const ConstraintTree& tree, const Constraint& c
   return check;
 }
 
-}  // namespace mm
+}  // namespace mm::global

@@ -17,7 +17,7 @@
 
 #include "core/global/constraint_tree.h"
 
-namespace mm {
+namespace mm::global {
 
 struct ComponentGroup {
   Side side = Side::kSource;
@@ -52,4 +52,4 @@ struct ConstraintCheck {
 };
 ConstraintCheck check_constraint(const ConstraintTree& tree, const Constraint& constraint);
 
-}  // namespace mm
+}  // namespace mm::global

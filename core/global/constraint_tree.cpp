@@ -5,7 +5,7 @@
 
 #include "core/base/error.h"
 
-namespace mm {
+namespace mm::global {
 
 namespace {
 
@@ -671,4 +671,4 @@ void ConstraintTree::check_invariants() const {
   }
 }
 
-}  // namespace mm
+}  // namespace mm::global

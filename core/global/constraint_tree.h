@@ -27,7 +27,7 @@
 
 #include "core/global/graph.h"
 
-namespace mm {
+namespace mm::global {
 
 // A constraint <X, Y> (4.1.2). Both groups are non-empty; ids ascending and unique once applied.
 struct Constraint {
@@ -216,4 +216,4 @@ class ConstraintTree {
   ConstraintId next_constraint_id_ = 1;
 };
 
-}  // namespace mm
+}  // namespace mm::global

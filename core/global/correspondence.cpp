@@ -8,7 +8,7 @@
 
 #include "core/base/error.h"
 
-namespace mm {
+namespace mm::global {
 
 const char* rule_name(PairRule rule) {
   switch (rule) {
@@ -683,4 +683,4 @@ CommonGraph complete_correspondence(const ConstraintTree& tree) {
   return calculate_common_connectivity_graph(tree, components, connections);
 }
 
-}  // namespace mm
+}  // namespace mm::global

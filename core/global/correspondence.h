@@ -24,7 +24,7 @@
 
 #include "core/global/constraint_tree.h"
 
-namespace mm {
+namespace mm::global {
 
 // Table 4.1: the neighbouring leaves of a component (the other leaves holding a component adjacent
 // to it) and its neighbouring components (adjacent components in its own leaf).
@@ -103,4 +103,4 @@ namespace detail {
 std::vector<ComponentPair> compute_complete_component_correspondence_by_brute_force(const ConstraintTree& tree);
 }  // namespace detail
 
-}  // namespace mm
+}  // namespace mm::global

@@ -4,11 +4,8 @@
 
 #include "core/base/error.h"
 
-namespace mm {
+namespace mm::global {
 
-const char* side_name(Side side) {
-  return side == Side::kSource ? "source" : "target";
-}
 
 int ConnectivityGraph::new_component_slot(ComponentId id, std::string name, std::optional<Eigen::Vector3d> position) {
   const int slot = static_cast<int>(components_.size());
@@ -237,4 +234,4 @@ int ConnectivityGraph::connection_slot(const ConnectionId& id) const {
   return it->second;
 }
 
-}  // namespace mm
+}  // namespace mm::global

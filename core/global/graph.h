@@ -20,19 +20,9 @@
 #include <unordered_map>
 #include <vector>
 
-namespace mm {
+#include "core/base/side.h"
 
-// Which of the two meshes an element belongs to: M_s (source) or M_t (target).
-enum class Side : std::uint8_t { kSource = 0, kTarget = 1 };
-
-inline constexpr Side opposite(Side side) {
-  return side == Side::kSource ? Side::kTarget : Side::kSource;
-}
-inline constexpr int side_index(Side side) {
-  return static_cast<int>(side);
-}
-// "source" or "target", for messages and JSON.
-const char* side_name(Side side);
+namespace mm::global {
 
 using ComponentId = int;
 using ConnectionId = std::string;
@@ -138,4 +128,4 @@ class ConnectivityGraph {
   ComponentId next_id_ = 0;
 };
 
-}  // namespace mm
+}  // namespace mm::global

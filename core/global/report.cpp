@@ -1,6 +1,6 @@
 #include "core/global/report.h"
 
-namespace mm {
+namespace mm::global {
 
 namespace {
 
@@ -60,4 +60,4 @@ nlohmann::ordered_json correspondence_json(const ConstraintTree& tree, const Com
   return {{"components", std::move(components)}, {"connections", std::move(connections)}};
 }
 
-}  // namespace mm
+}  // namespace mm::global

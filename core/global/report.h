@@ -13,7 +13,7 @@
 #include "core/global/constraint_tree.h"
 #include "core/global/correspondence.h"
 
-namespace mm {
+namespace mm::global {
 
 // {"source": [names], "target": [names]} for a constraint of the tree's current graphs.
 nlohmann::ordered_json constraint_json(const ConstraintTree& tree, const Constraint& constraint);
@@ -30,4 +30,4 @@ nlohmann::ordered_json candidates_json(const ConstraintTree& tree, Side side, co
 //  "connections": [{"source": "1", "target": "6"}, {"source": "2", "target": null}, ...]}.
 nlohmann::ordered_json correspondence_json(const ConstraintTree& tree, const CommonGraph& graph);
 
-}  // namespace mm
+}  // namespace mm::global

@@ -28,10 +28,10 @@
 #include <variant>
 #include <vector>
 
+#include "core/base/side.h"
+
 namespace mm {
 
-enum class Side { kSource, kTarget };
-inline const char* side_name(Side s) { return s == Side::kSource ? "source" : "target"; }
 
 // Algorithm A.1: cut `component` by a plane. `above` names the part on the normal's side (with the
 // crossed triangles), `below` the rest. `seed` picks which crossing of the plane to cut along.

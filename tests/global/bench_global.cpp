@@ -13,6 +13,8 @@
 #include "core/global/constraint_tree.h"
 #include "core/global/correspondence.h"
 
+using namespace mm::global;  // NOLINT: the module under test
+
 namespace mm {
 namespace {
 

@@ -5,6 +5,8 @@
 
 #include "core/global/report.h"
 
+using namespace mm::global;  // NOLINT: the module under test
+
 namespace mm::test {
 
 ConnectivityGraph make_graph(const std::vector<std::string>& components,

@@ -15,6 +15,8 @@
 #include "core/global/constraint_tree.h"
 #include "core/global/correspondence.h"
 
+using namespace mm::global;  // NOLINT: the module under test
+
 namespace mm::test {
 
 // A graph whose components get ids 0, 1, ... in the order given; connections are (id, a, b) by name.

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+
 namespace {
 
 using nlohmann::json;

@@ -10,6 +10,8 @@
 #include "core/global/report.h"
 #include "tests/global/helpers.h"
 
+using namespace mm::global;  // NOLINT: the module under test
+
 namespace mm {
 namespace {
 
