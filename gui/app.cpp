@@ -1,0 +1,914 @@
+#include "gui/app.h"
+
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <set>
+
+#include "core/base/error.h"
+#include "core/project/commands.h"
+#include "gui/file_dialog.h"
+#include "gui/object_view.h"
+#include "gui/renderer.h"
+#include "gui/settings.h"
+#include "gui/worker.h"
+
+namespace mm::gui {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kSystemFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+std::string file_time(const fs::path& p) {
+  std::error_code ec;
+  const auto t = fs::last_write_time(p, ec);
+  if (ec) return "?";
+  const auto sys = std::chrono::file_clock::to_sys(t);
+  const std::time_t tt = std::chrono::system_clock::to_time_t(sys);
+  char buffer[64];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M:%S", std::localtime(&tt));
+  return buffer;
+}
+
+bool newer(const fs::path& a, const fs::path& b) {
+  std::error_code ec1, ec2;
+  const auto ta = fs::last_write_time(a, ec1), tb = fs::last_write_time(b, ec2);
+  return !ec1 && (ec2 || ta > tb);
+}
+
+fs::path autosave_of(const fs::path& project) {
+  return fs::path(project.string() + ".autosave");
+}
+
+// What validation repaired while loading, for the status bar.
+std::string load_report(const Document& doc) {
+  std::string s;
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const LoadedMesh& m = doc.model(side).loaded;
+    for (const auto& r : m.repairs) s += cat(s.empty() ? " Repaired: " : "; ", m.display_name, ": ", r.message);
+  }
+  return s;
+}
+
+}  // namespace
+
+App::App(AppOptions options) : options_(std::move(options)) {
+  if (options_.config_dir.empty()) options_.config_dir = default_config_dir();
+  window_ = Window::create(options_.window);
+  IMGUI_CHECKVERSION();
+  imgui_ = ImGui::CreateContext();
+  ImGui::SetCurrentContext(imgui_);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // the layout is fixed; nothing to remember
+  io.LogFilename = nullptr;
+  io.BackendPlatformName = "metamorph";
+  const std::pair<int, int> keys[] = {{ImGuiKey_Tab, key::kTab},
+                                      {ImGuiKey_LeftArrow, key::kLeft},
+                                      {ImGuiKey_RightArrow, key::kRight},
+                                      {ImGuiKey_UpArrow, key::kUp},
+                                      {ImGuiKey_DownArrow, key::kDown},
+                                      {ImGuiKey_PageUp, key::kPageUp},
+                                      {ImGuiKey_PageDown, key::kPageDown},
+                                      {ImGuiKey_Home, key::kHome},
+                                      {ImGuiKey_End, key::kEnd},
+                                      {ImGuiKey_Insert, key::kInsert},
+                                      {ImGuiKey_Delete, key::kDelete},
+                                      {ImGuiKey_Backspace, key::kBackspace},
+                                      {ImGuiKey_Space, ' '},
+                                      {ImGuiKey_Enter, key::kEnter},
+                                      {ImGuiKey_Escape, key::kEscape},
+                                      {ImGuiKey_KeyPadEnter, key::kKeypadEnter},
+                                      {ImGuiKey_A, 'A'},
+                                      {ImGuiKey_C, 'C'},
+                                      {ImGuiKey_V, 'V'},
+                                      {ImGuiKey_X, 'X'},
+                                      {ImGuiKey_Y, 'Y'},
+                                      {ImGuiKey_Z, 'Z'}};
+  for (auto [imgui_key, code] : keys) io.KeyMap[imgui_key] = code;
+  io.ClipboardUserData = window_.get();
+  io.SetClipboardTextFn = [](void* user, const char* text) { static_cast<Window*>(user)->set_clipboard(text); };
+  io.GetClipboardTextFn = [](void* user) -> const char* {
+    static std::string text;
+    text = static_cast<Window*>(user)->clipboard();
+    return text.c_str();
+  };
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw Error("cannot initialise Dear ImGui's OpenGL 3 renderer");
+  renderer_ = std::make_unique<Renderer>();
+  object_view_ = std::make_unique<ObjectView>();
+  file_dialog_ = std::make_unique<FileDialog>();
+  recent_ = std::make_unique<RecentProjects>(options_.config_dir);
+  worker_ = std::make_unique<Worker>([] { Window::post_empty_event(); });
+  start_ = last_frame_ = std::chrono::steady_clock::now();
+  update_title();
+}
+
+void App::make_current() {
+  window_->make_current();
+  ImGui::SetCurrentContext(imgui_);
+}
+
+App::~App() {
+  make_current();
+  worker_.reset();  // joins the thread; results not delivered are dropped
+  doc_.reset();
+  object_view_.reset();
+  renderer_.reset();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext(imgui_);
+}
+
+void App::setup_imgui_style(float scale) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
+  ImFont* font = nullptr;
+  std::error_code ec;
+  if (options_.load_system_font && fs::exists(kSystemFont, ec))
+    font = io.Fonts->AddFontFromFileTTF(kSystemFont, std::round(15 * scale));
+  if (!font) {
+    ImFontConfig config;
+    config.SizePixels = std::round(13 * scale);
+    io.Fonts->AddFontDefault(&config);
+  }
+  ImGui_ImplOpenGL3_DestroyFontsTexture();
+  ImGui_ImplOpenGL3_CreateFontsTexture();
+
+  ImGuiStyle style;
+  ImGui::StyleColorsDark(&style);
+  style.WindowRounding = 0;
+  style.FrameRounding = 3;
+  style.GrabRounding = 3;
+  style.WindowBorderSize = 1;
+  style.FramePadding = ImVec2(6, 4);
+  style.ItemSpacing = ImVec2(8, 6);
+  style.WindowPadding = ImVec2(10, 8);
+  style.Colors[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.12f, 0.14f, 1.0f);
+  style.Colors[ImGuiCol_MenuBarBg] = ImVec4(0.16f, 0.17f, 0.20f, 1.0f);
+  style.Colors[ImGuiCol_TitleBg] = style.Colors[ImGuiCol_TitleBgActive] = ImVec4(0.16f, 0.19f, 0.25f, 1.0f);
+  style.ScaleAllSizes(scale);
+  ImGui::GetStyle() = style;
+  font_scale_ = scale;
+}
+
+void App::message(const std::string& text) {
+  status_ = text;
+  status_error_ = false;
+}
+
+void App::error(const std::string& text) {
+  status_ = text;
+  status_error_ = true;
+}
+
+bool App::unsaved() const {
+  return doc_ && (doc_->modified() || recovered_);
+}
+
+void App::update_title() {
+  std::string title = "Metamorph";
+  if (doc_) {
+    std::string name = !doc_->file().empty()     ? doc_->file().filename().string()
+                       : !recovered_for_.empty() ? recovered_for_.filename().string() + " (recovered)"
+                                                 : std::string("untitled");
+    title = cat(name, unsaved() ? " *" : "", " - Metamorph");
+  }
+  window_->set_title(title);
+}
+
+const std::vector<fs::path>& App::recent_projects() const {
+  return recent_->paths();
+}
+
+std::optional<Rect> App::widget_rect(const std::string& name) const {
+  auto it = probes_.find(name);
+  if (it == probes_.end()) return std::nullopt;
+  return it->second;
+}
+
+// ---- Documents ----
+
+void App::after_saving_or_discarding(std::function<void()> then) {
+  if (!unsaved()) {
+    then();
+    return;
+  }
+  after_save_ = std::move(then);
+  ask_save_ = true;
+}
+
+void App::open(const fs::path& project) {
+  after_saving_or_discarding([this, project] {
+    const fs::path autosave = autosave_of(fs::absolute(project));
+    std::error_code ec;
+    if (fs::exists(autosave, ec) && newer(autosave, project)) {
+      ask_recover_ = fs::absolute(project).lexically_normal();
+      return;
+    }
+    start_open(project, false);
+  });
+}
+
+fs::path App::untitled_project() const {
+  return (options_.config_dir / "untitled.mmproj").lexically_normal();
+}
+
+void App::offer_untitled_recovery() {
+  std::error_code ec;
+  if (fs::exists(autosave_of(untitled_project()), ec)) ask_recover_ = untitled_project();
+}
+
+void App::start_open(const fs::path& project, bool recover) {
+  const fs::path absolute = fs::absolute(project).lexically_normal();
+  message(cat("Opening ", absolute.filename().string(), "..."));
+  worker_->submit(
+      "document", cat("Opening ", absolute.filename().string()),
+      [this, absolute, recover](Worker::Progress&) -> Worker::Finish {
+        std::shared_ptr<Document> doc;
+        if (recover) {
+          Project p = read_project_file(autosave_of(absolute));
+          doc = std::make_shared<Document>(
+              Document::from_project(std::move(p), absolute.parent_path(), absolute.filename().string()));
+        } else {
+          doc = std::make_shared<Document>(Document::open(absolute));
+        }
+        return [this, doc, absolute, recover] {
+          const std::string text = recover ? cat("Recovered unsaved work of ", absolute.filename().string(),
+                                                 " from its autosave; save to keep it")
+                                           : cat("Opened ", absolute.filename().string(), ".", load_report(*doc));
+          install(std::make_unique<Document>(std::move(*doc)), text);
+          recovered_ = recover;
+          recovered_for_ = recover && absolute != untitled_project() ? absolute : fs::path();
+          recent_->add(absolute);
+          update_title();
+        };
+      },
+      [this, absolute](const std::string& what) {
+        error(cat("Cannot open ", absolute.filename().string(), ": ", what));
+      });
+}
+
+void App::new_from_meshes(const fs::path& source, const fs::path& target) {
+  after_saving_or_discarding([this, source, target] {
+    message("Loading the meshes...");
+    worker_->submit(
+        "document", "Loading meshes",
+        [this, source, target](Worker::Progress&) -> Worker::Finish {
+          auto doc = std::make_shared<Document>(Document::from_meshes(source, target));
+          return [this, doc] {
+            const std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
+                                         doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
+            install(std::make_unique<Document>(std::move(*doc)), text);
+          };
+        },
+        [this](const std::string& what) { error(cat("Cannot start a project: ", what)); });
+  });
+}
+
+void App::install(std::unique_ptr<Document> doc, std::string text) {
+  doc_ = std::move(doc);
+  recovered_ = false;
+  recovered_for_.clear();
+  object_view_->document_replaced(doc_.get());
+  notes_.clear();
+  undone_notes_.clear();
+  command_log_.clear();
+  shown_revision_ = doc_->revision();
+  autosaved_revision_ = doc_->revision();
+  last_autosave_ = time_;
+  view_ = ViewKind::kObject;
+  message(text);
+  update_title();
+}
+
+fs::path App::autosave_path() const {
+  if (doc_ && !doc_->file().empty()) return autosave_of(doc_->file());
+  if (!recovered_for_.empty()) return autosave_of(recovered_for_);
+  return options_.config_dir / "untitled.mmproj.autosave";
+}
+
+void App::autosave_now() {
+  if (!doc_ || !unsaved()) return;
+  // Mesh paths absolute, so that the autosave opens wherever it lies.
+  Project copy = doc_->project();
+  for (Side side : {Side::kSource, Side::kTarget}) copy.mesh(side).mesh = doc_->model(side).absolute_path.string();
+  const std::string text = project_text(copy);
+  const fs::path path = autosave_path();
+  autosaved_revision_ = doc_->revision();
+  last_autosave_ = time_;
+  worker_->submit(
+      "autosave", "Autosaving",
+      [path, text](Worker::Progress&) -> Worker::Finish {
+        std::error_code ec;
+        fs::create_directories(path.parent_path(), ec);
+        write_file_atomically(path, text);
+        return {};
+      },
+      [this](const std::string& what) { error(cat("Autosave failed: ", what)); });
+}
+
+void App::remove_autosave() {
+  std::error_code ec;
+  fs::remove(autosave_path(), ec);
+}
+
+bool App::save() {
+  if (!doc_) return false;
+  if (doc_->file().empty() && recovered_for_.empty()) {
+    file_action_ = FileAction::kSaveAs;
+    file_dialog_->open("Save project as", FileDialog::Mode::kSave, {".mmproj"}, doc_->base_dir(), "untitled.mmproj");
+    return false;
+  }
+  const fs::path target = doc_->file().empty() ? recovered_for_ : doc_->file();
+  try {
+    if (doc_->file().empty())
+      doc_->save_as(target);
+    else
+      doc_->save();
+  } catch (const Error& e) {
+    error(cat("Not saved: ", e.what()));
+    return false;
+  }
+  remove_autosave();
+  recovered_ = false;
+  recovered_for_.clear();
+  recent_->add(doc_->file());
+  message(cat("Saved ", doc_->file().filename().string()));
+  update_title();
+  return true;
+}
+
+bool App::save_as(const fs::path& path) {
+  if (!doc_) return false;
+  const fs::path old_autosave = autosave_path();
+  try {
+    doc_->save_as(path);
+  } catch (const Error& e) {
+    error(cat("Not saved: ", e.what()));
+    return false;
+  }
+  std::error_code ec;
+  fs::remove(old_autosave, ec);
+  remove_autosave();
+  recovered_ = false;
+  recovered_for_.clear();
+  recent_->add(doc_->file());
+  message(cat("Saved ", doc_->file().filename().string()));
+  update_title();
+  return true;
+}
+
+void App::request_quit() {
+  after_saving_or_discarding([this] { quit_ = true; });
+}
+
+// ---- Frames ----
+
+void App::inject(const InputEvent& event) {
+  pending_input_.push_back(event);
+}
+
+bool App::busy() const {
+  return worker_->busy() || !pending_input_.empty() || !actions_.empty();
+}
+
+bool App::run_until_idle(int max_frames) {
+  for (int i = 0; i < max_frames; ++i) {
+    step();
+    if (!busy()) {
+      step();
+      step();
+      return true;
+    }
+  }
+  return false;
+}
+
+int App::run() {
+  while (!quit_) {
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool animate = busy() || io.WantTextInput || !object_view_->side(0).candidates.empty() ||
+                         !object_view_->side(1).candidates.empty() || ImGui::IsAnyMouseDown();
+    window_->poll_events(pending_input_, animate ? 0.0 : 0.25);
+    step();
+  }
+  return 0;
+}
+
+void App::feed_input() {
+  window_->poll_events(pending_input_, 0);
+  ImGuiIO& io = ImGui::GetIO();
+  // At most one button or key transition per frame: Dear ImGui 1.86 keeps no input queue, so a
+  // press and release in one frame would be lost.
+  size_t i = 0;
+  for (; i < pending_input_.size(); ++i) {
+    const InputEvent& e = pending_input_[i];
+    bool transition = false;
+    switch (e.type) {
+      case InputEvent::Type::kMouseMove:
+        io.MousePos = ImVec2(float(e.x), float(e.y));
+        break;
+      case InputEvent::Type::kMouseButton:
+        io.MouseDown[static_cast<int>(e.button)] = e.down;
+        io.KeyShift = e.mods.shift;
+        io.KeyCtrl = e.mods.ctrl;
+        io.KeyAlt = e.mods.alt;
+        io.KeySuper = e.mods.super;
+        transition = true;
+        break;
+      case InputEvent::Type::kScroll:
+        io.MouseWheelH += float(e.dx);
+        io.MouseWheel += float(e.dy);
+        break;
+      case InputEvent::Type::kKey:
+        if (e.key > 0 && e.key < key::kCount) io.KeysDown[e.key] = e.down;
+        io.KeyShift = e.mods.shift || io.KeysDown[key::kLeftShift] || io.KeysDown[key::kRightShift];
+        io.KeyCtrl = e.mods.ctrl || io.KeysDown[key::kLeftControl] || io.KeysDown[key::kRightControl];
+        io.KeyAlt = e.mods.alt || io.KeysDown[key::kLeftAlt] || io.KeysDown[key::kRightAlt];
+        io.KeySuper = e.mods.super || io.KeysDown[key::kLeftSuper] || io.KeysDown[key::kRightSuper];
+        transition = true;
+        break;
+      case InputEvent::Type::kChar:
+        if (e.codepoint > 0 && e.codepoint < 0x10000) io.AddInputCharacter(e.codepoint);
+        break;
+      case InputEvent::Type::kCloseRequest:
+        request_quit();
+        break;
+    }
+    if (transition) {
+      ++i;
+      break;
+    }
+  }
+  pending_input_.erase(pending_input_.begin(), pending_input_.begin() + static_cast<long>(i));
+}
+
+void App::step() {
+  const auto now = std::chrono::steady_clock::now();
+  double dt = options_.fixed_clock ? 1.0 / 60 : std::chrono::duration<double>(now - last_frame_).count();
+  last_frame_ = now;
+  dt = std::clamp(dt, 1e-4, 0.25);
+  time_ += dt;
+  make_current();
+
+  feed_input();
+  const float scale = options_.ui_scale > 0 ? options_.ui_scale : window_->content_scale();
+  if (scale != font_scale_) setup_imgui_style(scale);
+  ui_scale_ = scale;
+  const Size ws = window_->window_size(), fb = window_->framebuffer_size();
+  pixel_scale_ = ws.width > 0 ? float(fb.width) / float(ws.width) : 1.0f;
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(std::max(ws.width, 1)), float(std::max(ws.height, 1)));
+  io.DisplayFramebufferScale = ImVec2(pixel_scale_, ws.height > 0 ? float(fb.height) / float(ws.height) : 1.0f);
+  io.DeltaTime = static_cast<float>(dt);
+
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  probes_.clear();
+  draw_ui();
+  ImGui::Render();
+
+  // The apply point: the frame's requests, then the worker's finished results.
+  apply_actions();
+  worker_->deliver();
+  if (doc_ && doc_->revision() != shown_revision_) {
+    shown_revision_ = doc_->revision();
+    object_view_->document_changed(*doc_);
+  }
+  update_title();
+  if (options_.autosave_interval_s > 0 && unsaved() && doc_->revision() != autosaved_revision_ &&
+      time_ - last_autosave_ >= options_.autosave_interval_s)
+    autosave_now();
+
+  renderer_->begin_frame(fb, glm::vec3(0.09f, 0.10f, 0.11f));
+  if (view_ == ViewKind::kObject) object_view_->render(*renderer_, pixel_scale_);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  renderer_->present_frame();
+  window_->swap_buffers();
+}
+
+void App::apply_actions() {
+  std::vector<Action> actions;
+  actions.swap(actions_);
+  for (auto& a : actions) {
+    if (!doc_) continue;
+    try {
+      switch (a.kind) {
+        case Action::Kind::kExecute: {
+          const std::string before = doc_->text();
+          const std::string name = a.command->name();
+          Command* command = a.command.get();
+          const std::vector<std::string> notes = doc_->execute(std::move(a.command));
+          command_log_.push_back({name, before, doc_->text()});
+          undone_notes_.clear();
+          std::string text = name;
+          for (const auto& n : notes) {
+            notes_.push_back({doc_->history_size(), n});
+            text += ". " + n;
+          }
+          message(text);
+          if (a.on_done) a.on_done(*command);
+          break;
+        }
+        case Action::Kind::kUndo: {
+          if (!doc_->can_undo()) {
+            message("Nothing to undo");
+            break;
+          }
+          const std::string name = doc_->undo_name();
+          doc_->undo();
+          while (!notes_.empty() && notes_.back().depth > doc_->history_size()) {
+            undone_notes_.push_back(notes_.back());
+            notes_.pop_back();
+          }
+          message(cat("Undone: ", name));
+          break;
+        }
+        case Action::Kind::kRedo: {
+          if (!doc_->can_redo()) {
+            message("Nothing to redo");
+            break;
+          }
+          const std::string name = doc_->redo_name();
+          doc_->redo();
+          while (!undone_notes_.empty() && undone_notes_.back().depth <= doc_->history_size()) {
+            notes_.push_back(undone_notes_.back());
+            undone_notes_.pop_back();
+          }
+          message(cat("Redone: ", name));
+          break;
+        }
+      }
+    } catch (const Error& e) {
+      error(e.what());  // the document is as it was
+    } catch (const InternalError& e) {
+      error(cat("Internal error (please report it): ", e.what()));
+    }
+  }
+}
+
+Image App::screenshot() const {
+  window_->make_current();
+  return renderer_->read_frame();
+}
+
+void App::save_screenshot(const fs::path& path) const {
+  write_png(path, screenshot());
+}
+
+// ---- UI ----
+
+void App::draw_ui() {
+  ImGuiIO& io = ImGui::GetIO();
+  draw_menu_bar();
+  const float menu_height = ImGui::GetFrameHeight();
+  const float status_height = ImGui::GetFrameHeight() + 6 * ui_scale_;
+  const Rect area{{0, menu_height}, {io.DisplaySize.x, io.DisplaySize.y - status_height}};
+  if (view_ == ViewKind::kObject) {
+    FrameContext ctx;
+    ctx.doc = doc_.get();
+    ctx.actions = &actions_;
+    ctx.worker = worker_.get();
+    ctx.renderer = renderer_.get();
+    ctx.time = time_;
+    ctx.ui_scale = ui_scale_;
+    ctx.pixel_scale = pixel_scale_;
+    ctx.notes = &notes_;
+    ctx.message = [this](const std::string& t) { message(t); };
+    ctx.error = [this](const std::string& t) { error(t); };
+    ctx.probes = &probes_;
+    object_view_->draw(ctx, area);
+  } else {
+    draw_placeholder_view(area);
+  }
+  draw_status_bar(Rect{{0, io.DisplaySize.y - status_height}, {io.DisplaySize.x, io.DisplaySize.y}});
+  draw_dialogs();
+
+  // Global shortcuts (Ctrl+O/S/Z/Y...), not while a dialog is open.
+  if (!ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId) && io.KeyCtrl) {
+    auto pressed = [](int k) { return ImGui::IsKeyPressed(k, false); };
+    if (pressed('O')) {
+      file_action_ = FileAction::kOpen;
+      file_dialog_->open("Open project", FileDialog::Mode::kOpen, {".mmproj"},
+                         doc_ && !doc_->file().empty() ? doc_->file().parent_path() : fs::path());
+    }
+    if (pressed('N')) new_dialog_ = true;
+    if (pressed('S') && doc_) {
+      if (io.KeyShift) {
+        file_action_ = FileAction::kSaveAs;
+        file_dialog_->open("Save project as", FileDialog::Mode::kSave, {".mmproj"},
+                           doc_->file().empty() ? doc_->base_dir() : doc_->file());
+      } else {
+        save();
+      }
+    }
+    if (!io.WantTextInput) {
+      if (pressed('Z') && !io.KeyShift) actions_.push_back(Action::undo());
+      if (pressed('Y') || (pressed('Z') && io.KeyShift)) actions_.push_back(Action::redo());
+    }
+    if (pressed('Q')) request_quit();
+  }
+}
+
+void App::draw_menu_bar() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("New from two meshes...", "Ctrl+N")) new_dialog_ = true;
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) {
+      file_action_ = FileAction::kOpen;
+      file_dialog_->open("Open project", FileDialog::Mode::kOpen, {".mmproj"},
+                         doc_ && !doc_->file().empty() ? doc_->file().parent_path() : fs::path());
+    }
+    if (ImGui::BeginMenu("Open recent", !recent_->paths().empty())) {
+      for (const auto& p : std::vector<fs::path>(recent_->paths()))
+        if (ImGui::MenuItem(p.filename().string().c_str(), p.parent_path().string().c_str())) open(p);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Clear the list")) recent_->clear();
+      ImGui::EndMenu();
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Save", "Ctrl+S", false, doc_ != nullptr)) save();
+    if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S", false, doc_ != nullptr)) {
+      file_action_ = FileAction::kSaveAs;
+      file_dialog_->open("Save project as", FileDialog::Mode::kSave, {".mmproj"},
+                         doc_->file().empty() ? doc_->base_dir() : doc_->file());
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const bool can_undo = doc_ && doc_->can_undo(), can_redo = doc_ && doc_->can_redo();
+    const std::string undo = can_undo ? cat("Undo: ", doc_->undo_name()) : std::string("Undo");
+    const std::string redo = can_redo ? cat("Redo: ", doc_->redo_name()) : std::string("Redo");
+    if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, can_undo)) actions_.push_back(Action::undo());
+    if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, can_redo)) actions_.push_back(Action::redo());
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    if (ImGui::MenuItem("Object view", nullptr, view_ == ViewKind::kObject)) view_ = ViewKind::kObject;
+    if (ImGui::MenuItem("Component view (placeholder)", nullptr, view_ == ViewKind::kComponent))
+      view_ = ViewKind::kComponent;
+    if (ImGui::MenuItem("Frame view (placeholder)", nullptr, view_ == ViewKind::kFrame)) view_ = ViewKind::kFrame;
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    if (ImGui::MenuItem("About Metamorph")) about_ = true;
+    ImGui::EndMenu();
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void App::draw_placeholder_view(const Rect& area) {
+  ImGui::SetNextWindowPos(ImVec2(area.min.x, area.min.y));
+  ImGui::SetNextWindowSize(ImVec2(area.size().x, area.size().y));
+  ImGui::Begin("##placeholder", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const bool component = view_ == ViewKind::kComponent;
+  ImGui::SetCursorPos(ImVec2(area.size().x * 0.25f, area.size().y * 0.4f));
+  ImGui::BeginGroup();
+  ImGui::PushTextWrapPos(area.size().x * 0.75f);
+  ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1.0f), "%s",
+                     component ? "Component view: placeholder" : "Frame view: placeholder");
+  ImGui::TextWrapped("%s", component
+                               ? "The component view (thesis 6.1, Fig 6.2) shows two corresponding components side by "
+                                 "side for local feature pairs and patch layouts. It arrives with the local-level "
+                                 "correspondence issue; nothing here works yet."
+                               : "The frame view (thesis 6.1, Fig 6.3) plays the morph and edits keyframes. It arrives "
+                                 "with the interpolation issues; nothing here works yet.");
+  ImGui::PopTextWrapPos();
+  if (ImGui::Button("Back to the object view")) view_ = ViewKind::kObject;
+  probes_["placeholder/back"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                     {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  ImGui::EndGroup();
+  ImGui::End();
+}
+
+void App::draw_status_bar(const Rect& rect) {
+  ImGui::SetNextWindowPos(ImVec2(rect.min.x, rect.min.y));
+  ImGui::SetNextWindowSize(ImVec2(rect.size().x, rect.size().y));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8 * ui_scale_, 3 * ui_scale_));
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoFocusOnAppearing);
+  ImGui::PopStyleVar();
+  // Right: what the worker is doing, with a progress bar or a spinner.
+  const auto activities = worker_->activities();
+  std::string right;
+  float fraction = -1;
+  if (!activities.empty()) {
+    right = activities.front().label;
+    fraction = activities.front().fraction;
+    if (activities.size() > 1) right += cat(" (+", activities.size() - 1, ")");
+  } else if (doc_) {
+    right = cat(doc_->project().constraints.size(), " constraints", unsaved() ? "  |  unsaved changes" : "");
+  }
+  const float right_width = ImGui::CalcTextSize(right.c_str()).x + (activities.empty() ? 0 : 90 * ui_scale_);
+  // Left: the last message on one line, shortened to fit; the whole of it in a tooltip.
+  const float room = rect.size().x - right_width - 40 * ui_scale_;
+  std::string shown = status_.empty() ? std::string("Ready") : status_;
+  if (ImGui::CalcTextSize(shown.c_str()).x > room) {
+    while (!shown.empty() && ImGui::CalcTextSize((shown + "...").c_str()).x > room) shown.pop_back();
+    shown += "...";
+  }
+  if (status_error_) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+  ImGui::TextUnformatted(shown.c_str());
+  if (status_error_) ImGui::PopStyleColor();
+  if (ImGui::IsItemHovered() && shown != status_ && !status_.empty()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40);
+    ImGui::TextUnformatted(status_.c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+  probes_["status"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                           {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  ImGui::SameLine(rect.size().x - right_width - 12 * ui_scale_);
+  if (!activities.empty()) {
+    if (fraction >= 0) {
+      ImGui::ProgressBar(fraction, ImVec2(80 * ui_scale_, 0), "");
+    } else {
+      const char spinner[] = "|/-\\";
+      ImGui::Text("%c", spinner[static_cast<int>(time_ * 8) % 4]);
+    }
+    ImGui::SameLine();
+  }
+  ImGui::TextDisabled("%s", right.c_str());
+  ImGui::End();
+}
+
+void App::draw_dialogs() {
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  // The file dialog: what the chosen path is for.
+  if (auto chosen = file_dialog_->draw(&probes_)) {
+    const FileAction action = std::exchange(file_action_, FileAction::kNone);
+    switch (action) {
+      case FileAction::kOpen:
+        open(*chosen);
+        break;
+      case FileAction::kSaveAs:
+        if (save_as(*chosen) && after_save_) std::exchange(after_save_, nullptr)();
+        break;
+      case FileAction::kNewSource:
+        new_source_ = chosen->string();
+        new_dialog_ = true;
+        break;
+      case FileAction::kNewTarget:
+        new_target_ = chosen->string();
+        new_dialog_ = true;
+        break;
+      case FileAction::kNone:
+        break;
+    }
+  } else if (!file_dialog_->is_open() &&
+             (file_action_ == FileAction::kNewSource || file_action_ == FileAction::kNewTarget)) {
+    file_action_ = FileAction::kNone;  // cancelled: back to the New dialog
+    new_dialog_ = true;
+  } else if (!file_dialog_->is_open() && file_action_ != FileAction::kNone) {
+    file_action_ = FileAction::kNone;
+    after_save_ = nullptr;  // a cancelled Save As cancels what waited for it
+  }
+
+  // "Save changes?"
+  const char* save_id = "Unsaved changes";
+  if (ask_save_) {
+    ImGui::OpenPopup(save_id);
+    ask_save_ = false;
+  }
+  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal(save_id, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
+    const std::string name = doc_ && !doc_->file().empty() ? doc_->file().filename().string() : "the new project";
+    ImGui::Text("Save the changes to %s first?", name.c_str());
+    ImGui::TextDisabled("Otherwise they are lost.");
+    ImGui::Spacing();
+    if (ImGui::Button("Save")) {
+      ImGui::CloseCurrentPopup();
+      if (save()) {
+        if (after_save_) std::exchange(after_save_, nullptr)();
+      }  // else: Save As is open and continues after_save_, or the save failed (status bar)
+    }
+    probes_["dialog/save"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                  {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    ImGui::SameLine();
+    if (ImGui::Button("Don't save")) {
+      ImGui::CloseCurrentPopup();
+      remove_autosave();
+      recovered_ = false;
+      if (after_save_) std::exchange(after_save_, nullptr)();
+    }
+    probes_["dialog/discard"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                     {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) {
+      ImGui::CloseCurrentPopup();
+      after_save_ = nullptr;
+    }
+    probes_["dialog/cancel"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                    {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    ImGui::EndPopup();
+  }
+
+  // "Recover the autosave?"
+  const char* recover_id = "Recover unsaved work?";
+  if (ask_recover_ && !ImGui::IsPopupOpen(recover_id)) ImGui::OpenPopup(recover_id);
+  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal(recover_id, nullptr,
+                             ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
+    if (ask_recover_) {
+      const fs::path project = *ask_recover_;
+      if (project == untitled_project()) {
+        ImGui::Text("A new project of an earlier session was never saved; its autosave is from %s.",
+                    file_time(autosave_of(project)).c_str());
+      } else {
+        ImGui::Text("%s has an autosave from %s,", project.filename().string().c_str(),
+                    file_time(autosave_of(project)).c_str());
+        ImGui::Text("newer than the project file (%s).", file_time(project).c_str());
+      }
+      ImGui::TextDisabled("It holds changes of a session that ended without saving them.");
+      ImGui::Spacing();
+      if (ImGui::Button("Recover the autosave")) {
+        ask_recover_.reset();
+        ImGui::CloseCurrentPopup();
+        start_open(project, true);
+      }
+      probes_["dialog/recover"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                       {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+      ImGui::SameLine();
+      if (project != untitled_project() && ImGui::Button("Open the saved project")) {
+        ask_recover_.reset();
+        ImGui::CloseCurrentPopup();
+        start_open(project, false);
+      }
+      probes_["dialog/open-saved"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                          {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) {
+        ask_recover_.reset();
+        ImGui::CloseCurrentPopup();
+      }
+    } else {
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+
+  // "New from two meshes".
+  const char* new_id = "New project from two meshes";
+  if (new_dialog_ && !file_dialog_->is_open()) {
+    ImGui::OpenPopup(new_id);
+    new_dialog_ = false;
+  }
+  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(ImGui::GetFontSize() * 36, 0));
+  if (ImGui::BeginPopupModal(new_id, nullptr, ImGuiWindowFlags_NoSavedSettings)) {
+    const std::vector<std::string> meshes = {".obj", ".off", ".ply", ".stl"};
+    auto row = [&](const char* label, std::string& field, FileAction action) {
+      ImGui::PushID(label);
+      ImGui::TextUnformatted(label);
+      ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 6);
+      ImGui::InputText("##path", &field);
+      ImGui::SameLine();
+      if (ImGui::Button("Browse...")) {
+        file_action_ = action;
+        ImGui::CloseCurrentPopup();
+        file_dialog_->open(cat("Choose the ", label, " mesh"), FileDialog::Mode::kOpen, meshes,
+                           field.empty() ? fs::path() : fs::path(field));
+      }
+      ImGui::PopID();
+    };
+    ImGui::TextWrapped("The source mesh morphs into the target mesh. OBJ groups become the initial components.");
+    row("source", new_source_, FileAction::kNewSource);
+    row("target", new_target_, FileAction::kNewTarget);
+    ImGui::Spacing();
+    ImGui::BeginDisabled(new_source_.empty() || new_target_.empty());
+    if (ImGui::Button("Create")) {
+      ImGui::CloseCurrentPopup();
+      new_from_meshes(new_source_, new_target_);
+    }
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+
+  if (about_) {
+    ImGui::OpenPopup("About Metamorph");
+    about_ = false;
+  }
+  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (ImGui::BeginPopupModal("About Metamorph", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("Metamorph: component-based 3D mesh morphing");
+    ImGui::TextDisabled("After Zhao, Ong and Tan, An Interactive Framework for Component-based Morphing.");
+    ImGui::TextDisabled("OpenGL: %s", window_->gl_description().c_str());
+    ImGui::TextDisabled("Dear ImGui %s", IMGUI_VERSION);
+    if (ImGui::Button("Close")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
+}  // namespace mm::gui

@@ -1,0 +1,178 @@
+// The editor application: window, Dear ImGui, renderer, the open document and its history, menus,
+// status bar, file dialogs, autosave and recovery, and the views (thesis 6.1).
+//
+// One frame (step): input -> UI (the views read the document and queue actions) -> the apply point
+// (queued commands executed, undone or redone; worker results delivered) -> derived data refreshed
+// -> render -> present. The App can be stepped frame by frame with injected input and read back its
+// framebuffer, which is how the GUI tests and `metamorph --screenshot` drive it.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/project/document.h"
+#include "gui/frame.h"
+#include "gui/image.h"
+#include "gui/input.h"
+#include "gui/platform.h"
+
+struct ImGuiContext;
+
+namespace mm::gui {
+
+class ObjectView;
+class Renderer;
+class Worker;
+class FileDialog;
+class RecentProjects;
+
+struct AppOptions {
+  WindowOptions window;
+  std::filesystem::path config_dir;  // recent projects, untitled autosave; empty: default_config_dir()
+  double autosave_interval_s = 30;   // seconds between autosaves of unsaved work; <= 0: never
+  // Each step advances the clock by exactly 1/60 s (deterministic blinking, tests, screenshots).
+  bool fixed_clock = false;
+  float ui_scale = 0;            // 0: the monitor's content scale (HiDPI)
+  bool load_system_font = true;  // DejaVu Sans when installed; else Dear ImGui's built-in font
+};
+
+// Which view the main area shows (View menu). Component and Frame are placeholders for now.
+enum class ViewKind { kObject, kComponent, kFrame };
+
+// What the App has done with commands, for tests: each successful execute with the project text
+// before and after.
+struct CommandRecord {
+  std::string name;
+  std::string before, after;
+};
+
+class App {
+ public:
+  // Creates the window and the renderer; throws mm::Error if there is no usable display/OpenGL.
+  explicit App(AppOptions options);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  // ---- Documents (asynchronous: the document arrives a few frames later; see busy()) ----
+  // Opens a project; asks first to save unsaved work, and offers an autosave newer than the file.
+  void open(const std::filesystem::path& project);
+  void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target);
+  // Saves to the project file (asks for one if there is none). Returns false if it did not save.
+  bool save();
+  bool save_as(const std::filesystem::path& path);
+  // If a new, never saved project of an earlier session left an autosave, offers to recover it.
+  void offer_untitled_recovery();
+  // Quit as the menu does: asks to save unsaved work first.
+  void request_quit();
+
+  // ---- Frames ----
+  // Runs frames until the user quits; returns the process exit code.
+  int run();
+  // One frame.
+  void step();
+  bool quitting() const { return quit_; }
+  // Queues an input event for the next frames (events are spread over frames so that a press and
+  // a release never fall in the same frame).
+  void inject(const InputEvent& event);
+  // Work is queued or running (loading, correspondence, previews), or input is still queued.
+  bool busy() const;
+  // Steps until not busy (and then two more frames so the UI shows the result); false on timeout.
+  bool run_until_idle(int max_frames = 2000);
+
+  // Makes this App's window and Dear ImGui context current: needed before calling into the views
+  // from outside step() when several Apps exist (tests).
+  void make_current();
+
+  // ---- State, for tests and documentation ----
+  const Document* document() const { return doc_.get(); }
+  ObjectView& object_view() { return *object_view_; }
+  ViewKind view() const { return view_; }
+  void set_view(ViewKind v) { view_ = v; }
+  const std::string& status() const { return status_; }
+  bool status_is_error() const { return status_error_; }
+  // Unsaved work: modified since the last save, or recovered from an autosave and not saved yet.
+  bool unsaved() const;
+  const std::vector<CommandRecord>& command_log() const { return command_log_; }
+  const std::vector<HistoryNote>& notes() const { return notes_; }
+  // The rectangle of a widget as last drawn (logical window pixels), by the name the UI gave it
+  // ("history/undo/0", "tool/cut", "viewport/source", "dialog/save", ...).
+  std::optional<Rect> widget_rect(const std::string& name) const;
+  // The last frame as an image (framebuffer pixels, rows top down).
+  Image screenshot() const;
+  void save_screenshot(const std::filesystem::path& path) const;
+  float pixel_scale() const { return pixel_scale_; }
+  // The autosave file of the current document (beside the project, or in the config folder).
+  std::filesystem::path autosave_path() const;
+  // Writes the autosave now (if there is unsaved work).
+  void autosave_now();
+  const FileDialog& file_dialog() const { return *file_dialog_; }
+  const std::vector<std::filesystem::path>& recent_projects() const;
+
+ private:
+  void feed_input();
+  void draw_ui();
+  void draw_menu_bar();
+  void draw_status_bar(const Rect& rect);
+  void draw_dialogs();
+  void draw_placeholder_view(const Rect& area);
+  void apply_actions();
+  void install(std::unique_ptr<Document> doc, std::string message);
+  void start_open(const std::filesystem::path& project, bool recover);
+  // Runs `then` once unsaved work has been saved or deliberately discarded.
+  void after_saving_or_discarding(std::function<void()> then);
+  void remove_autosave();
+  std::filesystem::path untitled_project() const;
+  void message(const std::string& text);
+  void error(const std::string& text);
+  void update_title();
+  void setup_imgui_style(float scale);
+
+  AppOptions options_;
+  std::unique_ptr<Window> window_;
+  ImGuiContext* imgui_ = nullptr;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<ObjectView> object_view_;
+  std::unique_ptr<FileDialog> file_dialog_;
+  std::unique_ptr<RecentProjects> recent_;
+  std::unique_ptr<Document> doc_;
+  // Declared after the views: destroyed first, so no finished job outlives what it refers to.
+  std::unique_ptr<Worker> worker_;
+
+  ViewKind view_ = ViewKind::kObject;
+  std::vector<Action> actions_;
+  std::vector<InputEvent> pending_input_;
+  std::vector<CommandRecord> command_log_;
+  std::vector<HistoryNote> notes_, undone_notes_;
+  std::map<std::string, Rect> probes_;
+  std::string status_;
+  bool status_error_ = false;
+  bool quit_ = false;
+  bool recovered_ = false;               // the document came from an autosave and is not saved yet
+  std::filesystem::path recovered_for_;  // the project file it belongs to
+  std::uint64_t autosaved_revision_ = ~std::uint64_t{0};
+  double last_autosave_ = 0;
+  double time_ = 0;
+  std::chrono::steady_clock::time_point start_, last_frame_;
+  float ui_scale_ = 1, pixel_scale_ = 1, font_scale_ = 0;
+  std::uint64_t shown_revision_ = ~std::uint64_t{0};
+
+  // Dialog state.
+  std::function<void()> after_save_;  // continuation of "save or discard?"
+  bool ask_save_ = false, ask_save_open_ = false;
+  std::optional<std::filesystem::path> ask_recover_;  // the project whose autosave is newer
+  bool ask_recover_open_ = false;
+  enum class FileAction { kNone, kOpen, kSaveAs, kNewSource, kNewTarget };
+  FileAction file_action_ = FileAction::kNone;
+  bool new_dialog_ = false, new_dialog_open_ = false;
+  std::string new_source_, new_target_;
+  bool about_ = false;
+};
+
+}  // namespace mm::gui

@@ -1,0 +1,73 @@
+// Drives the real editor in tests: an App in an (unmapped) X window, stepped frame by frame with
+// synthetic mouse and keyboard input, read back through its framebuffer and its state.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "gui/app.h"
+#include "gui/object_view.h"
+
+namespace mm::gui::test {
+
+std::filesystem::path source_dir();
+std::filesystem::path asset(const std::string& name);
+// A fresh, empty folder under the build tree for one test.
+std::filesystem::path scratch(const std::string& name);
+std::string read_text(const std::filesystem::path& path);
+
+using Rgb = std::array<int, 3>;
+// Colour difference, and chromaticity (colour over brightness) difference: shading scales a colour,
+// so two components of one colour differ in brightness but not in chromaticity.
+double distance(const Rgb& a, const Rgb& b);
+double chroma_distance(const Rgb& a, const Rgb& b);
+
+class Driver {
+ public:
+  // An editor window of 1280 x 800 logical pixels, fixed clock, UI scale 1 (unless given), autosave
+  // off (or every 0.5 s of the test clock), its own config folder.
+  explicit Driver(const std::string& test_name, bool autosave = false, float ui_scale = 1);
+  App& app() { return *app_; }
+  ObjectView& view() { return app_->object_view(); }
+  const Document& doc() const;
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // Opens a project and waits until it and its correspondence are ready.
+  void open(const std::filesystem::path& project);
+  void idle();
+  void frames(int n);
+
+  void move(const glm::dvec2& p);
+  void click(const glm::dvec2& p, Modifiers mods = {}, MouseButton button = MouseButton::kLeft);
+  void drag(const glm::dvec2& from, const glm::dvec2& to, MouseButton button = MouseButton::kLeft, int steps = 12);
+  void key(int code, Modifiers mods = {});
+  void type(const std::string& text);
+  // Clicks the centre of a widget the UI named (App::widget_rect); fails the test if it is absent.
+  void click_widget(const std::string& name, Modifiers mods = {});
+  bool has_widget(const std::string& name) const;
+
+  // Component id by name, and a window position where it is visible.
+  ComponentId id(int side, const std::string& name) const;
+  glm::dvec2 where(int side, const std::string& name);
+  // The colour of the last frame at a window position (logical pixels).
+  Rgb pixel(const glm::dvec2& p) const;
+  // The frame has content: many distinct colours, not one flat fill.
+  bool frame_has_content() const;
+  std::vector<std::vector<std::string>> constraints() const;
+  void screenshot(const std::string& file) const;  // into the test's scratch folder
+
+ private:
+  std::filesystem::path dir_;
+  std::unique_ptr<App> app_;
+};
+
+// Passes triangles of component `from` to its neighbour `to` with the pass tool (which must be
+// selected): picks two vertices of their boundary and an inner vertex of `from` between them, then
+// Enter; tries the reverse order if the first one encloses the rest of `from` instead (refused).
+void pass_triangles(Driver& d, int side, const std::string& from, const std::string& to);
+
+}  // namespace mm::gui::test

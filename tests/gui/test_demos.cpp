@@ -1,0 +1,139 @@
+// The demo projects in the editor, driven as a user would: open, look, pair by clicking (click,
+// shift-click, Enter), undo a constraint from the history panel, save and reopen.
+#include <gtest/gtest.h>
+
+#include "core/project/project.h"
+#include "gui/colours.h"
+#include "tests/gui/gui_driver.h"
+
+namespace mm::gui::test {
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+
+// Brightness spread in a square around a point: stripes (null components) give a large one.
+int spread_around(const Driver& d, const glm::dvec2& p, int half = 6) {
+  int lo = 1000, hi = -1;
+  for (int dy = -half; dy <= half; dy += 2)
+    for (int dx = -half; dx <= half; dx += 2) {
+      const Rgb c = d.pixel(p + glm::dvec2(dx, dy));
+      const int v = c[0] + c[1] + c[2];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return hi - lo;
+}
+
+const DeducedPair* pair_with_source(const Correspondence& c, ComponentId id) {
+  for (const auto& p : c.pairs())
+    if (p.source.size() == 1 && p.source[0] == id) return &p;
+  return nullptr;
+}
+
+const Rgb kHighlight{int(kSelectionColour.r * 255), int(kSelectionColour.g * 255), int(kSelectionColour.b * 255)};
+
+TEST(Demos, TUOpensAsFig68PairsByClickingAndUndoesFromTheHistory) {
+  Driver d("demo-tu");
+  d.open(asset("T-U.mmproj"));
+  EXPECT_TRUE(d.frame_has_content());
+  ASSERT_EQ(d.constraints(), (Rows{{"left", "|", "left"}, {"right", "|", "right"}}));
+
+  // Fig 6.8: corresponding components share a colour; central-T has no counterpart (null, striped).
+  auto corr = d.view().correspondence();
+  ASSERT_TRUE(corr);
+  const auto* central = pair_with_source(*corr, d.id(0, "central"));
+  ASSERT_NE(central, nullptr);
+  EXPECT_TRUE(central->target.empty());
+  const auto& colours = d.view().colours();
+  EXPECT_EQ(colours.colour[0].at(d.id(0, "left")), colours.colour[1].at(d.id(1, "left")));
+  EXPECT_EQ(colours.colour[0].at(d.id(0, "right")), colours.colour[1].at(d.id(1, "right")));
+  EXPECT_TRUE(colours.null[0].count(d.id(0, "central")));
+  const glm::dvec2 t_left = d.where(0, "left"), u_left = d.where(1, "left"), t_right = d.where(0, "right");
+  EXPECT_LT(chroma_distance(d.pixel(t_left), d.pixel(u_left)), 0.04);
+  EXPECT_GT(chroma_distance(d.pixel(t_left), d.pixel(t_right)), 0.08);
+  EXPECT_GT(spread_around(d, d.where(0, "central")), 90) << "the null component is not striped";
+  EXPECT_LT(spread_around(d, t_left, 3), 60);
+  d.screenshot("tu-open.png");
+
+  // Flexible undo of the first constraint from the history panel (4.1.4.1).
+  d.click_widget("history/undo/0");
+  ASSERT_EQ(d.constraints(), (Rows{{"right", "|", "right"}}));
+
+  // Click left-T: it is selected and drawn highlighted; its candidate on the target blinks.
+  const Rgb before = d.pixel(t_left);
+  d.click(t_left);
+  ASSERT_EQ(d.view().side(0).selection, std::vector<ComponentId>{d.id(0, "left")});
+  const Rgb selected = d.pixel(t_left);
+  EXPECT_GT(distance(before, selected), 40);
+  EXPECT_LT(chroma_distance(selected, kHighlight), chroma_distance(before, kHighlight));
+  EXPECT_EQ(d.view().side(1).candidates, std::vector<ComponentId>{d.id(1, "left")});
+  d.screenshot("tu-selected.png");
+
+  // Shift-click left-U, Enter: the pair is a constraint, appended.
+  d.click(u_left, Modifiers{.shift = true});
+  ASSERT_EQ(d.view().side(1).selection, std::vector<ComponentId>{d.id(1, "left")});
+  d.key(key::kEnter);
+  ASSERT_EQ(d.constraints(), (Rows{{"right", "|", "right"}, {"left", "|", "left"}}));
+  EXPECT_TRUE(d.view().side(0).selection.empty());
+  EXPECT_LT(chroma_distance(d.pixel(t_left), d.pixel(u_left)), 0.04);
+  EXPECT_TRUE(d.app().unsaved());
+
+  // Save, reopen: the same project.
+  ASSERT_TRUE(d.app().save_as(d.dir() / "tu.mmproj")) << d.app().status();
+  EXPECT_FALSE(d.app().unsaved());
+  Driver e("demo-tu-reopen");
+  e.open(d.dir() / "tu.mmproj");
+  EXPECT_EQ(e.doc().text(), d.doc().text());
+  EXPECT_EQ(e.constraints(), d.constraints());
+}
+
+TEST(Demos, CowTriceratopsOpensTheSameWay) {
+  Driver d("demo-cow");
+  d.open(asset("cow-triceratops.mmproj"));
+  EXPECT_TRUE(d.frame_has_content());
+  ASSERT_EQ(d.constraints(), (Rows{{"body", "|", "body"}, {"head", "|", "head"}}));
+  EXPECT_EQ(d.doc().model(Side::kSource).decomposition.components().size(), 15u);
+  EXPECT_EQ(d.doc().model(Side::kTarget).decomposition.components().size(), 9u);
+  const auto& colours = d.view().colours();
+  EXPECT_EQ(colours.colour[0].at(d.id(0, "head")), colours.colour[1].at(d.id(1, "head")));
+  EXPECT_EQ(colours.colour[0].at(d.id(0, "body")), colours.colour[1].at(d.id(1, "body")));
+  EXPECT_LT(chroma_distance(d.pixel(d.where(0, "body")), d.pixel(d.where(1, "body"))), 0.04);
+  d.screenshot("cow-open.png");
+
+  // Pair the tails by clicking.
+  const glm::dvec2 cow_tail = d.where(0, "tail");
+  const Rgb before = d.pixel(cow_tail);
+  d.click(cow_tail);
+  ASSERT_EQ(d.view().side(0).selection, std::vector<ComponentId>{d.id(0, "tail")});
+  EXPECT_GT(distance(before, d.pixel(cow_tail)), 40);
+  d.click(d.where(1, "tail"), Modifiers{.shift = true});
+  d.key(key::kEnter);
+  ASSERT_EQ(d.constraints(), (Rows{{"body", "|", "body"}, {"head", "|", "head"}, {"tail", "|", "tail"}}));
+  EXPECT_EQ(d.view().colours().colour[0].at(d.id(0, "tail")), d.view().colours().colour[1].at(d.id(1, "tail")));
+  EXPECT_LT(chroma_distance(d.pixel(d.where(0, "tail")), d.pixel(d.where(1, "tail"))), 0.05);
+
+  // Undo the first constraint (bodies) from the history panel; the others stay, in order.
+  d.click_widget("history/undo/0");
+  ASSERT_EQ(d.constraints(), (Rows{{"head", "|", "head"}, {"tail", "|", "tail"}}));
+  // The deduced correspondence follows live.
+  ASSERT_TRUE(d.view().correspondence());
+  EXPECT_EQ(d.view().correspondence()->revision(), d.doc().revision());
+}
+
+TEST(Demos, ScreenshotCommandWritesTheObjectView) {
+  const auto dir = scratch("screenshot-command");
+  const auto png = dir / "tu.png";
+  const std::string command = std::string("\"") + MM_EDITOR + "\" --screenshot \"" + png.string() +
+                              "\" --size 960x600 \"" + asset("T-U.mmproj").string() + "\"";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  ASSERT_TRUE(std::filesystem::exists(png));
+  EXPECT_GT(std::filesystem::file_size(png), 10000u);
+  // A missing project fails with a message, not a blank picture.
+  const std::string bad = std::string("\"") + MM_EDITOR + "\" --screenshot \"" + (dir / "bad.png").string() + "\" \"" +
+                          (dir / "missing.mmproj").string() + "\" 2>/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
+}  // namespace
+}  // namespace mm::gui::test

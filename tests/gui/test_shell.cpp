@@ -1,0 +1,177 @@
+// The application shell: file dialog, save and quit with unsaved work, autosave and recovery,
+// recent projects, placeholder views, HiDPI scaling.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <thread>
+
+#include "core/project/project.h"
+#include "gui/file_dialog.h"
+#include "tests/gui/gui_driver.h"
+
+namespace mm::gui::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A copy of the T-U demo (project and meshes) in a scratch folder, so that tests may save it.
+fs::path copy_tu(const fs::path& dir) {
+  for (const char* f : {"T-U.mmproj", "T.obj", "U.obj"})
+    fs::copy_file(asset(f), dir / f, fs::copy_options::overwrite_existing);
+  return dir / "T-U.mmproj";
+}
+
+TEST(Shell, OpenThroughTheFileDialog) {
+  Driver d("shell-open");
+  d.open(asset("T-U.mmproj"));
+  d.key('O', Modifiers{.ctrl = true});
+  ASSERT_TRUE(d.app().file_dialog().is_open());
+  EXPECT_EQ(d.app().file_dialog().folder(), fs::canonical(source_dir() / "assets"));
+  const auto& entries = d.app().file_dialog().entries();
+  EXPECT_NE(std::find(entries.begin(), entries.end(), "cow-triceratops.mmproj"), entries.end());
+  EXPECT_EQ(std::find(entries.begin(), entries.end(), "cow.obj"), entries.end());  // filtered to projects
+  d.screenshot("file-dialog.png");
+  d.click_widget("file-dialog/name");
+  d.type("cow-triceratops.mmproj");
+  d.key(key::kEnter);
+  d.idle();
+  EXPECT_FALSE(d.app().file_dialog().is_open());
+  ASSERT_NE(d.app().document(), nullptr);
+  EXPECT_EQ(d.doc().file().filename(), "cow-triceratops.mmproj");
+  // It is now the most recent project.
+  ASSERT_FALSE(d.app().recent_projects().empty());
+  EXPECT_EQ(d.app().recent_projects().front(), fs::absolute(asset("cow-triceratops.mmproj")).lexically_normal());
+}
+
+TEST(Shell, QuitAsksToSaveUnsavedWork) {
+  Driver d("shell-quit");
+  const fs::path project = copy_tu(d.dir());
+  d.open(project);
+  d.app().request_quit();
+  d.frames(1);
+  EXPECT_TRUE(d.app().quitting());  // nothing to save: quits at once
+
+  Driver e("shell-quit-2");
+  e.open(copy_tu(e.dir()));
+  e.click_widget("history/undo/0");
+  ASSERT_TRUE(e.app().unsaved());
+  e.app().inject(InputEvent::close_request());  // the window's close button
+  e.frames(2);
+  EXPECT_FALSE(e.app().quitting());
+  ASSERT_TRUE(e.has_widget("dialog/cancel"));
+  e.screenshot("quit-dialog.png");
+  e.click_widget("dialog/cancel");
+  EXPECT_FALSE(e.app().quitting());
+  EXPECT_TRUE(e.app().unsaved());
+  // Save from the dialog: the file gets the change, then the editor quits.
+  e.app().request_quit();
+  e.frames(2);
+  e.click_widget("dialog/save");
+  EXPECT_TRUE(e.app().quitting());
+  EXPECT_FALSE(e.app().unsaved());
+  EXPECT_EQ(read_project_file(e.dir() / "T-U.mmproj").constraints.size(), 1u);
+  // Don't save: quits, the file keeps what it had.
+  Driver f("shell-quit-3");
+  const fs::path p3 = copy_tu(f.dir());
+  f.open(p3);
+  f.click_widget("history/undo/0");
+  f.app().request_quit();
+  f.frames(2);
+  f.click_widget("dialog/discard");
+  EXPECT_TRUE(f.app().quitting());
+  EXPECT_EQ(read_project_file(p3).constraints.size(), 2u);
+}
+
+TEST(Shell, CtrlSSavesAndTheTitleKnows) {
+  Driver d("shell-save");
+  const fs::path project = copy_tu(d.dir());
+  d.open(project);
+  d.click_widget("history/undo/1");
+  ASSERT_TRUE(d.app().unsaved());
+  d.key('S', Modifiers{.ctrl = true});
+  EXPECT_FALSE(d.app().unsaved()) << d.app().status();
+  EXPECT_EQ(read_project_file(project).constraints.size(), 1u);
+  // Undoing back past the save is unsaved work again; redoing returns to the saved state.
+  d.key('Z', Modifiers{.ctrl = true});
+  EXPECT_TRUE(d.app().unsaved());
+  d.key('Y', Modifiers{.ctrl = true});
+  EXPECT_FALSE(d.app().unsaved());
+}
+
+TEST(Shell, AutosaveIsOfferedForRecoveryAfterACrash) {
+  fs::path project;
+  fs::path autosave;
+  {
+    Driver d("shell-autosave", /*autosave=*/true);
+    project = copy_tu(d.dir());
+    d.open(project);
+    d.click_widget("history/undo/0");
+    ASSERT_TRUE(d.app().unsaved());
+    autosave = d.app().autosave_path();
+    EXPECT_EQ(autosave, fs::path(project.string() + ".autosave"));
+    d.frames(40);  // more than the 0.5 s autosave interval of the test clock
+    d.idle();
+    ASSERT_TRUE(fs::exists(autosave));
+    EXPECT_EQ(read_project_file(autosave).constraints.size(), 1u);
+    // The Driver goes away without saving or quitting: as after a crash.
+  }
+  ASSERT_TRUE(fs::exists(autosave));
+  EXPECT_EQ(read_project_file(project).constraints.size(), 2u);
+  // Make sure the autosave is the newer file even on coarse file-time clocks.
+  fs::last_write_time(project, fs::last_write_time(autosave) - std::chrono::seconds(5));
+
+  Driver e("shell-autosave-2");
+  e.app().open(project);
+  e.frames(3);
+  ASSERT_TRUE(e.has_widget("dialog/recover"));
+  e.screenshot("recover-dialog.png");
+  e.click_widget("dialog/recover");
+  e.idle();
+  ASSERT_NE(e.app().document(), nullptr);
+  EXPECT_EQ(e.doc().project().constraints.size(), 1u);
+  EXPECT_TRUE(e.app().unsaved());  // recovered work is not saved until the user saves it
+  e.key('S', Modifiers{.ctrl = true});
+  EXPECT_FALSE(e.app().unsaved()) << e.app().status();
+  EXPECT_EQ(read_project_file(project).constraints.size(), 1u);
+  EXPECT_FALSE(fs::exists(autosave));  // saved: the autosave is gone
+}
+
+TEST(Shell, ErrorsOpeningLeaveTheCurrentProject) {
+  Driver d("shell-open-error");
+  d.open(asset("T-U.mmproj"));
+  const std::string before = d.doc().text();
+  std::ofstream(d.dir() / "broken.mmproj") << "{\"format\": \"metamorph-project\", \"version\": 1, \"source\": 3}";
+  d.app().open(d.dir() / "broken.mmproj");
+  d.idle();
+  EXPECT_TRUE(d.app().status_is_error());
+  EXPECT_NE(d.app().status().find("broken.mmproj"), std::string::npos) << d.app().status();
+  EXPECT_EQ(d.doc().text(), before);
+  EXPECT_EQ(d.doc().file().filename(), "T-U.mmproj");
+}
+
+TEST(Shell, PlaceholderViewsAreLabelledAndTheObjectViewComesBack) {
+  Driver d("shell-views");
+  d.open(asset("T-U.mmproj"));
+  EXPECT_TRUE(d.has_widget("viewport/source"));
+  d.app().set_view(ViewKind::kComponent);
+  d.frames(2);
+  EXPECT_FALSE(d.has_widget("viewport/source"));
+  EXPECT_TRUE(d.has_widget("placeholder/back"));
+  d.click_widget("placeholder/back");
+  EXPECT_EQ(d.app().view(), ViewKind::kObject);
+  EXPECT_TRUE(d.has_widget("viewport/source"));
+}
+
+TEST(Shell, TheUiScalesForHiDpi) {
+  float heights[2];
+  for (int i = 0; i < 2; ++i) {
+    Driver d(i == 0 ? "shell-scale-1" : "shell-scale-2", false, i == 0 ? 1.0f : 2.0f);
+    d.open(asset("T-U.mmproj"));
+    heights[i] = d.app().widget_rect("tool/select")->size().y;
+    EXPECT_TRUE(d.frame_has_content());
+  }
+  EXPECT_NEAR(heights[1] / heights[0], 2.0, 0.25);
+}
+
+}  // namespace
+}  // namespace mm::gui::test

@@ -1,0 +1,198 @@
+// The object view's tools, driven through the UI: the pairing validity warning (4.1.5), cut by plane
+// (Algorithm A.1), assign a component (A.2), pass triangles, merge, rename, and refused edits.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "tests/gui/gui_driver.h"
+
+namespace mm::gui::test {
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+
+std::set<std::string> names(const Document& doc, Side side) {
+  std::set<std::string> out;
+  for (const auto& c : doc.model(side).decomposition.components()) out.insert(c.name);
+  return out;
+}
+
+TEST(Tools, APairingThatFailsTheConnectivityCheckWarnsFirst) {
+  Driver d("tools-warning");
+  d.open(asset("T-U.mmproj"));
+  // right-T lies in the leaf of <right, right>, left-U in that of <left, left>: not similar.
+  d.click(d.where(0, "right"));
+  d.click(d.where(1, "left"), Modifiers{.shift = true});
+  d.key(key::kEnter);
+  ASSERT_TRUE(d.view().pending_pairing());
+  EXPECT_NE(d.view().pending_pairing()->warning.find("left"), std::string::npos) << d.view().pending_pairing()->warning;
+  EXPECT_EQ(d.constraints().size(), 2u);  // nothing applied yet
+  d.screenshot("pairing-warning.png");
+  d.click_widget("pairing/cancel");
+  EXPECT_FALSE(d.view().pending_pairing());
+  EXPECT_EQ(d.constraints().size(), 2u);
+  // The user may insist.
+  d.key(key::kEnter);
+  ASSERT_TRUE(d.view().pending_pairing());
+  d.click_widget("pairing/anyway");
+  ASSERT_EQ(d.constraints(), (Rows{{"left", "|", "left"}, {"right", "|", "right"}, {"right", "|", "left"}}));
+
+  // A similar pairing goes through without a question.
+  d.click_widget("history/undo/2");
+  d.click_widget("history/undo/0");
+  d.click(d.where(0, "left"));
+  d.click(d.where(1, "left"), Modifiers{.shift = true});
+  d.key(key::kEnter);
+  EXPECT_FALSE(d.view().pending_pairing());
+  EXPECT_EQ(d.constraints(), (Rows{{"right", "|", "right"}, {"left", "|", "left"}}));
+}
+
+TEST(Tools, CutByDrawingALineWithAPreview) {
+  Driver d("tools-cut");
+  d.open(asset("T-U.mmproj"));
+  d.click_widget("tool/cut");
+  ASSERT_EQ(d.view().tool(), Tool::kCut);
+  // A horizontal line across U's left arm, starting outside the mesh.
+  const glm::dvec2 p = d.where(1, "left");
+  const Rect view = *d.app().widget_rect("viewport/target");
+  d.drag({view.min.x + 4, p.y}, {p.x + 15, p.y});
+  const CutState& cut = d.view().cut();
+  ASSERT_TRUE(cut.active()) << d.app().status();
+  EXPECT_EQ(cut.component, d.id(1, "left"));
+  ASSERT_TRUE(cut.error.empty()) << cut.error;
+  ASSERT_FALSE(cut.computing);
+  EXPECT_GT(cut.above_faces, 0);
+  EXPECT_GT(cut.below_faces, 0);
+  EXPECT_EQ(cut.above_faces + cut.below_faces, 162);
+  // The seed lies on the cutting plane (Algorithm A.1: the plane contains the view rays of the line).
+  EXPECT_NEAR((cut.seed - cut.point).dot(cut.normal), 0, 1e-6);
+  // The preview shows the two parts in the part colours; the project is unchanged.
+  EXPECT_EQ(d.doc().model(Side::kTarget).decomposition.components().size(), 2u);
+  d.screenshot("cut-preview.png");
+
+  // Flip swaps which part holds the crossed triangles.
+  const int above = cut.above_faces;
+  d.click_widget("cut/flip");
+  EXPECT_NE(d.view().cut().above_faces, above);
+  d.click_widget("cut/flip");
+  EXPECT_EQ(d.view().cut().above_faces, above);
+
+  d.key(key::kEnter);
+  EXPECT_FALSE(d.view().cut().active());
+  EXPECT_EQ(names(d.doc(), Side::kTarget), (std::set<std::string>{"left-1", "left-2", "right"}));
+  // The constraint on `left` now names both parts (4.1.4.2).
+  const auto rows = d.constraints();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(std::set<std::string>(rows[0].begin() + 2, rows[0].end()), (std::set<std::string>{"left-1", "left-2"}));
+  d.key('Z', Modifiers{.ctrl = true});
+  EXPECT_EQ(names(d.doc(), Side::kTarget), (std::set<std::string>{"left", "right"}));
+}
+
+TEST(Tools, ALineThatMissesTheComponentIsRefusedInTheStatusBar) {
+  Driver d("tools-cut-miss");
+  d.open(asset("T-U.mmproj"));
+  d.click_widget("tool/cut");
+  const Rect view = *d.app().widget_rect("viewport/target");
+  const std::string before = d.doc().text();
+  d.drag({view.min.x + 5, view.min.y + 40}, {view.min.x + 60, view.min.y + 45});  // the empty corner
+  EXPECT_FALSE(d.view().cut().active());
+  EXPECT_TRUE(d.app().status_is_error());
+  EXPECT_NE(d.app().status().find("does not cross"), std::string::npos) << d.app().status();
+  EXPECT_EQ(d.doc().text(), before);
+}
+
+// Four screen points around a component's visible point, counter-clockwise as the viewer sees them.
+std::vector<glm::dvec2> around(const glm::dvec2& c, double r) {
+  return {c + glm::dvec2(r, 0), c + glm::dvec2(0, -r), c + glm::dvec2(-r, 0), c + glm::dvec2(0, r)};
+}
+
+TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
+  Driver d("tools-assign");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.click_widget("tool/assign");
+  const glm::dvec2 c = d.where(0, "body");
+  const auto points = around(c, 28);
+  const int body_faces = d.doc().model(Side::kSource).decomposition.stats(d.id(0, "body")).triangles;
+  for (size_t i = 0; i < points.size(); ++i) {
+    d.click(points[i]);
+    ASSERT_EQ(d.view().path().picks.size(), i + 1) << "pick " << i << ": " << d.app().status();
+  }
+  // The live preview: legs between the picks and on to the mouse, back to the first pick.
+  d.move(c + glm::dvec2(20, 20));
+  EXPECT_GE(d.view().path().legs.size(), 4u);
+  EXPECT_TRUE(d.view().path().error.empty()) << d.view().path().error;
+  d.screenshot("assign-preview.png");
+  // Clicking the first vertex again closes the loop and makes the component.
+  d.click(points[0]);
+  EXPECT_FALSE(d.view().path().active());
+  ASSERT_TRUE(names(d.doc(), Side::kSource).count("body-part")) << d.app().status();
+  const auto& dec = d.doc().model(Side::kSource).decomposition;
+  const int part = dec.stats(dec.find("body-part")->id).triangles;
+  EXPECT_GT(part, 0);
+  EXPECT_LT(part, body_faces / 2);  // the small region inside the loop
+  EXPECT_EQ(dec.stats(dec.find("body")->id).triangles + part, body_faces);
+  EXPECT_EQ(d.view().side(0).selection, std::vector<ComponentId>{dec.find("body-part")->id});
+}
+
+TEST(Tools, PassTrianglesToTheNeighbour) {
+  Driver d("tools-pass");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.click_widget("tool/pass");
+  const auto& dec = d.doc().model(Side::kSource).decomposition;
+  const int head_before = dec.stats(d.id(0, "head")).triangles;
+  const auto neighbours_before = dec.neighbours(d.id(0, "body"));
+  pass_triangles(d, 0, "body", "head");
+  ASSERT_FALSE(d.app().status_is_error()) << d.app().status();
+  EXPECT_GT(dec.stats(dec.find("head")->id).triangles, head_before);
+  EXPECT_EQ(dec.components().size(), 15u);
+  EXPECT_EQ(dec.neighbours(dec.find("body")->id), neighbours_before);  // the graph does not change
+}
+
+TEST(Tools, MergeRenameAndRecolourThroughThePanels) {
+  Driver d("tools-panels");
+  d.open(asset("cow-triceratops.mmproj"));
+  // Merge body and tail (selected in the components list, shift-click adds).
+  d.click_widget("components/source/body");
+  d.click_widget("components/source/tail", Modifiers{.shift = true});
+  ASSERT_EQ(d.view().side(0).selection.size(), 2u);
+  d.click_widget("merge/source");
+  const auto src = names(d.doc(), Side::kSource);
+  EXPECT_TRUE(src.count("body"));
+  EXPECT_FALSE(src.count("tail"));
+  EXPECT_EQ(src.size(), 14u);
+  // <body, body> separated body from tail: the merge removed it (Algorithm 4.2), with a note.
+  EXPECT_EQ(d.constraints(), (Rows{{"head", "|", "head"}}));
+  ASSERT_EQ(d.app().notes().size(), 1u);
+  d.screenshot("merge-note.png");
+
+  // Rename `head` by typing.
+  d.click_widget("components/source/head");
+  d.click_widget("component/source/name");
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("noggin");
+  d.key(key::kEnter);
+  EXPECT_TRUE(names(d.doc(), Side::kSource).count("noggin")) << d.app().status();
+  // The constraint follows the rename.
+  EXPECT_EQ(d.constraints()[0][0], "noggin");
+
+  // A rename to a name in use is refused in the status bar; the project stays as it was.
+  const std::string before = d.doc().text();
+  d.click_widget("component/source/name");
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("body");
+  d.key(key::kEnter);
+  EXPECT_TRUE(d.app().status_is_error());
+  EXPECT_EQ(d.doc().text(), before);
+
+  // Recolour with a quick colour: the component and its partner take it.
+  d.click_widget("component/source/palette/4");
+  const auto& colours = d.doc().project().source.colours;
+  ASSERT_TRUE(colours.count("noggin"));
+  const glm::vec3 c = palette_colour(4);
+  EXPECT_EQ(colours.at("noggin"), (Colour{c.r, c.g, c.b}));
+  d.frames(2);
+  EXPECT_EQ(d.view().colours().colour[1].at(d.id(1, "head")), c);
+}
+
+}  // namespace
+}  // namespace mm::gui::test
