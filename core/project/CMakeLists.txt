@@ -1,1 +1,3 @@
-target_sources(metamorph_core PRIVATE project.cpp json_reader.cpp document.cpp commands.cpp report.cpp)
+# Every source of the module (several engineers add files here).
+file(GLOB mm_project_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+target_sources(metamorph_core PRIVATE ${mm_project_sources})

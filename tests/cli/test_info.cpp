@@ -95,3 +95,23 @@ TEST(CliDemoAssets, RegeneratesTheShippedFiles) {
   EXPECT_EQ(test::read_text(dir / "T.obj"), test::read_text(test::asset("T.obj")));
   EXPECT_EQ(test::read_text(dir / "U.obj"), test::read_text(test::asset("U.obj")));
 }
+
+TEST(CliCorrespond, TUReport) {
+  const auto r = test::run(test::cli() + " correspond " + quoted(test::asset("T-U.mmproj")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  ASSERT_EQ(j["constraints"].size(), 2u);
+  EXPECT_EQ(j["constraints"][0]["source"], json::array({"left"}));
+  const auto& components = j["correspondence"]["components"];
+  ASSERT_EQ(components.size(), 3u);
+  bool central_null = false;
+  for (const auto& c : components) central_null |= c["source"] == json::array({"central"}) && c["target"].empty();
+  EXPECT_TRUE(central_null);
+}
+
+TEST(CliCorrespond, BrokenProjectExitsOne) {
+  const auto r = test::run(test::cli() + " correspond " + quoted(test::data("broken/no_faces.obj")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_THAT(r.err, HasSubstr("not valid JSON"));
+}
