@@ -1,0 +1,28 @@
+// Independent checks of a meta-mesh against the original surfaces (issue 6, "Checked by"): how far
+// frame 0 is from the source surface and frame 1 from the target surface, and its topology.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/param/meta_mesh.h"
+
+namespace mm {
+
+// Largest distance from `points` to the triangles of `mesh`, found through a uniform grid of the
+// triangles' bounding boxes (exact point-triangle distances in double precision).
+double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh);
+
+struct MetaMeshCheck {
+  int vertices = 0, triangles = 0, genus = 0;
+  bool closed = false, manifold = false;
+  double source_max_distance = 0, target_max_distance = 0;  // relative to each mesh's bounding-box diagonal
+  double source_area = 0, target_area = 0;                  // of frames 0 and 1
+  int degenerate_source = 0, degenerate_target = 0;         // zero-area triangles at frames 0 and 1
+};
+MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const TriMesh& target);
+
+// The meta-mesh's connectivity with the positions of frame f in [0, 1], linearly interpolated.
+TriMesh linear_frame(const MetaMesh& meta, double f);
+
+}  // namespace mm
