@@ -353,10 +353,16 @@ Pick ObjectView::pick_at(int s, const glm::dvec2& window_position) {
   }
   const Ray ray = sides_[s].camera.ray(local, viewport_size(s));
   if (corners.size() == 3) {
-    if (auto t = intersect_triangle(ray, corners[0], corners[1], corners[2]))
+    // Where the ray meets the face; at a silhouette pixel, where it meets the face's plane (still on
+    // the ray, which the cut tool relies on).
+    if (auto t = intersect_triangle(ray, corners[0], corners[1], corners[2])) {
       pick.point = ray.origin + ray.direction * *t;
-    else
-      pick.point = (corners[0] + corners[1] + corners[2]) / 3.0;
+    } else {
+      const glm::dvec3 n = glm::cross(corners[1] - corners[0], corners[2] - corners[0]);
+      const double along = glm::dot(ray.direction, n);
+      pick.point = std::abs(along) > 1e-12 ? ray.origin + ray.direction * (glm::dot(corners[0] - ray.origin, n) / along)
+                                           : (corners[0] + corners[1] + corners[2]) / 3.0;
+    }
   }
   return pick;
 }
@@ -775,7 +781,16 @@ void ObjectView::draw(FrameContext& ctx, const Rect& area) {
   }
 
   const float scale = ctx.ui_scale;
-  const float tools_width = std::round(270 * scale), panel_width = std::round(400 * scale);
+  float tools_width = 270 * scale, panel_width = 400 * scale;
+  // The viewports keep at least half of the width, however large the UI scale.
+  const float panels_max = area.size().x * 0.5f;
+  if (tools_width + panel_width > panels_max) {
+    const float shrink = panels_max / (tools_width + panel_width);
+    tools_width *= shrink;
+    panel_width *= shrink;
+  }
+  tools_width = std::round(tools_width);
+  panel_width = std::round(panel_width);
   Rect tools{area.min, {area.min.x + tools_width, area.max.y}};
   Rect panel{{area.max.x - panel_width, area.min.y}, area.max};
   Rect views{{tools.max.x, area.min.y}, {panel.min.x, area.max.y}};
@@ -1184,13 +1199,11 @@ void ObjectView::draw_selection_tools(FrameContext& ctx) {
     }
     if (!sides_[0].selection.empty() || !sides_[1].selection.empty()) {
       const bool fresh = correspondence_ && correspondence_->revision() == doc.revision();
-      if (!fresh)
-        ImGui::TextDisabled("Finding candidates...");
-      else
-        for (int s = 0; s < 2; ++s)
-          if (!sides_[s].selection.empty())
-            ImGui::TextWrapped("Candidates on the %s: %s", side_label(1 - s),
-                               join_names(doc.model(side_enum(1 - s)).decomposition, sides_[1 - s].candidates).c_str());
+      for (int s = 0; s < 2; ++s)
+        if (!sides_[s].selection.empty())
+          ImGui::TextWrapped(
+              "Candidates on the %s: %s", side_label(1 - s),
+              fresh ? join_names(doc.model(side_enum(1 - s)).decomposition, sides_[1 - s].candidates).c_str() : "...");
     }
   }
   // Editing one selected component, or merging two.
@@ -1232,7 +1245,8 @@ void ObjectView::draw_component_tools(FrameContext& ctx, int s, ComponentId id) 
   section(cat("`", comp->name, "` (", side_label(s), ")").c_str());
   ImGui::PushID(100 + s);
   const ComponentStats stats = dec.stats(id);
-  ImGui::TextDisabled("%d triangles, %d boundaries, genus %d%s", stats.triangles, stats.boundaries, stats.genus,
+  ImGui::TextDisabled("%d triangles, %d %s, genus %d%s", stats.triangles, stats.boundaries,
+                      stats.boundaries == 1 ? "boundary" : "boundaries", stats.genus,
                       stats.pieces > 1 ? cat(", ", stats.pieces, " pieces").c_str() : "");
   if (rename_for_[s] != id) {
     rename_for_[s] = id;
@@ -1267,7 +1281,7 @@ void ObjectView::draw_component_tools(FrameContext& ctx, int s, ComponentId id) 
   // Quick colours: one click, one command.
   for (int i = 0; i < 8; ++i) {
     const glm::vec3 c = palette_colour(i);
-    ImGui::SameLine();
+    if (i > 0) ImGui::SameLine(0, 3 * ctx.ui_scale);
     ImGui::PushID(i);
     if (ImGui::ColorButton("##quick", im_colour(c), ImGuiColorEditFlags_NoTooltip,
                            ImVec2(ImGui::GetFrameHeight() * 0.8f, ImGui::GetFrameHeight())))
@@ -1323,12 +1337,16 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
     }
   }
 
-  section("Complete correspondence (G_st)");
+  // The progress indicator sits on the header line, so that the layout does not jump.
+  ImGui::Spacing();
+  ImGui::TextColored(ImVec4(0.62f, 0.75f, 0.95f, 1.0f), "Complete correspondence (G_st)");
   const bool fresh = correspondence_ && correspondence_->revision() == doc.revision();
   if (!fresh) {
     const char spinner[] = "|/-\\";
-    ImGui::TextDisabled("Deducing... %c", spinner[static_cast<int>(ctx.time * 8) % 4]);
+    ImGui::SameLine();
+    ImGui::TextDisabled("updating %c", spinner[static_cast<int>(ctx.time * 8) % 4]);
   }
+  ImGui::Separator();
   if (correspondence_) {
     for (const auto& p : correspondence_->problems()) error_text(p);
     if (ImGui::BeginTable("##gst", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {

@@ -98,8 +98,9 @@ void Driver::drag(const glm::dvec2& from, const glm::dvec2& to, MouseButton butt
 }
 
 void Driver::key(int code, Modifiers mods) {
+  // The modifiers are released with the key.
   app_->inject(InputEvent::key_event(code, true, mods));
-  app_->inject(InputEvent::key_event(code, false, mods));
+  app_->inject(InputEvent::key_event(code, false));
   idle();
 }
 
@@ -115,6 +116,8 @@ bool Driver::has_widget(const std::string& name) const {
 void Driver::click_widget(const std::string& name, Modifiers mods) {
   auto rect = app_->widget_rect(name);
   ASSERT_TRUE(rect) << "no widget called " << name << " in the last frame";
+  const auto status = app_->widget_rect("status");
+  ASSERT_TRUE(!status || rect->centre().y < status->min.y - 2) << name << " is scrolled out of its panel";
   click(glm::dvec2(rect->centre()), mods);
 }
 

@@ -24,6 +24,18 @@ int spread_around(const Driver& d, const glm::dvec2& p, int half = 6) {
   return hi - lo;
 }
 
+// The brightest pixel in a small square around a point: on a striped (null) component, a light
+// stripe.
+Rgb brightest_around(const Driver& d, const glm::dvec2& p, int half = 4) {
+  Rgb best{0, 0, 0};
+  for (int dy = -half; dy <= half; ++dy)
+    for (int dx = -half; dx <= half; ++dx) {
+      const Rgb c = d.pixel(p + glm::dvec2(dx, dy));
+      if (c[0] + c[1] + c[2] > best[0] + best[1] + best[2]) best = c;
+    }
+  return best;
+}
+
 const DeducedPair* pair_with_source(const Correspondence& c, ComponentId id) {
   for (const auto& p : c.pairs())
     if (p.source.size() == 1 && p.source[0] == id) return &p;
@@ -59,11 +71,12 @@ TEST(Demos, TUOpensAsFig68PairsByClickingAndUndoesFromTheHistory) {
   d.click_widget("history/undo/0");
   ASSERT_EQ(d.constraints(), (Rows{{"right", "|", "right"}}));
 
-  // Click left-T: it is selected and drawn highlighted; its candidate on the target blinks.
-  const Rgb before = d.pixel(t_left);
+  // Click left-T (now paired with nothing, so striped): it is selected and drawn highlighted; its
+  // candidate on the target blinks.
+  const Rgb before = brightest_around(d, t_left);
   d.click(t_left);
   ASSERT_EQ(d.view().side(0).selection, std::vector<ComponentId>{d.id(0, "left")});
-  const Rgb selected = d.pixel(t_left);
+  const Rgb selected = brightest_around(d, t_left);
   EXPECT_GT(distance(before, selected), 40);
   EXPECT_LT(chroma_distance(selected, kHighlight), chroma_distance(before, kHighlight));
   EXPECT_EQ(d.view().side(1).candidates, std::vector<ComponentId>{d.id(1, "left")});
@@ -102,10 +115,10 @@ TEST(Demos, CowTriceratopsOpensTheSameWay) {
 
   // Pair the tails by clicking.
   const glm::dvec2 cow_tail = d.where(0, "tail");
-  const Rgb before = d.pixel(cow_tail);
+  const Rgb before = brightest_around(d, cow_tail, 2);
   d.click(cow_tail);
   ASSERT_EQ(d.view().side(0).selection, std::vector<ComponentId>{d.id(0, "tail")});
-  EXPECT_GT(distance(before, d.pixel(cow_tail)), 40);
+  EXPECT_GT(distance(before, brightest_around(d, cow_tail, 2)), 40);
   d.click(d.where(1, "tail"), Modifiers{.shift = true});
   d.key(key::kEnter);
   ASSERT_EQ(d.constraints(), (Rows{{"body", "|", "body"}, {"head", "|", "head"}, {"tail", "|", "tail"}}));

@@ -101,9 +101,12 @@ TEST(Tools, ALineThatMissesTheComponentIsRefusedInTheStatusBar) {
   EXPECT_EQ(d.doc().text(), before);
 }
 
-// Four screen points around a component's visible point, counter-clockwise as the viewer sees them.
-std::vector<glm::dvec2> around(const glm::dvec2& c, double r) {
-  return {c + glm::dvec2(r, 0), c + glm::dvec2(0, -r), c + glm::dvec2(-r, 0), c + glm::dvec2(0, r)};
+// Screen points on a circle around a point, counter-clockwise as the viewer sees them (y is down).
+std::vector<glm::dvec2> around(const glm::dvec2& c, double r, int n) {
+  std::vector<glm::dvec2> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(c + r * glm::dvec2(std::cos(2 * M_PI * i / n), -std::sin(2 * M_PI * i / n)));
+  return out;
 }
 
 TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
@@ -111,7 +114,7 @@ TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
   d.open(asset("cow-triceratops.mmproj"));
   d.click_widget("tool/assign");
   const glm::dvec2 c = d.where(0, "body");
-  const auto points = around(c, 28);
+  const auto points = around(c, 40, 6);
   const int body_faces = d.doc().model(Side::kSource).decomposition.stats(d.id(0, "body")).triangles;
   for (size_t i = 0; i < points.size(); ++i) {
     d.click(points[i]);
@@ -119,7 +122,7 @@ TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
   }
   // The live preview: legs between the picks and on to the mouse, back to the first pick.
   d.move(c + glm::dvec2(20, 20));
-  EXPECT_GE(d.view().path().legs.size(), 4u);
+  EXPECT_GE(d.view().path().legs.size(), 6u);
   EXPECT_TRUE(d.view().path().error.empty()) << d.view().path().error;
   d.screenshot("assign-preview.png");
   // Clicking the first vertex again closes the loop and makes the component.
@@ -151,9 +154,9 @@ TEST(Tools, PassTrianglesToTheNeighbour) {
 TEST(Tools, MergeRenameAndRecolourThroughThePanels) {
   Driver d("tools-panels");
   d.open(asset("cow-triceratops.mmproj"));
-  // Merge body and tail (selected in the components list, shift-click adds).
-  d.click_widget("components/source/body");
-  d.click_widget("components/source/tail", Modifiers{.shift = true});
+  // Merge body and tail (click, shift-click).
+  d.click(d.where(0, "body"));
+  d.click(d.where(0, "tail"), Modifiers{.shift = true});
   ASSERT_EQ(d.view().side(0).selection.size(), 2u);
   d.click_widget("merge/source");
   const auto src = names(d.doc(), Side::kSource);
@@ -166,7 +169,7 @@ TEST(Tools, MergeRenameAndRecolourThroughThePanels) {
   d.screenshot("merge-note.png");
 
   // Rename `head` by typing.
-  d.click_widget("components/source/head");
+  d.click(d.where(0, "head"));
   d.click_widget("component/source/name");
   d.key('A', Modifiers{.ctrl = true});
   d.type("noggin");

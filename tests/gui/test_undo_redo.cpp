@@ -67,7 +67,10 @@ TEST(UndoRedo, EveryCommandOfTheObjectViewRoundTrips) {
   // Assign a component on U's right arm.
   d.click_widget("tool/assign");
   const glm::dvec2 c = d.where(1, "right");
-  for (const glm::dvec2& q : {c + glm::dvec2(14, 0), c + glm::dvec2(0, -14), c + glm::dvec2(-14, 0)}) d.click(q);
+  for (int i = 0; i < 5; ++i) {
+    d.click(c + 32.0 * glm::dvec2(std::cos(2 * M_PI * i / 5), -std::sin(2 * M_PI * i / 5)));
+    ASSERT_EQ(d.view().path().picks.size(), size_t(i + 1)) << d.app().status();
+  }
   d.key(key::kEnter);
   ASSERT_TRUE(d.doc().model(Side::kTarget).decomposition.find("right-part")) << d.app().status();
 
