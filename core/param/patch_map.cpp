@@ -199,20 +199,47 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
       std::array<int, 3> rv;
       int k = 0;
       for (auto v : m.fv_range(f)) rv[k++] = v.idx();
-      bool split = false;
-      for (int e = 0; e < 3 && !split; ++e) {
+      // The triangle's boundary with the inserted points, and the edges that have some.
+      std::vector<int> polygon;
+      int split_edges = 0, split = -1;
+      for (int e = 0; e < 3; ++e) {
+        polygon.push_back(map_of.at(rv[e]));
         auto it = inserted.find({rv[e], rv[(e + 1) % 3]});
         if (it == inserted.end()) continue;
-        split = true;
-        const int a = map_of.at(rv[e]), b = map_of.at(rv[(e + 1) % 3]), c = map_of.at(rv[(e + 2) % 3]);
-        int prev = a;
-        for (int q : it->second) {
-          out.map.triangles.push_back({prev, q, c});
-          prev = q;
-        }
-        out.map.triangles.push_back({prev, b, c});
+        polygon.insert(polygon.end(), it->second.begin(), it->second.end());
+        ++split_edges;
+        split = e;
       }
-      if (!split) out.map.triangles.push_back({map_of.at(rv[0]), map_of.at(rv[1]), map_of.at(rv[2])});
+      if (split_edges == 0) {
+        out.map.triangles.push_back({polygon[0], polygon[1], polygon[2]});
+        continue;
+      }
+      // With one split edge, fan from the opposite corner (it may be inside the disk). With more,
+      // every corner lies on a split edge, and a fan from it would make triangles whose three points
+      // lie on one edge of the surface (zero area in 3D although not in the map); fan from a new
+      // point at the triangle's centroid instead. All three corners are then boundary points on the
+      // circle, so the polygon is convex and contains the centroid.
+      if (split_edges == 1) {
+        const int apex = map_of.at(rv[(split + 2) % 3]);
+        std::rotate(polygon.begin(), std::find(polygon.begin(), polygon.end(), apex), polygon.end());
+        for (size_t i = 1; i + 1 < polygon.size(); ++i) out.map.triangles.push_back({polygon[0], polygon[i], polygon[i + 1]});
+        continue;
+      }
+      Eigen::Vector3d centre3 = Eigen::Vector3d::Zero();
+      double cx = 0, cy = 0;
+      for (int e = 0; e < 3; ++e) {
+        const int mv = map_of.at(rv[e]);
+        centre3 += out.position[mv] / 3.0;
+        cx += static_cast<double>(out.map.points[mv].x) / 3.0;
+        cy += static_cast<double>(out.map.points[mv].y) / 3.0;
+      }
+      const int centre = static_cast<int>(out.map.points.size());
+      out.map.points.push_back({static_cast<int64_t>(std::llround(cx)), static_cast<int64_t>(std::llround(cy))});
+      out.position.push_back(centre3);
+      out.region_vertex.push_back(-1);
+      out.boundary_point.push_back(-1);
+      for (size_t i = 0; i < polygon.size(); ++i)
+        out.map.triangles.push_back({centre, polygon[i], polygon[(i + 1) % polygon.size()]});
     }
   };
 
