@@ -25,7 +25,8 @@ VertexHandle nearest(const TriMesh& m, const Eigen::Vector3d& p) {
 
 std::vector<VertexHandle> loop_of(const Decomposition& d, ComponentId c) {
   std::vector<VertexHandle> out;
-  for (auto h : d.boundary_loops(c).at(0).halfedges) out.push_back(d.mesh().from_vertex_handle(h));
+  const auto loops = d.boundary_loops(c);
+  for (auto h : loops.at(0).halfedges) out.push_back(d.mesh().from_vertex_handle(h));
   return out;
 }
 
