@@ -123,18 +123,22 @@ App::~App() {
   ImGui::DestroyContext(imgui_);
 }
 
-void App::setup_imgui_style(float scale) {
+void App::setup_imgui_style(float scale, float pixel_scale) {
+  // Fonts are rasterised at device resolution (scale x pixel_scale) and drawn at 1 / pixel_scale,
+  // so that they stay sharp where the framebuffer has more pixels than the window (macOS, Wayland).
   ImGuiIO& io = ImGui::GetIO();
   io.Fonts->Clear();
   ImFont* font = nullptr;
   std::error_code ec;
+  const float raster = scale * pixel_scale;
   if (options_.load_system_font && fs::exists(kSystemFont, ec))
-    font = io.Fonts->AddFontFromFileTTF(kSystemFont, std::round(15 * scale));
+    font = io.Fonts->AddFontFromFileTTF(kSystemFont, std::round(15 * raster));
   if (!font) {
     ImFontConfig config;
-    config.SizePixels = std::round(13 * scale);
+    config.SizePixels = std::round(13 * raster);
     io.Fonts->AddFontDefault(&config);
   }
+  io.FontGlobalScale = 1.0f / pixel_scale;
   ImGui_ImplOpenGL3_DestroyFontsTexture();
   ImGui_ImplOpenGL3_CreateFontsTexture();
 
@@ -153,6 +157,7 @@ void App::setup_imgui_style(float scale) {
   style.ScaleAllSizes(scale);
   ImGui::GetStyle() = style;
   font_scale_ = scale;
+  font_pixel_scale_ = pixel_scale;
 }
 
 void App::message(const std::string& text) {
@@ -456,17 +461,21 @@ void App::step() {
   make_current();
 
   feed_input();
-  const float scale = options_.ui_scale > 0 ? options_.ui_scale : window_->content_scale();
-  if (scale != font_scale_) setup_imgui_style(scale);
-  ui_scale_ = scale;
   const Size ws = window_->window_size(), fb = window_->framebuffer_size();
-  pixel_scale_ = ws.width > 0 ? float(fb.width) / float(ws.width) : 1.0f;
+  pixel_scale_ = ws.width > 0 && fb.width > 0 ? float(fb.width) / float(ws.width) : 1.0f;
+  // HiDPI: the monitor's content scale, less what the framebuffer scale already provides (on X11 and
+  // Windows windows grow in logical pixels: UI scale = content scale; on macOS and Wayland the
+  // framebuffer is denser instead: UI scale 1, pixel scale 2).
+  const float scale =
+      options_.ui_scale > 0 ? options_.ui_scale : std::max(0.5f, window_->content_scale() / pixel_scale_);
+  ui_scale_ = scale;
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(std::max(ws.width, 1)), float(std::max(ws.height, 1)));
   io.DisplayFramebufferScale = ImVec2(pixel_scale_, ws.height > 0 ? float(fb.height) / float(ws.height) : 1.0f);
   io.DeltaTime = static_cast<float>(dt);
 
-  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplOpenGL3_NewFrame();  // creates the backend's objects on the first frame
+  if (scale != font_scale_ || pixel_scale_ != font_pixel_scale_) setup_imgui_style(scale, pixel_scale_);
   ImGui::NewFrame();
   probes_.clear();
   draw_ui();

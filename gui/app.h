@@ -132,7 +132,7 @@ class App {
   void message(const std::string& text);
   void error(const std::string& text);
   void update_title();
-  void setup_imgui_style(float scale);
+  void setup_imgui_style(float scale, float pixel_scale);
 
   AppOptions options_;
   std::unique_ptr<Window> window_;
@@ -160,7 +160,7 @@ class App {
   double last_autosave_ = 0;
   double time_ = 0;
   std::chrono::steady_clock::time_point start_, last_frame_;
-  float ui_scale_ = 1, pixel_scale_ = 1, font_scale_ = 0;
+  float ui_scale_ = 1, pixel_scale_ = 1, font_scale_ = 0, font_pixel_scale_ = 0;
   std::uint64_t shown_revision_ = ~std::uint64_t{0};
 
   // Dialog state.

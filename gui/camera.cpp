@@ -7,18 +7,39 @@
 namespace mm::gui {
 
 void ArcballCamera::frame(const glm::dvec3& lo, const glm::dvec3& hi, double aspect) {
+  std::vector<glm::dvec3> corners;
+  for (int i = 0; i < 8; ++i) corners.emplace_back((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+  frame(corners, aspect);
+}
+
+void ArcballCamera::frame(const std::vector<glm::dvec3>& points, double aspect) {
+  if (points.empty()) return;
+  glm::dvec3 lo = points[0], hi = points[0];
+  for (const auto& p : points) lo = glm::min(lo, p), hi = glm::max(hi, p);
   centre_ = (lo + hi) * 0.5;
   radius_ = std::max(glm::length(hi - lo) * 0.5, 1e-9);
   target_ = centre_;
-  // The distance at which every corner of the box lies inside both fields of view, with a margin.
   const double tan_y = std::tan(fov_y_ / 2), tan_x = tan_y * (aspect > 0 ? aspect : 1.0);
-  double distance = 0;
-  for (int i = 0; i < 8; ++i) {
-    const glm::dvec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
-    const glm::dvec3 c = rotation_ * (corner - centre_);  // camera axes, relative to the target
-    distance = std::max({distance, c.z + std::abs(c.x) / tan_x, c.z + std::abs(c.y) / tan_y});
+  const glm::dquat to_world = glm::conjugate(rotation_);
+  // The distance at which every point lies inside both fields of view; then the target moves to
+  // the middle of the points' projection, and the distance is found again.
+  for (int pass = 0; pass < 3; ++pass) {
+    double distance = 0;
+    for (const auto& p : points) {
+      const glm::dvec3 c = rotation_ * (p - target_);  // camera axes, relative to the target
+      distance = std::max({distance, c.z + std::abs(c.x) / tan_x, c.z + std::abs(c.y) / tan_y});
+    }
+    distance_ = std::max(distance * 1.04, radius_ * 0.2);
+    if (pass == 2) break;
+    double min_u = 1e300, max_u = -1e300, min_v = 1e300, max_v = -1e300;
+    for (const auto& p : points) {
+      const glm::dvec3 c = rotation_ * (p - target_);
+      const double depth = std::max(distance_ - c.z, 1e-9);
+      min_u = std::min(min_u, c.x / depth), max_u = std::max(max_u, c.x / depth);
+      min_v = std::min(min_v, c.y / depth), max_v = std::max(max_v, c.y / depth);
+    }
+    target_ += to_world * glm::dvec3((min_u + max_u) / 2 * distance_, (min_v + max_v) / 2 * distance_, 0);
   }
-  distance_ = std::max(distance * 1.08, radius_ * 0.2);
 }
 
 void ArcballCamera::reset_orientation() {

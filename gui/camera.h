@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <optional>
+#include <vector>
 
 namespace mm::gui {
 
@@ -24,6 +25,9 @@ class ArcballCamera {
   // Centres the view on a bounding box and moves back until its corners fit a viewport of the
   // given aspect ratio (width / height), keeping the orientation.
   void frame(const glm::dvec3& lo, const glm::dvec3& hi, double aspect = 1);
+  // The same for a point set (a mesh's vertices): the view is centred on the points' projection
+  // and moved back until all of them fit, so that the shape fills the viewport.
+  void frame(const std::vector<glm::dvec3>& points, double aspect = 1);
   // The default orientation: a three-quarter view from the front (+z), y up, turned 30 degrees
   // about y and tilted 15 degrees down, so that depth reads at a glance.
   void reset_orientation();

@@ -300,11 +300,18 @@ void ObjectView::camera_changed(int s) {
   if (display_.link_cameras) sides_[1 - s].camera.follow(sides_[s].camera);
 }
 
+void ObjectView::frame_side(int s) {
+  const SideData& d = *data_[s];
+  if (!d.mesh) return;
+  std::vector<glm::dvec3> points;
+  points.reserve(d.mesh->n_vertices());
+  for (auto v : d.mesh->vertices()) points.push_back(to_glm(d.mesh->point(v)));
+  const glm::dvec2 vp = viewport_size(s);
+  sides_[s].camera.frame(points, vp.x / vp.y);
+}
+
 void ObjectView::frame_all() {
-  for (int s = 0; s < 2; ++s) {
-    const glm::dvec2 vp = viewport_size(s);
-    sides_[s].camera.frame(data_[s]->lo, data_[s]->hi, vp.x / vp.y);
-  }
+  for (int s = 0; s < 2; ++s) frame_side(s);
 }
 
 void ObjectView::ensure_ids(int s) {
@@ -419,7 +426,8 @@ std::vector<glm::vec4> ObjectView::styles(int s, double time) const {
     if (auto it = colours_.colour[s].find(id); it != colours_.colour[s].end()) c = it->second;
     if (colour_preview_.side == s && colour_preview_.id == id) c = colour_preview_.colour;
     int flags = colours_.null[s].count(id) ? MeshGpu::kNull : 0;
-    if (selected.count(id))
+    const bool editing = path_.side == s && path_.component == id && (tool_ == Tool::kAssign || tool_ == Tool::kPass);
+    if (selected.count(id) && !editing)
       c = selected_colour(c);
     else if (candidates.count(id) && display_.blink)
       c = blink_colour(c, phase);
@@ -820,7 +828,7 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
   const glm::vec2 size = st.rect.size();
   if (size.x < 4 || size.y < 4) return;
   if (d.frame_pending) {
-    st.camera.frame(d.lo, d.hi, double(size.x) / size.y);
+    frame_side(s);
     d.frame_pending = false;
     if (display_.link_cameras && s == kTargetSide) st.camera.follow(sides_[kSourceSide].camera);
   }
@@ -1121,7 +1129,8 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
       ImGui::Text("part 1: %d triangles, part 2: %d", cut_.above_faces, cut_.below_faces);
     error_text(cut_.error);
     ImGui::BeginDisabled(cut_.computing || !cut_.error.empty());
-    if (ImGui::Button("Apply cut (Enter)")) apply_cut(ctx);
+    if (ImGui::Button("Apply cut")) apply_cut(ctx);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Enter");
     probe(ctx, "cut/apply");
     ImGui::EndDisabled();
     ImGui::SameLine();
@@ -1138,8 +1147,8 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
     const Decomposition& dec = ctx.doc->model(side_enum(path_.side)).decomposition;
     const Component* comp = dec.find(path_.component);
     section(tool_ == Tool::kAssign ? "New component" : "Passing triangles");
-    ImGui::Text("In `%s` (%s): %zu vertices picked", comp ? comp->name.c_str() : "?", side_label(path_.side),
-                path_.picks.size());
+    ImGui::TextWrapped("In `%s` (%s): %zu vertices picked", comp ? comp->name.c_str() : "?", side_label(path_.side),
+                       path_.picks.size());
     if (tool_ == Tool::kAssign) {
       ImGui::PushItemWidth(-ImGui::GetFontSize() * 4.5f);
       ImGui::InputText("inside", &path_.inside);
@@ -1149,10 +1158,12 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
       ImGui::PopItemWidth();
     }
     error_text(path_.error);
-    if (ImGui::Button("Apply (Enter)")) apply_path(ctx);
+    if (ImGui::Button("Apply")) apply_path(ctx);
     probe(ctx, "path/apply");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Enter; for a loop, clicking the first vertex again");
     ImGui::SameLine();
     if (ImGui::Button("Undo pick") && !path_.picks.empty()) path_.picks.pop_back();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Backspace");
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) path_ = PathState{};
   }
@@ -1168,7 +1179,10 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
   ImGui::Checkbox("Blink candidates", &display_.blink);
   if (ImGui::Checkbox("Link cameras", &display_.link_cameras) && display_.link_cameras)
     sides_[kTargetSide].camera.follow(sides_[kSourceSide].camera);
+  probe(ctx, "display/link");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Rotating, panning or zooming one view moves the other the same way");
   if (ImGui::Button("Frame all (F)")) frame_all();
+  probe(ctx, "display/frame");
   ImGui::SameLine();
   if (ImGui::Button("Reset views")) {
     for (auto& s : sides_) s.camera.reset_orientation();
@@ -1245,9 +1259,9 @@ void ObjectView::draw_component_tools(FrameContext& ctx, int s, ComponentId id) 
   section(cat("`", comp->name, "` (", side_label(s), ")").c_str());
   ImGui::PushID(100 + s);
   const ComponentStats stats = dec.stats(id);
-  ImGui::TextDisabled("%d triangles, %d %s, genus %d%s", stats.triangles, stats.boundaries,
-                      stats.boundaries == 1 ? "boundary" : "boundaries", stats.genus,
-                      stats.pieces > 1 ? cat(", ", stats.pieces, " pieces").c_str() : "");
+  help(cat(stats.triangles, " triangles, ", stats.boundaries, stats.boundaries == 1 ? " boundary" : " boundaries",
+           ", genus ", stats.genus, stats.pieces > 1 ? cat(", ", stats.pieces, " pieces") : std::string())
+           .c_str());
   if (rename_for_[s] != id) {
     rename_for_[s] = id;
     rename_field_[s] = comp->name;

@@ -161,6 +161,7 @@ class ObjectView {
   void apply_path(FrameContext& ctx);
   void apply_cut(FrameContext& ctx);
   void camera_changed(int side);
+  void frame_side(int side);
   void ensure_ids(int side);
   std::vector<glm::vec4> styles(int side, double time) const;
   glm::dvec2 viewport_size(int side) const;

@@ -197,5 +197,50 @@ TEST(Tools, MergeRenameAndRecolourThroughThePanels) {
   EXPECT_EQ(d.view().colours().colour[1].at(d.id(1, "head")), c);
 }
 
+TEST(Tools, NavigateRotatePanZoomFrameAndLinkTheCameras) {
+  Driver d("tools-navigate");
+  d.open(asset("T-U.mmproj"));
+  const Rect view = *d.app().widget_rect("viewport/source");
+  const glm::dvec2 c(view.centre());
+  const ArcballCamera& source = d.view().side(0).camera;
+  const ArcballCamera& target = d.view().side(1).camera;
+  const ArcballCamera target_before = target;
+  const glm::dquat q0 = source.rotation();
+  const double distance0 = source.distance();
+  const std::string text = d.doc().text();
+
+  // Left-drag rotates (and is not a click: nothing is selected, the project is unchanged).
+  d.drag(c, c + glm::dvec2(90, 30));
+  EXPECT_LT(std::abs(glm::dot(q0, source.rotation())), 0.995);
+  EXPECT_NEAR(source.distance(), distance0, 1e-9);
+  EXPECT_TRUE(d.view().side(0).selection.empty());
+  EXPECT_EQ(d.doc().text(), text);
+  EXPECT_TRUE(target.same_view(target_before));  // not linked yet
+  // Middle-drag pans, the wheel zooms.
+  const glm::dvec3 t0 = source.target();
+  d.drag(c, c + glm::dvec2(40, 0), MouseButton::kMiddle);
+  EXPECT_GT(glm::length(source.target() - t0), 1e-3);
+  d.move(c);
+  d.app().inject(InputEvent::scroll(0, 2));
+  d.idle();
+  EXPECT_LT(source.distance(), distance0 * 0.9);
+  // F frames the meshes again: every vertex of T is inside its viewport.
+  d.key('F');
+  const auto& mesh = d.doc().model(Side::kSource).decomposition.mesh();
+  for (auto v : mesh.vertices()) {
+    const auto p = d.view().project(0, mm::to_eigen(mesh.point(v)));
+    ASSERT_TRUE(p);
+    EXPECT_GE(p->x, 0);
+    EXPECT_LE(p->x, view.size().x);
+    EXPECT_GE(p->y, 0);
+    EXPECT_LE(p->y, view.size().y);
+  }
+  // Linked cameras turn together.
+  d.click_widget("display/link");
+  ASSERT_TRUE(d.view().display().link_cameras);
+  d.drag(c, c + glm::dvec2(-60, 40));
+  EXPECT_NEAR(std::abs(glm::dot(source.rotation(), target.rotation())), 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace mm::gui::test
