@@ -152,6 +152,7 @@ void App::setup_imgui_style(float scale, float pixel_scale) {
   style.ItemSpacing = ImVec2(8, 6);
   style.WindowPadding = ImVec2(10, 8);
   style.Colors[ImGuiCol_WindowBg] = ImVec4(0.11f, 0.12f, 0.14f, 1.0f);
+  style.Colors[ImGuiCol_PopupBg] = ImVec4(0.13f, 0.14f, 0.16f, 1.0f);  // opaque over the 3D views
   style.Colors[ImGuiCol_MenuBarBg] = ImVec4(0.16f, 0.17f, 0.20f, 1.0f);
   style.Colors[ImGuiCol_TitleBg] = style.Colors[ImGuiCol_TitleBgActive] = ImVec4(0.16f, 0.19f, 0.25f, 1.0f);
   style.ScaleAllSizes(scale);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mm::gui {
 
@@ -30,7 +31,7 @@ glm::vec3 hsv(double h, double s, double v) {
 }  // namespace
 
 glm::vec3 palette_colour(int index) {
-  static const glm::vec3 palette[] = {
+  static const glm::vec3 palette[kPaletteSize] = {
       {0.89f, 0.40f, 0.33f},  // coral
       {0.33f, 0.60f, 0.87f},  // sky blue
       {0.45f, 0.75f, 0.40f},  // green
@@ -41,25 +42,51 @@ glm::vec3 palette_colour(int index) {
       {0.66f, 0.56f, 0.40f},  // tan
       {0.52f, 0.58f, 0.95f},  // periwinkle
       {0.68f, 0.78f, 0.36f},  // lime
-      {0.60f, 0.38f, 0.34f},  // brick
+      {0.62f, 0.36f, 0.33f},  // brick
       {0.45f, 0.49f, 0.68f},  // slate
+      {0.55f, 0.85f, 0.65f},  // mint
+      {0.60f, 0.38f, 0.62f},  // plum
+      {0.86f, 0.74f, 0.58f},  // sand
+      {0.38f, 0.60f, 0.68f},  // steel
   };
-  constexpr int n = sizeof(palette) / sizeof(palette[0]);
   if (index < 0) index = -index;
-  if (index < n) return palette[index];
-  return hsv(0.07 + (index - n) * 0.381966, 0.55, 0.85);
+  if (index < kPaletteSize) return palette[index];
+  return hsv(0.55 + (index - kPaletteSize) * 0.381966, 0.5, 0.85);
+}
+
+void choose_palette(const std::array<std::vector<int>, 2>& components,
+                    const std::function<std::vector<int>(int side, int id)>& neighbours,
+                    std::array<std::map<int, int>, 2>& palette) {
+  std::map<int, int> usage;
+  for (int s = 0; s < 2; ++s)
+    for (int id : components[s])
+      if (auto it = palette[s].find(id); it != palette[s].end()) ++usage[it->second];
+  const int total = static_cast<int>(components[0].size() + components[1].size());
+  const int choices = std::max(kPaletteSize, total);
+  for (int s = 0; s < 2; ++s)
+    for (int id : components[s]) {
+      if (palette[s].count(id)) continue;
+      std::set<int> taken;
+      for (int n : neighbours(s, id))
+        if (auto it = palette[s].find(n); it != palette[s].end()) taken.insert(it->second);
+      int best = 0;
+      long best_cost = std::numeric_limits<long>::max();
+      for (int i = 0; i < choices; ++i) {
+        const long cost = (taken.count(i) ? 1000000L : 0L) + usage[i] * 1000L + i;
+        if (cost < best_cost) best_cost = cost, best = i;
+      }
+      palette[s][id] = best;
+      ++usage[best];
+    }
 }
 
 ComponentColours assign_colours(const ColourInput& input) {
   ComponentColours out;
-  std::array<std::map<int, int>, 2> position;
-  for (int s = 0; s < 2; ++s)
-    for (size_t i = 0; i < input.components[s].size(); ++i) position[s][input.components[s][i]] = static_cast<int>(i);
-  const int source_count = static_cast<int>(input.components[0].size());
+  std::array<std::set<int>, 2> exists;
+  for (int s = 0; s < 2; ++s) exists[s].insert(input.components[s].begin(), input.components[s].end());
   auto palette_of = [&](int side, int id) {
-    auto it = position[side].find(id);
-    const int index = it == position[side].end() ? 0 : it->second;
-    return palette_colour(side == 0 ? index : source_count + index);
+    auto it = input.palette[side].find(id);
+    return palette_colour(it != input.palette[side].end() ? it->second : id + side * kPaletteSize / 2);
   };
   auto user = [&](int side, int id) -> const glm::vec3* {
     auto it = input.user[side].find(id);
@@ -73,7 +100,7 @@ ComponentColours assign_colours(const ColourInput& input) {
       std::array<std::vector<int>, 2> live;
       for (int s = 0; s < 2; ++s)
         for (int id : *members[s])
-          if (position[s].count(id)) live[s].push_back(id);
+          if (exists[s].count(id)) live[s].push_back(id);
       if (live[0].empty() && live[1].empty()) continue;
       glm::vec3 node = live[0].empty() ? palette_of(1, live[1].front()) : palette_of(0, live[0].front());
       const glm::vec3* node_user = nullptr;

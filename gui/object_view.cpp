@@ -192,6 +192,7 @@ void ObjectView::document_replaced(const Document* doc) {
   correspondence_requested_ = ~std::uint64_t{0};
   colour_preview_ = ColourPreview{};
   rename_for_ = {-1, -1};
+  palette_ = {};
   if (doc) document_changed(*doc);
 }
 
@@ -778,9 +779,14 @@ void ObjectView::draw(FrameContext& ctx, const Rect& area) {
   // Colours: from the latest finished correspondence and the project's user colours.
   if (ctx.doc) {
     ColourInput in;
+    for (int s = 0; s < 2; ++s)
+      for (const auto& c : ctx.doc->model(side_enum(s)).decomposition.components()) in.components[s].push_back(c.id);
+    choose_palette(
+        in.components, [&](int s, int id) { return ctx.doc->model(side_enum(s)).decomposition.neighbours(id); },
+        palette_);
+    in.palette = palette_;
     for (int s = 0; s < 2; ++s) {
       const Decomposition& dec = ctx.doc->model(side_enum(s)).decomposition;
-      for (const auto& c : dec.components()) in.components[s].push_back(c.id);
       for (const auto& [name, colour] : ctx.doc->project().mesh(side_enum(s)).colours)
         if (const Component* c = dec.find(name)) in.user[s][c->id] = glm::vec3(colour[0], colour[1], colour[2]);
     }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -180,6 +181,7 @@ class ObjectView {
   std::shared_ptr<const Correspondence> correspondence_;
   std::uint64_t correspondence_requested_ = ~std::uint64_t{0};
   ComponentColours colours_;
+  std::array<std::map<ComponentId, int>, 2> palette_;  // palette entry per component (view state)
   // Colour being dragged in the colour editor (view state until the gesture ends: STYLE.md §7).
   struct ColourPreview {
     int side = -1;
