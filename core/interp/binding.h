@@ -1,0 +1,116 @@
+// Vertex binding (thesis 5.4.2, 5.4.3): a vertex's position relative to a meta-bone, as the relative
+// length `ratio` of its skeletal point along the bone and its local coordinates in the frame at that
+// point, and back.
+//
+// Single binding (Algorithms 5.1, 5.2): the skeletal point p is the point of the bone nearest to the
+// vertex; the frame at p is the frame of p's segment translated along the segment's X axis; at an
+// intermediate frame the ratio and the local coordinates are interpolated and the vertex is placed
+// from the bone's pose at that frame.
+// Double binding (Algorithms 5.3, 5.4): a second binding to the secondary segment, the segment before
+// the primary one when p lies on the first half of it and the one after when on the second half (the
+// second or second-last for the first and last segments); the two placements are blended with Step 8's
+// weight, 0.5 at a joint, 1 at the middle of a segment and on the outer halves of the end segments.
+//
+// A bone of zero length (a null-bone, or any bone at a frame where it has shrunk to a point) has no
+// nearest point: there the caller supplies the ratio (the vertex's ratio at the other end frame), and
+// the segment holding it is found from the bone's relative-length partition (MetaBone::ratios).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "core/skeleton/morph.h"
+
+namespace mm {
+
+struct BindingParameters {
+  double ratio = 0;                                   // relative length of the skeletal point, in [0, 1]
+  Eigen::Vector3d local = Eigen::Vector3d::Zero();    // local coordinates (X along the segment)
+};
+struct DoubleBindingParameters {
+  BindingParameters primary, secondary;
+};
+
+// One segment of a bone pose, flattened for per-vertex evaluation.
+struct SegmentRow {
+  Eigen::Vector3d origin;  // starting skeletal vertex
+  Eigen::Matrix3d frame;   // columns X (along the segment), Y, Z
+  double start = 0;        // arc length of `origin` along the bone
+  double length = 0;
+};
+// A bone pose as rows; `partition` is the relative-length partition used where the bone has no length.
+struct BoneRows {
+  const SegmentRow* rows = nullptr;
+  int count = 0;
+  double length = 0;
+  const double* partition = nullptr;  // count + 1 entries
+};
+
+// Where a relative length falls on a bone: segment, distance from its start, fraction of it.
+struct SegmentLocation {
+  int segment = 0;
+  double distance = 0;
+  double fraction = 0;
+};
+SegmentLocation locate(const BoneRows& bone, double ratio);
+
+// Alg 5.3 Step 3 / Alg 5.4 Step 5: the secondary segment of a primary location (-1 for a bone of one
+// segment).
+inline int secondary_segment(const BoneRows& bone, const SegmentLocation& at) {
+  if (bone.count < 2) return -1;
+  if (at.segment == 0) return 1;
+  if (at.segment == bone.count - 1) return bone.count - 2;
+  return at.fraction < 0.5 ? at.segment - 1 : at.segment + 1;
+}
+// Alg 5.4 Step 8: the weight of the primary placement.
+inline double primary_weight(const BoneRows& bone, const SegmentLocation& at) {
+  if (at.fraction <= 0.5 && at.segment != 0) return 0.5 + at.fraction;
+  if (at.fraction > 0.5 && at.segment != bone.count - 1) return 1.5 - at.fraction;
+  return 1.0;
+}
+
+// Alg 5.2 Steps 3-5: the world position from binding parameters; `at`, if given, receives the
+// primary location.
+inline Eigen::Vector3d place_single(const BoneRows& bone, const BindingParameters& p, SegmentLocation* at = nullptr) {
+  const SegmentLocation loc = locate(bone, p.ratio);
+  if (at) *at = loc;
+  const SegmentRow& row = bone.rows[loc.segment];
+  return row.origin + row.frame * (p.local + Eigen::Vector3d(loc.distance, 0, 0));
+}
+
+// Alg 5.4 Steps 2, 5-9.
+inline Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingParameters& p) {
+  SegmentLocation at;
+  const Eigen::Vector3d x = place_single(bone, p.primary, &at);
+  const double w = primary_weight(bone, at);
+  if (w >= 1.0) return x;
+  const int s = secondary_segment(bone, at);
+  // Step 6: the frame of the secondary segment, moved to the skeletal point of ratio'.
+  const SegmentLocation at2 = locate(bone, p.secondary.ratio);
+  const SegmentRow& row2 = bone.rows[at2.segment];
+  const Eigen::Vector3d origin = row2.origin + at2.distance * row2.frame.col(0);
+  const Eigen::Vector3d x2 = origin + bone.rows[s].frame * p.secondary.local;
+  return w * x + (1.0 - w) * x2;
+}
+
+// Flattens a bone pose into rows (reusing `rows`).
+BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows);
+
+// Alg 5.1 Steps 1-3 at one frame: the binding of world position x to the bone. `ratio_if_no_length`
+// is used where the bone has no length (see the header comment).
+BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, double ratio_if_no_length = 0);
+// Alg 5.3 Steps 1-5 at one frame. Where the bone has no length, `if_no_length` gives both ratios.
+DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x,
+                                    const DoubleBindingParameters& if_no_length = {});
+
+// Linear interpolation of binding parameters (Alg 5.2 Step 2, Alg 5.4 Steps 1, 4), exact at u = 0, 1.
+inline BindingParameters lerp(const BindingParameters& a, const BindingParameters& b, double u) {
+  return {(1.0 - u) * a.ratio + u * b.ratio, (1.0 - u) * a.local + u * b.local};
+}
+inline DoubleBindingParameters lerp(const DoubleBindingParameters& a, const DoubleBindingParameters& b, double u) {
+  return {lerp(a.primary, b.primary, u), lerp(a.secondary, b.secondary, u)};
+}
+
+}  // namespace mm

@@ -1,0 +1,353 @@
+#include "core/interp/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/base/error.h"
+
+namespace mm {
+
+namespace {
+
+using Params = DoubleBindingParameters;
+
+// A binding record: ratio at frames 0 and 1, local coordinates at frames 0 and 1 (8 doubles), for the
+// primary and, with double binding, the secondary segment.
+void write_record(double* r, const BindingParameters& a, const BindingParameters& b) {
+  r[0] = a.ratio;
+  r[1] = b.ratio;
+  r[2] = a.local.x();
+  r[3] = a.local.y();
+  r[4] = a.local.z();
+  r[5] = b.local.x();
+  r[6] = b.local.y();
+  r[7] = b.local.z();
+}
+
+inline BindingParameters read_record(const double* r, double f) {
+  const double g = 1.0 - f;
+  return {g * r[0] + f * r[1], Eigen::Vector3d(g * r[2] + f * r[5], g * r[3] + f * r[6], g * r[4] + f * r[7])};
+}
+
+// Binds a vertex at both end frames; a bone without length at one end takes the other end's ratios.
+std::pair<Params, Params> bind_ends(const BoneRows& b0, const BoneRows& b1, const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
+                                    BindingKind kind) {
+  auto bind = [&](const BoneRows& b, const Eigen::Vector3d& x, const Params& other) {
+    if (kind == BindingKind::kSingle) {
+      const auto p = bind_single(b, x, other.primary.ratio);
+      return Params{p, p};
+    }
+    return bind_double(b, x, other);
+  };
+  if (b0.length > 0 || !(b1.length > 0)) {
+    const Params p0 = bind(b0, x0, {});
+    return {p0, bind(b1, x1, p0)};
+  }
+  const Params p1 = bind(b1, x1, {});
+  return {bind(b0, x0, p1), p1};
+}
+
+inline Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bool twice) {
+  if (!twice) return place_single(bone, read_record(r, f));
+  return place_double(bone, Params{read_record(r, f), read_record(r + 8, f)});
+}
+
+inline Eigen::Vector3d place(const BoneRows& bone, const Params& p, bool twice) {
+  return twice ? place_double(bone, p) : place_single(bone, p.primary);
+}
+
+}  // namespace
+
+struct FrameEvaluator::KeyedVertex {
+  int vertex = -1;
+  std::vector<double> times;                    // 0, keyframe frames..., 1
+  std::vector<Eigen::Vector3d> positions;       // linear method: the positions at `times`
+  std::vector<Params> home_keys, partner_keys;  // skeleton method: binding parameters at `times`
+};
+
+FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph, const InterpolationSettings& settings,
+                               const KeyframeSpec& keyframes, int threads)
+    : settings_(settings), morph_(morph) {
+  const size_t n = mesh.n_vertices();
+  if (mesh.source_position.size() != n || mesh.target_position.size() != n)
+    throw Error(cat("the meta-mesh has ", n, " vertices but ", mesh.source_position.size(), " source and ",
+                    mesh.target_position.size(), " target positions"));
+  if (mesh.face_component.size() != mesh.n_faces())
+    throw Error(cat("the meta-mesh has ", mesh.n_faces(), " faces but ", mesh.face_component.size(), " face components"));
+  const int bones = static_cast<int>(morph_.bone_count());
+  for (size_t f = 0; f < mesh.face_component.size(); ++f)
+    if (mesh.face_component[f] < 0 || mesh.face_component[f] >= bones)
+      throw Error(cat("meta-mesh face ", f, " belongs to meta-component ", mesh.face_component[f], ", but the meta-skeleton has ",
+                      bones, " meta-bones (are they from the same correspondence?)"));
+  check_time_warp(settings_.time_warp);
+  pool_ = std::make_unique<WorkerPool>(std::max(1, threads));
+  source_ = mesh.source_position;
+  target_ = mesh.target_position;
+  bone_warp_.assign(bones, TimeWarp{});
+  for (const auto& cw : settings_.component_time_warps) {
+    check_time_warp(cw.warp);
+    if (auto b = morph_.skeleton().find(cw.bone)) {
+      bone_warp_[*b] = cw.warp;
+      component_warps_ = component_warps_ || !cw.warp.identity();
+    } else {
+      warnings_.push_back(cat("the time warp of meta-bone ", describe(cw.bone), " is ignored: the correspondence has no such meta-bone"));
+    }
+  }
+  const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
+  blend_ = blend_weights(mesh, skeleton ? settings_.blend : BlendMode::kNone, settings_.blend_hops, settings_.blend_distance);
+  home_bone_ = blend_.home;
+  for (size_t v = 0; v < n; ++v)
+    if (home_bone_[v] < 0) throw Error(cat("meta-mesh vertex ", v, " belongs to no triangle"));
+  partition_.resize(bones);
+  for (int b = 0; b < bones; ++b) partition_[b] = morph_.skeleton().bones[b].ratios;
+  frames_.assign(bones, 0.0);
+  if (skeleton) precompute_skeleton(mesh, keyframes);
+  precompute_keyed(mesh, keyframes);
+  for (const auto& w : morph_.warnings()) warnings_.push_back(w);
+}
+
+FrameEvaluator::~FrameEvaluator() = default;
+FrameEvaluator::FrameEvaluator(FrameEvaluator&&) noexcept = default;
+FrameEvaluator& FrameEvaluator::operator=(FrameEvaluator&&) noexcept = default;
+
+void FrameEvaluator::set_pose_rows() {
+  const size_t bones = pose_.bones.size();
+  size_t total = 0;
+  for (const auto& b : pose_.bones) total += b.frames.size();
+  rows_.resize(total);
+  bones_.resize(bones);
+  size_t offset = 0;
+  for (size_t b = 0; b < bones; ++b) {
+    const BonePose& pose = pose_.bones[b];
+    const size_t m = pose.frames.size();
+    for (size_t j = 0; j < m; ++j) {
+      SegmentRow& row = rows_[offset + j];
+      row.origin = pose.points[j];
+      row.frame = pose.frames[j];
+      row.start = pose.cumulative[j];
+      row.length = pose.cumulative[j + 1] - pose.cumulative[j];
+    }
+    bones_[b] = BoneRows{rows_.data() + offset, static_cast<int>(m), pose.length(), partition_[b].data()};
+    offset += m;
+  }
+}
+
+void FrameEvaluator::precompute_skeleton(const MetaMesh& mesh, const KeyframeSpec& keyframes) {
+  const size_t n = n_vertices();
+  const bool twice = settings_.binding == BindingKind::kDouble;
+  stride_ = twice ? 16 : 8;
+  SkeletonPose pose0, pose1;
+  morph_.pose(0.0, pose0);
+  morph_.pose(1.0, pose1);
+  std::vector<SegmentRow> rows0, rows1;
+  std::vector<std::vector<SegmentRow>> store0(pose0.bones.size()), store1(pose1.bones.size());
+  std::vector<BoneRows> bones0, bones1;
+  for (size_t b = 0; b < pose0.bones.size(); ++b) {
+    bones0.push_back(bone_rows(pose0.bones[b], partition_[b], store0[b]));
+    bones1.push_back(bone_rows(pose1.bones[b], partition_[b], store1[b]));
+  }
+  home_.assign(n * stride_, 0.0);
+  for (size_t v = 0; v < n; ++v)
+    if (blend_.partner[v] >= 0) partner_vertex_.push_back(static_cast<int>(v));
+  const size_t pstride = 2 + stride_;
+  partner_bone_.resize(partner_vertex_.size());
+  partner_.assign(partner_vertex_.size() * pstride, 0.0);
+  const int parts = pool_->size();
+  pool_->run([&](int part) {
+    const size_t begin = n * part / parts, end = n * (part + 1) / parts;
+    for (size_t v = begin; v < end; ++v) {
+      const int b = home_bone_[v];
+      const auto [p0, p1] = bind_ends(bones0[b], bones1[b], source_[v], target_[v], settings_.binding);
+      double* r = &home_[v * stride_];
+      write_record(r, p0.primary, p1.primary);
+      if (twice) write_record(r + 8, p0.secondary, p1.secondary);
+    }
+    const size_t pb = partner_vertex_.size() * part / parts, pe = partner_vertex_.size() * (part + 1) / parts;
+    for (size_t k = pb; k < pe; ++k) {
+      const int v = partner_vertex_[k];
+      const int b = blend_.partner[v];
+      partner_bone_[k] = b;
+      double* r = &partner_[k * pstride];
+      r[0] = blend_.u0[v];
+      r[1] = blend_.u1[v];
+      const auto [p0, p1] = bind_ends(bones0[b], bones1[b], source_[v], target_[v], settings_.binding);
+      write_record(r + 2, p0.primary, p1.primary);
+      if (twice) write_record(r + 10, p0.secondary, p1.secondary);
+    }
+  });
+}
+
+void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& keyframes) {
+  if (keyframes.vertices.empty()) return;
+  const size_t n = n_vertices();
+  std::map<int, std::vector<const VertexKeyframe*>> by_vertex;
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const auto& ids = side == Side::kSource ? mesh.source_vertex : mesh.target_vertex;
+    std::map<int, int> meta;
+    for (const auto& k : keyframes.vertices) {
+      if (k.side != side) continue;
+      if (meta.empty())
+        for (size_t v = 0; v < ids.size() && v < n; ++v)
+          if (ids[v] >= 0) meta.emplace(ids[v], static_cast<int>(v));
+      auto it = meta.find(k.vertex);
+      if (it == meta.end()) {
+        warnings_.push_back(cat("the keyframe of ", side_name(side), " vertex ", k.vertex, " at frame ", k.frame,
+                                " is ignored: no meta-mesh vertex coincides with that vertex"));
+        continue;
+      }
+      auto& list = by_vertex[it->second];
+      if (std::any_of(list.begin(), list.end(), [&](const VertexKeyframe* o) { return o->frame == k.frame; })) {
+        warnings_.push_back(cat("the keyframe of ", side_name(side), " vertex ", k.vertex, " at frame ", k.frame,
+                                " is ignored: its meta-vertex already has a keyframe at that frame"));
+        continue;
+      }
+      list.push_back(&k);
+    }
+  }
+  const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
+  const bool twice = settings_.binding == BindingKind::kDouble;
+  SkeletonPose pose;
+  std::vector<std::vector<SegmentRow>> store(morph_.bone_count());
+  std::vector<BoneRows> rows(morph_.bone_count());
+  for (auto& [v, list] : by_vertex) {
+    std::sort(list.begin(), list.end(), [](const VertexKeyframe* a, const VertexKeyframe* b) { return a->frame < b->frame; });
+    KeyedVertex kv;
+    kv.vertex = v;
+    kv.times.push_back(0.0);
+    kv.positions.push_back(source_[v]);
+    for (const auto* k : list) {
+      kv.times.push_back(k->frame);
+      kv.positions.push_back(k->position);
+    }
+    kv.times.push_back(1.0);
+    kv.positions.push_back(target_[v]);
+    if (skeleton) {
+      const int h = home_bone_[v];
+      auto end_params = [&](const double* r, int end) {
+        Params p{read_record(r, end), read_record(r, end)};
+        if (twice) p.secondary = read_record(r + 8, end);
+        return p;
+      };
+      const double* hr = &home_[static_cast<size_t>(v) * stride_];
+      const auto pk = std::lower_bound(partner_vertex_.begin(), partner_vertex_.end(), v);
+      const bool blended = pk != partner_vertex_.end() && *pk == v;
+      const double* pr = blended ? &partner_[static_cast<size_t>(pk - partner_vertex_.begin()) * (2 + stride_) + 2] : nullptr;
+      const int pb = blended ? blend_.partner[v] : -1;
+      kv.home_keys.push_back(end_params(hr, 0));
+      if (blended) kv.partner_keys.push_back(end_params(pr, 0));
+      for (const auto* k : list) {
+        // 5.5: the edited position converted into binding parameters with the skeleton at its frame.
+        morph_.pose(k->frame, pose);
+        for (size_t b = 0; b < rows.size(); ++b) rows[b] = bone_rows(pose.bones[b], partition_[b], store[b]);
+        auto bind = [&](int bone, const double* r) {
+          const Params guess = lerp(end_params(r, 0), end_params(r, 1), k->frame);
+          if (!twice) {
+            const auto p = bind_single(rows[bone], k->position, guess.primary.ratio);
+            return Params{p, p};
+          }
+          return bind_double(rows[bone], k->position, guess);
+        };
+        kv.home_keys.push_back(bind(h, hr));
+        if (blended) kv.partner_keys.push_back(bind(pb, pr));
+      }
+      kv.home_keys.push_back(end_params(hr, 1));
+      if (blended) kv.partner_keys.push_back(end_params(pr, 1));
+    }
+    keyed_.push_back(std::move(kv));
+  }
+}
+
+double FrameEvaluator::frame(double t) const { return settings_.time_warp(std::clamp(t, 0.0, 1.0)); }
+
+void FrameEvaluator::bone_frames(double t, std::vector<double>& out) const {
+  const double f = frame(t);
+  out.resize(bone_warp_.size());
+  for (size_t b = 0; b < bone_warp_.size(); ++b) out[b] = bone_warp_[b].identity() ? f : bone_warp_[b](f);
+}
+
+void FrameEvaluator::skeleton_pose(double t, SkeletonPose& out) const {
+  std::vector<double> frames;
+  bone_frames(t, frames);
+  morph_.pose(frames, out);
+}
+
+void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
+  const size_t n = n_vertices();
+  if (out.size() != n) throw Error(cat("evaluate: the output holds ", out.size(), " positions for ", n, " vertices"));
+  bone_frames(t, frames_);
+  const bool all0 = std::all_of(frames_.begin(), frames_.end(), [](double f) { return f == 0.0; });
+  const bool all1 = std::all_of(frames_.begin(), frames_.end(), [](double f) { return f == 1.0; });
+  if (t <= 0 || t >= 1 || all0 || all1) {
+    const bool start = t <= 0 || (all0 && t < 1);
+    std::copy(start ? source_.begin() : target_.begin(), start ? source_.end() : target_.end(), out.begin());
+    morph_.pose(start ? 0.0 : 1.0, pose_);
+    return;
+  }
+  morph_.pose(frames_, pose_);
+  set_pose_rows();
+  const int parts = pool_->size();
+  pool_->run([&](int part) { evaluate_range(n * part / parts, n * (part + 1) / parts, out); });
+  if (keyed_.empty()) return;
+  const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
+  const bool twice = settings_.binding == BindingKind::kDouble;
+  for (const auto& kv : keyed_) {
+    const int v = kv.vertex;
+    const double fh = frames_[home_bone_[v]];
+    const auto [i, u] = locate_interval(kv.times, fh);
+    if (!skeleton) {
+      out[v] = (1.0 - u) * kv.positions[i] + u * kv.positions[i + 1];
+      continue;
+    }
+    Eigen::Vector3d x = place(bones_[home_bone_[v]], lerp(kv.home_keys[i], kv.home_keys[i + 1], u), twice);
+    if (!kv.partner_keys.empty()) {
+      const int pb = blend_.partner[v];
+      const auto [j, w] = locate_interval(kv.times, frames_[pb]);
+      const Eigen::Vector3d xp = place(bones_[pb], lerp(kv.partner_keys[j], kv.partner_keys[j + 1], w), twice);
+      const double wb = blend_.weight(v, fh);
+      x = wb * x + (1.0 - wb) * xp;
+    }
+    out[v] = x;
+  }
+}
+
+void FrameEvaluator::evaluate_range(size_t begin, size_t end, std::span<Eigen::Vector3d> out) const {
+  if (settings_.method == InterpolationMethod::kLinear) {
+    const double f0 = frames_.empty() ? 0.0 : frames_[0];
+    for (size_t v = begin; v < end; ++v) {
+      const double f = component_warps_ ? frames_[home_bone_[v]] : f0;
+      out[v] = (1.0 - f) * source_[v] + f * target_[v];
+    }
+    return;
+  }
+  const bool twice = settings_.binding == BindingKind::kDouble;
+  const int* bone = home_bone_.data();
+  const double* rec = home_.data();
+  const size_t stride = static_cast<size_t>(stride_);
+  for (size_t v = begin; v < end; ++v) {
+    const int b = bone[v];
+    out[v] = place(bones_[b], rec + v * stride, frames_[b], twice);
+  }
+  const auto first = std::lower_bound(partner_vertex_.begin(), partner_vertex_.end(), static_cast<int>(begin));
+  const size_t pstride = 2 + stride;
+  for (size_t k = static_cast<size_t>(first - partner_vertex_.begin()); k < partner_vertex_.size(); ++k) {
+    const int v = partner_vertex_[k];
+    if (static_cast<size_t>(v) >= end) break;
+    const double* r = &partner_[k * pstride];
+    const int b = partner_bone_[k];
+    const double fh = frames_[bone[v]];
+    const double w = 0.5 + 0.5 * ((1.0 - fh) * r[0] + fh * r[1]);
+    const Eigen::Vector3d xp = place(bones_[b], r + 2, frames_[b], twice);
+    out[v] = w * out[v] + (1.0 - w) * xp;
+  }
+}
+
+size_t FrameEvaluator::bytes_read_per_frame() const {
+  const size_t n = n_vertices();
+  if (settings_.method == InterpolationMethod::kLinear)
+    return n * 2 * sizeof(Eigen::Vector3d) + (component_warps_ ? n * sizeof(int) : 0);
+  return n * (stride_ * sizeof(double) + sizeof(int)) +
+         partner_vertex_.size() * ((2 + stride_) * sizeof(double) + 2 * sizeof(int));
+}
+
+}  // namespace mm

@@ -1,0 +1,38 @@
+// The skeleton and interpolation stages of a document (DESIGN.md's pipeline): the project's
+// `skeleton`, `keyframes` and `interpolation` sections read as typed data, the meta-skeleton and the
+// skeleton morph from the global stage (so the skeleton preview needs no vertex correspondence), and
+// the frame evaluator once a meta-mesh exists.
+#pragma once
+
+#include <string>
+
+#include "core/interp/evaluator.h"
+#include "core/interp/settings.h"
+#include "core/project/pipeline.h"
+#include "core/skeleton/meta_skeleton.h"
+#include "core/skeleton/morph.h"
+#include "core/skeleton/spec.h"
+
+namespace mm {
+
+struct InterpolationSpec {
+  SkeletonSpec skeleton;
+  KeyframeSpec keyframes;
+  InterpolationSettings settings;
+};
+// Reads the three sections; errors name the project file and the JSON path.
+InterpolationSpec interpolation_spec(const Document& doc);
+
+// The meta-skeleton K_st of the document's G_st.
+MetaSkeleton meta_skeleton(const Document& doc, const GlobalStage& global, const SkeletonSpec& spec);
+// The skeleton morph with the project's bones, keyframes and settings.
+SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global);
+
+// The per-mesh skeleton of one side (the object view's bones).
+Skeleton mesh_skeleton(const Document& doc, Side side);
+
+// The bone of `component` on `side` as the project says it is now: the user's bone if drawn, else the
+// automatic one (throws mm::Error for an unknown component).
+Bone current_bone(const Document& doc, Side side, const std::string& component);
+
+}  // namespace mm
