@@ -18,14 +18,16 @@ Eigen::Vector3d along(const TriMesh& m, const std::vector<VertexHandle>& path, c
   return to_eigen(m.point(path[k])) * (1 - w) + to_eigen(m.point(path[k + 1])) * w;
 }
 
-MergedSide reversed(const MergedSide& m) {
+// The merged parameters of a side walked backwards; the indices refer to the reversed paths, of
+// `source_size` and `target_size` vertices.
+MergedSide reversed(const MergedSide& m, int source_size, int target_size) {
   MergedSide r;
   const size_t n = m.params.size();
   for (size_t i = 0; i < n; ++i) {
     const size_t j = n - 1 - i;
     r.params.push_back(i == 0 ? 0.0 : i == n - 1 ? 1.0 : 1.0 - m.params[j]);
-    r.source_index.push_back(m.source_index[j]);
-    r.target_index.push_back(m.target_index[j]);
+    r.source_index.push_back(m.source_index[j] >= 0 ? source_size - 1 - m.source_index[j] : -1);
+    r.target_index.push_back(m.target_index[j] >= 0 ? target_size - 1 - m.target_index[j] : -1);
   }
   return r;
 }
@@ -132,7 +134,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
           }
         }
       }
-      if (against[s]) merged[s] = reversed(merged[s]);
+      if (against[s]) merged[s] = reversed(merged[s], static_cast<int>(sp.size()), static_cast<int>(tp.size()));
     } else {
       side_key[s] = {2, node, static_cast<int>(s), 0, 0};
       merged[s] = merge_parameters(arc_parameters(sm, sp), arc_parameters(tm, tp));

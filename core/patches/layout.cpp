@@ -284,9 +284,11 @@ std::string feature_name(const LayoutInput& in, int i) {
   return in.pairs[i].label.empty() ? cat("feature pair ", i + 1) : in.pairs[i].label;
 }
 
-// Number of repeated nodes and sides in a face walk (0 for a simple boundary).
-int repeats(const std::vector<int>& walk, const SideBuilder& b) {
+// Number of repeated nodes and sides in a face walk (0 for a simple boundary). `extra_corner`, if
+// not -1, is the start node of one more (new) side that closes the walk.
+int repeats(const std::vector<int>& walk, const SideBuilder& b, int extra_corner = -1) {
   std::map<int, int> nodes, sides;
+  if (extra_corner >= 0) ++nodes[extra_corner];
   for (int d : walk) {
     ++nodes[b.start_node(d)];
     ++sides[dart_side(d)];
@@ -652,7 +654,8 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
         if (a == b) continue;
         std::vector<int> w1(walk.begin() + i, walk.begin() + j), w2(walk.begin() + j, walk.end());
         w2.insert(w2.end(), walk.begin(), walk.begin() + i);
-        const int left = repeats(w1, builders[0]) + repeats(w2, builders[0]);
+        // Each new face is its part of the walk closed by the new link, which starts at the far end.
+        const int left = repeats(w1, builders[0], b) + repeats(w2, builders[0], a);
         if (left >= worst_repeats) continue;
         const auto pa = out.source.region.mesh().point(out.source.nodes[a]), pb = out.source.region.mesh().point(out.source.nodes[b]);
         candidates.emplace_back(left, (pa - pb).norm(), i, j);
