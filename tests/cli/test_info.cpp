@@ -115,3 +115,35 @@ TEST(CliCorrespond, BrokenProjectExitsOne) {
   EXPECT_TRUE(r.out.empty());
   EXPECT_THAT(r.err, HasSubstr("not valid JSON"));
 }
+
+TEST(CliMorph, WritesFramesAndReport) {
+  const auto dir = test::scratch_dir("cli-morph");
+  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 3 --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"frame_0000.obj", "frame_0001.obj", "frame_0002.obj", "report.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto report = json::parse(test::read_text(dir / "report.json"));
+  EXPECT_EQ(report["meta_mesh"]["closed"], true);
+  EXPECT_EQ(report["meta_mesh"]["genus"], 0);
+  EXPECT_EQ(report["param"]["flipped_triangles"], 0);
+  EXPECT_LE(report["fidelity"]["source_max_distance"].get<double>(), 1e-9);
+  EXPECT_EQ(report["components"]["null"], 1);
+  for (const char* stage : {"load", "global", "local", "patches", "param", "merge", "frames"})
+    EXPECT_TRUE(report["timings_ms"].contains(stage)) << stage;
+  // Frame 0 is the T: the meta-components are its groups.
+  const auto info = json::parse(test::run(test::cli() + " info " + quoted(dir / "frame_0000.obj")).out);
+  EXPECT_EQ(info["components"].size(), 3u);
+  EXPECT_EQ(info["genus"], 0);
+}
+
+TEST(CliMorph, FailureWritesNothing) {
+  const auto dir = test::scratch_dir("cli-morph-fail");
+  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 1 --out " + quoted(dir));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("--frames must be at least 2"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  const auto bad = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --method warp --out " + quoted(dir));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("unknown --method `warp`"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
