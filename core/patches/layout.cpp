@@ -116,6 +116,22 @@ class SideBuilder {
     return (ph - pb + n) % n < (pa - pb + n) % n;
   }
 
+  // Per-edge dihedral cost (thesis 4.2.1), cached until the mesh is refined.
+  const std::vector<double>& edge_costs() const {
+    if (costs_.size() != mesh().n_edges()) {
+      const auto cost = dihedral_cost(mesh());
+      costs_.resize(mesh().n_edges());
+      for (size_t e = 0; e < costs_.size(); ++e) costs_[e] = cost(mesh().edge_handle(static_cast<int>(e)));
+    }
+    return costs_;
+  }
+  double path_cost_of(const std::vector<VertexHandle>& p) const {
+    double c = 0;
+    for (size_t i = 0; i + 1 < p.size(); ++i) c += edge_costs()[mesh().edge_handle(mesh().find_halfedge(p[i], p[i + 1])).idx()];
+    return c;
+  }
+  mutable std::vector<double> costs_;
+
   // Vertices on sides or nodes; consecutive side vertices (side edges).
   std::vector<char> blocked() const {
     std::vector<char> b(mesh().n_vertices(), 0);
@@ -137,7 +153,8 @@ class SideBuilder {
     const auto& m = mesh();
     const auto free_mask = blocked();
     const auto on_side = side_edges();
-    const auto cost = dihedral_cost(m);
+    const auto& costs = edge_costs();
+    auto cost = [&](EdgeHandle e) { return costs[e.idx()]; };
     const VertexHandle s = L.nodes[from], t = L.nodes[to];
     const size_t n = m.n_vertices();
     std::vector<double> dist(n, std::numeric_limits<double>::infinity());
@@ -569,7 +586,7 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
       for (size_t c = 0; c < candidates.size() && c < 8; ++c) {
         auto [d, a, b] = candidates[c];
         const auto p = builders[0].trace(a, {}, b, {});
-        if (!p.empty()) costed.emplace_back(path_cost(builders[0].mesh(), p, dihedral_cost(builders[0].mesh())), a, b);
+        if (!p.empty()) costed.emplace_back(builders[0].path_cost_of(p), a, b);
       }
       std::sort(costed.begin(), costed.end());
       for (auto [d, a, b] : candidates) costed.emplace_back(std::numeric_limits<double>::infinity(), a, b);
@@ -613,7 +630,7 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
               for (int b : group_list[gb]) {
                 if (linked.count({std::min(a, b), std::max(a, b)})) continue;
                 const auto p = builders[0].trace(a, {}, b, {});
-                if (!p.empty()) costed.emplace_back(path_cost(builders[0].mesh(), p, dihedral_cost(builders[0].mesh())), a, b);
+                if (!p.empty()) costed.emplace_back(builders[0].path_cost_of(p), a, b);
               }
           }
         }
