@@ -814,7 +814,7 @@ void App::draw_dialogs() {
     probes_["dialog/discard"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                      {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) {
+    if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(key::kEscape, false)) {
       ImGui::CloseCurrentPopup();
       after_save_ = nullptr;
     }
@@ -857,7 +857,7 @@ void App::draw_dialogs() {
       probes_["dialog/open-saved"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                           {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
       ImGui::SameLine();
-      if (ImGui::Button("Cancel")) {
+      if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(key::kEscape, false)) {
         ask_recover_.reset();
         ImGui::CloseCurrentPopup();
       }
@@ -882,6 +882,8 @@ void App::draw_dialogs() {
       ImGui::TextUnformatted(label);
       ImGui::SetNextItemWidth(-ImGui::GetFontSize() * 6);
       ImGui::InputText("##path", &field);
+      probes_[cat("new/", label)] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                         {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
       ImGui::SameLine();
       if (ImGui::Button("Browse...")) {
         file_action_ = action;
@@ -900,9 +902,11 @@ void App::draw_dialogs() {
       ImGui::CloseCurrentPopup();
       new_from_meshes(new_source_, new_target_);
     }
+    probes_["new/create"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                 {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(key::kEscape, false)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
 
@@ -916,7 +920,7 @@ void App::draw_dialogs() {
     ImGui::TextDisabled("After Zhao, Ong and Tan, An Interactive Framework for Component-based Morphing.");
     ImGui::TextDisabled("OpenGL: %s", window_->gl_description().c_str());
     ImGui::TextDisabled("Dear ImGui %s", IMGUI_VERSION);
-    if (ImGui::Button("Close")) ImGui::CloseCurrentPopup();
+    if (ImGui::Button("Close") || ImGui::IsKeyPressed(key::kEscape, false)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
 }

@@ -93,7 +93,7 @@ std::optional<fs::path> FileDialog::accept() {
       return std::nullopt;
     }
   } else {
-    if (!extensions_.empty() && chosen.extension().empty()) chosen += extensions_.front();
+    if (!wanted(chosen)) chosen += extensions_.front();  // "name" or "name.txt" become "name.mmproj"
     if (!fs::is_directory(chosen.parent_path(), ec)) {
       error_ = cat("the folder ", chosen.parent_path().string(), " does not exist");
       return std::nullopt;
@@ -180,6 +180,10 @@ std::optional<fs::path> FileDialog::draw(std::map<std::string, Rect>* probes) {
       ImGui::CloseCurrentPopup();
     }
     probe("file-dialog/cancel");
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false) && open_) {
+      open_ = false;
+      ImGui::CloseCurrentPopup();
+    }
     ImGui::EndPopup();
   }
   if (!keep) open_ = false;

@@ -18,7 +18,7 @@ class FileDialog {
 
   // Shows the dialog from the next draw() on. `extensions` (lower case, with the dot, e.g. ".obj")
   // filter the listing; empty shows every file. In save mode the first extension is appended to a
-  // name without one.
+  // name that has none of them.
   void open(std::string title, Mode mode, std::vector<std::string> extensions, const std::filesystem::path& start,
             std::string file_name = {});
   bool is_open() const { return open_; }

@@ -31,6 +31,10 @@ TEST(Shell, OpenThroughTheFileDialog) {
   EXPECT_NE(std::find(entries.begin(), entries.end(), "cow-triceratops.mmproj"), entries.end());
   EXPECT_EQ(std::find(entries.begin(), entries.end(), "cow.obj"), entries.end());  // filtered to projects
   d.screenshot("file-dialog.png");
+  d.key(key::kEscape);  // Esc cancels the dialog
+  EXPECT_FALSE(d.app().file_dialog().is_open());
+  d.key('O', Modifiers{.ctrl = true});
+  ASSERT_TRUE(d.app().file_dialog().is_open());
   d.click_widget("file-dialog/name");
   d.type("cow-triceratops.mmproj");
   d.key(key::kEnter);
@@ -41,6 +45,44 @@ TEST(Shell, OpenThroughTheFileDialog) {
   // It is now the most recent project.
   ASSERT_FALSE(d.app().recent_projects().empty());
   EXPECT_EQ(d.app().recent_projects().front(), fs::absolute(asset("cow-triceratops.mmproj")).lexically_normal());
+}
+
+TEST(Shell, NewProjectFromTwoMeshes) {
+  Driver d("shell-new");
+  d.key('N', Modifiers{.ctrl = true});
+  d.frames(2);
+  ASSERT_TRUE(d.has_widget("new/source"));
+  d.click_widget("new/source");
+  d.type(asset("T.obj").string());
+  d.click_widget("new/target");
+  d.type(asset("U.obj").string());
+  d.click_widget("new/create");
+  d.idle();
+  ASSERT_NE(d.app().document(), nullptr) << d.app().status();
+  d.idle();
+  EXPECT_TRUE(d.app().unsaved());
+  EXPECT_TRUE(d.doc().file().empty());
+  EXPECT_EQ(d.doc().model(Side::kSource).decomposition.components().size(), 3u);  // the OBJ groups
+  EXPECT_TRUE(d.doc().project().constraints.empty());
+  EXPECT_TRUE(d.frame_has_content());
+  // Unsaved and untitled: its autosave goes to the config folder; Save asks for a file name.
+  EXPECT_EQ(d.app().autosave_path(), d.dir() / "config" / "untitled.mmproj.autosave");
+  d.key('S', Modifiers{.ctrl = true});
+  EXPECT_TRUE(d.app().file_dialog().is_open());
+  d.click_widget("file-dialog/folder");
+  d.key('A', Modifiers{.ctrl = true});
+  d.type(d.dir().string());
+  d.key(key::kEnter);
+  d.click_widget("file-dialog/name");
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("t-u-new");
+  d.click_widget("file-dialog/accept");
+  EXPECT_FALSE(d.app().file_dialog().is_open());
+  EXPECT_FALSE(d.app().unsaved()) << d.app().status();
+  EXPECT_TRUE(fs::exists(d.dir() / "t-u-new.mmproj"))
+      << d.doc().file() << " " << d.app().status();  // the extension is added
+  EXPECT_EQ(read_project_file(d.dir() / "t-u-new.mmproj").source.mesh,
+            fs::relative(asset("T.obj"), d.dir()).generic_string());
 }
 
 TEST(Shell, QuitAsksToSaveUnsavedWork) {
