@@ -31,8 +31,13 @@ if(METAMORPH_SANITIZE)
                                                      -fno-sanitize-recover=undefined)
   target_link_options(metamorph_options INTERFACE -fsanitize=address,undefined)
 endif()
+# Fuzzing (tests/fuzz, docs/testing.md): everything gets libFuzzer's coverage instrumentation and
+# ASan + UBSan, with undefined behaviour fatal so that the fuzzer stops on it; the fuzz_<target>
+# executables add -fsanitize=fuzzer (libFuzzer's main). Needs clang: the `asan` and `fuzz` presets.
+# The tests built alongside run instrumented too, so one sanitizer build serves both.
 if(METAMORPH_FUZZ)
-  target_compile_options(metamorph_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
+  target_compile_options(metamorph_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(metamorph_options INTERFACE -fsanitize=address,undefined)
 endif()
 

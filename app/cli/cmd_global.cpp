@@ -3,6 +3,8 @@
 // split, candidates), applies them in order and prints the constraints, the constraints removed by
 // merges, the leaves of the constraint tree, the candidates asked for, and the complete
 // correspondence (docs/global.md has the format; issue 3 is its contract).
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -164,6 +166,9 @@ std::string run_global(const std::string& path) {
     doc = json::parse(in);
   } catch (const json::parse_error& e) {
     throw Error(cat(path, ": not valid JSON (", e.what(), ")"));
+  } catch (const std::ios_base::failure&) {
+    // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.
+    throw Error(cat(path, ": cannot be read (", std::strerror(errno), "); give a JSON file"));
   }
   if (!doc.is_object())
     throw Error(cat(path, ": the input must be an object with \"source\", \"target\" and \"operations\""));

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/mesh/limits.h"
 #include "core/mesh/paths.h"
 
 namespace mm {
@@ -673,6 +674,9 @@ EditReport Decomposition::split_connected(ComponentId c) {
   const std::string name = comp->name;
   auto pieces = pieces_of(c, labels_);
   if (pieces.size() < 2) throw Error(cat("`", name, "` is already a single connected piece"));
+  if (static_cast<std::int64_t>(components_.size() - 1 + pieces.size()) > limits::kMaxComponents)
+    throw Error(cat("splitting `", name, "` would make ", pieces.size(), " components; Metamorph handles up to ",
+                    limits::kMaxComponents, " components per mesh (see docs/limits.md). Merge the pieces first"));
   std::stable_sort(pieces.begin(), pieces.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   auto components = components_;
   std::erase_if(components, [&](const Component& x) { return x.id == c; });

@@ -1,5 +1,8 @@
-// Readers: OBJ through tinyobjloader, OFF/PLY/STL through OpenMesh IO into a polygon soup; then
-// validate_and_build (validate.cpp).
+// Readers: OBJ through tinyobjloader, PLY/STL through OpenMesh IO, ASCII OFF by a reader of our own
+// (OpenMesh's OFF reader loops over the face count of the header without checking the end of the
+// input, so a header claiming 4 billion faces hangs it), all into a polygon soup; then
+// validate_and_build (validate.cpp). The limits of core/mesh/limits.h are checked before the
+// memory they guard is allocated.
 #include "core/mesh/load.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
@@ -10,22 +13,44 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/base/error.h"
+#include "core/mesh/limits.h"
 #include "core/mesh/polygon_soup.h"
 
 namespace mm {
 namespace {
 
-// Upper bound on what a loader accepts (docs/limits.md): beyond this a desktop machine runs out of
-// memory long before the morph is useful.
-constexpr std::uintmax_t kMaxFileBytes = 1ull << 30;
+constexpr std::uintmax_t kMaxFileBytes = limits::kMaxMeshFileBytes;
+
+// The refusals of limits.h, worded once. `count` is what the file announces, or none where the
+// reader stopped at the first element over the limit.
+std::string counted(std::optional<std::int64_t> count, std::int64_t limit, const char* what) {
+  return count ? cat(*count, " ", what) : cat("more than ", limit, " ", what);
+}
+[[noreturn]] void refuse_vertex_count(const std::string& where, std::optional<std::int64_t> count) {
+  throw Error(cat(where, "the mesh has ", counted(count, limits::kMaxVertices, "vertices"), "; Metamorph reads meshes of up to ",
+                  limits::kMaxVertices, " vertices (see docs/limits.md). Decimate the mesh first"));
+}
+[[noreturn]] void refuse_face_count(const std::string& where, std::optional<std::int64_t> count) {
+  throw Error(cat(where, "the mesh has ", counted(count, limits::kMaxTriangles, "faces"), "; Metamorph reads meshes of up to ",
+                  limits::kMaxTriangles, " triangles (see docs/limits.md). Decimate the mesh first"));
+}
+[[noreturn]] void refuse_polygon(const std::string& where, std::int64_t corners) {
+  throw Error(cat(where, "a face has ", corners, " corners; Metamorph triangulates polygons of up to ",
+                  limits::kMaxPolygonCorners, " corners (see docs/limits.md). Split the polygon in your modelling tool"));
+}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -53,6 +78,8 @@ ObjLines scan_obj_lines(std::string_view text, const std::string& name) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
     if (i + 1 >= line.size() || (line[i + 1] != ' ' && line[i + 1] != '\t')) continue;
     if (line[i] == 'v') {
+      if (static_cast<std::int64_t>(lines.vertex_line.size()) >= limits::kMaxVertices)
+        refuse_vertex_count(cat(name, ":", number, ": "), std::nullopt);
       lines.vertex_line.push_back(number);
       std::string rest(line.substr(i + 1));
       const char* cursor = rest.c_str();
@@ -70,7 +97,13 @@ ObjLines scan_obj_lines(std::string_view text, const std::string& name) {
         cursor = after;
       }
     } else if (line[i] == 'f') {
+      if (static_cast<std::int64_t>(lines.face_line.size()) >= limits::kMaxTriangles)
+        refuse_face_count(cat(name, ":", number, ": "), std::nullopt);
       lines.face_line.push_back(number);
+      std::int64_t corners = 0;
+      for (size_t k = i + 1; k < line.size() && line[k] != '#'; ++k)
+        if (line[k] != ' ' && line[k] != '\t' && line[k] != '\r' && (line[k - 1] == ' ' || line[k - 1] == '\t')) ++corners;
+      if (corners > limits::kMaxPolygonCorners) refuse_polygon(cat(name, ":", number, ": "), corners);
     }
   }
   return lines;
@@ -119,19 +152,148 @@ PolygonSoup read_obj(std::string_view text, const std::string& name, const std::
   return soup;
 }
 
+// ASCII OFF (Geomview): an optional keyword line ([ST][C][N]OFF), the counts "vertices faces edges",
+// one vertex per line (x y z first; normals, colours or texture coordinates after them are
+// ignored), one face per line ("n i_1 ... i_n", 0-based, then an optional colour). `#` starts a
+// comment. Every count is checked against the lines actually present before anything is stored.
+PolygonSoup read_off(std::string_view text, const std::string& name, const std::string& stem) {
+  struct Line {
+    int number;
+    std::string_view text;
+  };
+  std::vector<Line> lines;  // the non-empty lines, comments removed
+  {
+    size_t pos = 0;
+    int number = 0;
+    while (pos < text.size()) {
+      size_t end = text.find('\n', pos);
+      if (end == std::string_view::npos) end = text.size();
+      std::string_view line = text.substr(pos, end - pos);
+      pos = end + 1;
+      ++number;
+      if (const size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+      const size_t first = line.find_first_not_of(" \t\r\f\v");
+      if (first == std::string_view::npos) continue;
+      lines.push_back({number, line.substr(first)});
+    }
+  }
+  auto where = [&](const Line& l) { return cat(name, ":", l.number, ": "); };
+  // Splits a line into whitespace-separated tokens.
+  auto tokens = [](std::string_view line) {
+    std::vector<std::string_view> out;
+    size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      const size_t start = i;
+      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      if (i > start) out.push_back(line.substr(start, i - start));
+    }
+    return out;
+  };
+  auto integer = [&](std::string_view token, const Line& l, const char* what) -> std::int64_t {
+    const std::string s(token);
+    char* end = nullptr;
+    errno = 0;
+    const long long value = std::strtoll(s.c_str(), &end, 10);
+    if (end == s.c_str() || *end != '\0' || errno == ERANGE)
+      throw Error(cat(where(l), "expected ", what, ", found `", s, "`"));
+    return value;
+  };
+  if (lines.empty()) throw Error(cat(name, ": the file is empty; an OFF file starts with `OFF` and the element counts"));
+
+  size_t next = 0;
+  std::vector<std::string_view> counts = tokens(lines[0].text);
+  const std::string_view keyword = counts.front();
+  if (keyword.size() >= 3 && keyword.substr(keyword.size() - 3) == "OFF") {
+    const std::string_view prefix = keyword.substr(0, keyword.size() - 3);
+    if (prefix.find('4') != std::string_view::npos || prefix.find('n') != std::string_view::npos)
+      throw Error(cat(where(lines[0]), "`", std::string(keyword), "` is an OFF file of another dimension than 3; Metamorph reads 3D meshes"));
+    if (prefix.find_first_not_of("STCN") != std::string_view::npos)
+      throw Error(cat(where(lines[0]), "unknown OFF keyword `", std::string(keyword), "`"));
+    if (counts.size() > 1 && counts[1] == "BINARY")
+      throw Error(cat(where(lines[0]), "binary OFF files are not supported; save the mesh as ASCII OFF, OBJ or PLY"));
+    counts.erase(counts.begin());
+    if (counts.empty()) {
+      if (lines.size() < 2) throw Error(cat(name, ": the OFF file ends after its keyword; the element counts are missing"));
+      next = 1;
+      counts = tokens(lines[1].text);
+    }
+  }
+  const Line& count_line = lines[next++];
+  if (counts.size() < 2)
+    throw Error(cat(where(count_line), "expected the counts `vertices faces edges`, found `", std::string(count_line.text), "`"));
+  const std::int64_t n_vertices = integer(counts[0], count_line, "the number of vertices");
+  const std::int64_t n_faces = integer(counts[1], count_line, "the number of faces");
+  if (n_vertices < 0 || n_faces < 0) throw Error(cat(where(count_line), "the element counts must not be negative"));
+  if (n_vertices > limits::kMaxVertices) refuse_vertex_count(where(count_line), n_vertices);
+  if (n_faces > limits::kMaxTriangles) refuse_face_count(where(count_line), n_faces);
+  const std::int64_t available = static_cast<std::int64_t>(lines.size() - next);
+  if (n_vertices + n_faces > available)
+    throw Error(cat(where(count_line), "the header announces ", n_vertices, " vertices and ", n_faces, " faces, but only ",
+                    available, " lines follow; the file is truncated or the counts are wrong"));
+
+  PolygonSoup soup;
+  soup.positions.reserve(static_cast<size_t>(n_vertices));
+  soup.position_line.reserve(static_cast<size_t>(n_vertices));
+  for (std::int64_t i = 0; i < n_vertices; ++i) {
+    const Line& l = lines[next++];
+    const auto t = tokens(l.text);
+    Eigen::Vector3d p;
+    for (int k = 0; k < 3; ++k) {
+      const std::string s = k < static_cast<int>(t.size()) ? std::string(t[k]) : std::string();
+      char* end = nullptr;
+      p[k] = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0')
+        throw Error(cat(where(l), "vertex ", i + 1, " needs three coordinates, found `", std::string(l.text),
+                        "`; write it as `x y z`"));
+    }
+    soup.positions.push_back(p);
+    soup.position_line.push_back(l.number);
+  }
+  soup.polygons.reserve(static_cast<size_t>(n_faces));
+  for (std::int64_t f = 0; f < n_faces; ++f) {
+    const Line& l = lines[next++];
+    const auto t = tokens(l.text);
+    const std::int64_t n = integer(t[0], l, "the number of corners of a face");
+    if (n > limits::kMaxPolygonCorners) refuse_polygon(where(l), n);
+    if (n < 0 || n + 1 > static_cast<std::int64_t>(t.size()))
+      throw Error(cat(where(l), "face ", f + 1, " announces ", n, " corners but lists ", t.size() - 1,
+                      " vertex indices; write it as `n i_1 ... i_n`"));
+    std::vector<int> poly;
+    poly.reserve(static_cast<size_t>(n));
+    for (std::int64_t k = 1; k <= n; ++k) {
+      const std::int64_t v = integer(t[k], l, "a vertex index");
+      // Out-of-range indices are refused by validation, which names the face; clamp what does not
+      // fit an int so that the message still makes sense.
+      poly.push_back(static_cast<int>(std::clamp<std::int64_t>(v, -1, std::numeric_limits<int>::max() - 1)));
+    }
+    soup.polygons.push_back(std::move(poly));
+    soup.polygon_line.push_back(l.number);
+    soup.polygon_group.push_back(0);
+  }
+  soup.group_names = {stem};
+  return soup;
+}
+
 // An OpenMesh importer that records the raw polygons instead of building a mesh, so that
 // non-manifold input reaches validation instead of being dropped with a console warning.
 class SoupImporter : public OpenMesh::IO::BaseImporter {
  public:
-  explicit SoupImporter(PolygonSoup& soup) : soup_(soup) {}
+  SoupImporter(PolygonSoup& soup, std::string name) : soup_(soup), name_(std::move(name)) {}
   OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3f& p) override { return add_vertex(OpenMesh::Vec3d(p)); }
   OpenMesh::VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
+    if (static_cast<std::int64_t>(soup_.positions.size()) >= limits::kMaxVertices)
+      refuse_vertex_count(name_ + ": ", std::nullopt);
     soup_.positions.emplace_back(p[0], p[1], p[2]);
     return OpenMesh::VertexHandle(static_cast<int>(soup_.positions.size()) - 1);
   }
   OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0, 0, 0)); }
   OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override { return OpenMesh::HalfedgeHandle(); }
   OpenMesh::FaceHandle add_face(const VHandles& indices) override {
+    if (static_cast<std::int64_t>(soup_.polygons.size()) >= limits::kMaxTriangles)
+      refuse_face_count(name_ + ": ", std::nullopt);
+    if (static_cast<std::int64_t>(indices.size()) > limits::kMaxPolygonCorners)
+      refuse_polygon(name_ + ": ", static_cast<std::int64_t>(indices.size()));
     std::vector<int> poly;
     for (auto v : indices) poly.push_back(v.idx());
     soup_.polygons.push_back(std::move(poly));
@@ -180,39 +342,90 @@ class SoupImporter : public OpenMesh::IO::BaseImporter {
 
  private:
   PolygonSoup& soup_;
+  std::string name_;  // for messages
 };
+
+// OpenMesh's PLY and binary STL readers trust the element counts of the header; refuse counts
+// beyond the limits, or beyond what the file could hold (every element takes at least one byte), before
+// they run.
+void check_stl_header(std::string_view contents, const std::string& name) {
+  if (contents.size() < 84) return;  // OpenMesh refuses it as unreadable
+  std::uint32_t count = 0;
+  std::memcpy(&count, contents.data() + 80, 4);  // little endian, as the format says (x86 and arm64 alike)
+  if (count > limits::kMaxTriangles) refuse_face_count(name + ": ", count);
+  const std::uint64_t need = 84 + 50ull * count;
+  if (need > contents.size())
+    throw Error(cat(name, ": the binary STL header announces ", count, " triangles (", need, " bytes), but the file has ",
+                    contents.size(), " bytes; the file is truncated or not an STL file"));
+}
+
+void check_ply_header(std::string_view contents, const std::string& name) {
+  const size_t end = contents.find("end_header");
+  if (end == std::string_view::npos) return;  // OpenMesh refuses it as unreadable
+  const std::uint64_t data_bytes = contents.size() - end;
+  std::istringstream header{std::string(contents.substr(0, end))};
+  std::string line;
+  while (std::getline(header, line)) {
+    std::istringstream words(line);
+    std::string keyword, element;
+    std::uint64_t count = 0;
+    if (!(words >> keyword) || keyword != "element") continue;
+    if (!(words >> element >> count))
+      throw Error(cat(name, ": the PLY header line `", line, "` needs an element name and a count"));
+    const auto announced = static_cast<std::int64_t>(std::min<std::uint64_t>(count, std::numeric_limits<std::int64_t>::max()));
+    if (element == "vertex" && announced > limits::kMaxVertices) refuse_vertex_count(name + ": ", announced);
+    if (element == "face" && announced > limits::kMaxTriangles) refuse_face_count(name + ": ", announced);
+    if (count > data_bytes)
+      throw Error(cat(name, ": the PLY header announces ", count, " elements `", element, "`, but only ", data_bytes,
+                      " bytes follow the header; the file is truncated or the counts are wrong"));
+  }
+}
 
 PolygonSoup read_with_openmesh(std::string_view contents, const std::string& extension, const std::string& name,
                                const std::string& stem) {
+  if (extension == "ply") check_ply_header(contents, name);
   PolygonSoup soup;
-  SoupImporter importer(soup);
+  SoupImporter importer(soup, name);
+  // OpenMesh decides binary vs ASCII from the options it is given, so we decide: an STL is ASCII
+  // if it starts with "solid" and has facets (some binary exporters also start with "solid", hence
+  // the binary retry), a PLY is binary if its header says so.
+  const bool ascii_stl =
+      extension == "stl" && contents.substr(0, 5) == "solid" && contents.find("facet") != std::string_view::npos;
   OpenMesh::IO::Options options;
-  if (extension == "stl" || extension == "ply") {
-    // OpenMesh decides binary vs ASCII for these itself; it needs the binary flag for binary input.
-    const bool ascii_stl = extension == "stl" && contents.substr(0, 5) == "solid" &&
-                           contents.find("facet") != std::string_view::npos;
-    const bool binary_ply = extension == "ply" && contents.find("format binary") != std::string_view::npos;
-    if ((extension == "stl" && !ascii_stl) || binary_ply) options += OpenMesh::IO::Options::Binary;
-    if (binary_ply && contents.find("binary_big_endian") != std::string_view::npos) options += OpenMesh::IO::Options::MSB;
+  if (extension == "ply" && contents.find("format binary") != std::string_view::npos) {
+    options += OpenMesh::IO::Options::Binary;
+    if (contents.find("binary_big_endian") != std::string_view::npos) options += OpenMesh::IO::Options::MSB;
   }
-  std::istringstream stream{std::string(contents)};
-  omerr().disable();
-  omlog().disable();
-  omout().disable();
+  struct Quiet {  // OpenMesh's console messages are replaced by ours
+    Quiet() {
+      omerr().disable();
+      omlog().disable();
+      omout().disable();
+    }
+    ~Quiet() {
+      omerr().enable();
+      omlog().enable();
+      omout().enable();
+    }
+  } quiet;
   bool ok = false;
   try {
-    ok = OpenMesh::IO::IOManager().read(stream, extension == "stl" ? "stla" : extension, importer, options);
+    if (extension != "stl" || ascii_stl) {
+      std::istringstream stream{std::string(contents)};
+      ok = OpenMesh::IO::IOManager().read(stream, extension == "stl" ? "stla" : extension, importer, options);
+    }
     if (!ok && extension == "stl") {
       soup = PolygonSoup();
-      std::istringstream again{std::string(contents)};
-      ok = OpenMesh::IO::IOManager().read(again, "stlb", importer, options);
+      check_stl_header(contents, name);
+      options += OpenMesh::IO::Options::Binary;
+      std::istringstream stream{std::string(contents)};
+      ok = OpenMesh::IO::IOManager().read(stream, "stlb", importer, options);
     }
-  } catch (const std::exception& e) {
+  } catch (const Error&) {
+    throw;  // a limit of our own, with its message
+  } catch (const std::exception&) {
     ok = false;
   }
-  omerr().enable();
-  omlog().enable();
-  omout().enable();
   if (!ok) throw Error(cat(name, ": not a readable ", lower(extension) == "stl" ? "STL" : extension == "off" ? "OFF" : "PLY",
                            " file (OpenMesh could not parse it); check that the header and the element counts match the data"));
   soup.group_names = {stem};
@@ -232,12 +445,15 @@ MeshFormat mesh_format_from_path(const std::filesystem::path& path) {
 }
 
 LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, const std::string& display_name) {
+  if (contents.size() > kMaxFileBytes)
+    throw Error(cat(display_name, ": the mesh is ", contents.size() >> 20, " MiB; Metamorph reads meshes up to ",
+                    kMaxFileBytes >> 20, " MiB (see docs/limits.md). Decimate the mesh first"));
   std::string stem = std::filesystem::path(display_name).stem().string();
   if (stem.empty()) stem = "mesh";
   PolygonSoup soup;
   switch (format) {
     case MeshFormat::kObj: soup = read_obj(contents, display_name, stem); break;
-    case MeshFormat::kOff: soup = read_with_openmesh(contents, "off", display_name, stem); break;
+    case MeshFormat::kOff: soup = read_off(contents, display_name, stem); break;
     case MeshFormat::kPly: soup = read_with_openmesh(contents, "ply", display_name, stem); break;
     case MeshFormat::kStl: soup = read_with_openmesh(contents, "stl", display_name, stem); break;
   }

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "core/base/error.h"
+#include "core/mesh/limits.h"
 #include "core/mesh/polygon_soup.h"
 
 namespace mm {
@@ -76,6 +77,38 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
   if (soup.polygon_line.size() != soup.polygons.size()) soup.polygon_line.assign(soup.polygons.size(), 0);
   if (soup.polygon_group.size() != soup.polygons.size()) soup.polygon_group.assign(soup.polygons.size(), 0);
   if (soup.group_names.empty()) soup.group_names.push_back("mesh");
+
+  // Limits (docs/limits.md). The readers check them while reading; this guards every soup.
+  if (static_cast<std::int64_t>(soup.positions.size()) > limits::kMaxVertices)
+    throw Error(cat(name, ": the mesh has ", soup.positions.size(), " vertices; Metamorph reads meshes of up to ",
+                    limits::kMaxVertices, " vertices (see docs/limits.md). Decimate the mesh first"));
+  if (static_cast<std::int64_t>(soup.polygons.size()) > limits::kMaxTriangles)
+    throw Error(cat(name, ": the mesh has ", soup.polygons.size(), " faces; Metamorph reads meshes of up to ",
+                    limits::kMaxTriangles, " triangles (see docs/limits.md). Decimate the mesh first"));
+  {
+    std::int64_t triangles = 0;
+    for (size_t f = 0; f < soup.polygons.size(); ++f) {
+      const auto corners = static_cast<std::int64_t>(soup.polygons[f].size());
+      if (corners > limits::kMaxPolygonCorners)
+        throw Error(cat(at_line(name, soup.polygon_line[f]), "face ", f + 1, " has ", corners,
+                        " corners; Metamorph triangulates polygons of up to ", limits::kMaxPolygonCorners,
+                        " corners (see docs/limits.md). Split the polygon in your modelling tool"));
+      triangles += std::max<std::int64_t>(corners - 2, 0);
+    }
+    if (triangles > limits::kMaxTriangles)
+      throw Error(cat(name, ": triangulating the faces gives ", triangles, " triangles; Metamorph reads meshes of up to ",
+                      limits::kMaxTriangles, " triangles (see docs/limits.md). Decimate the mesh first"));
+    std::vector<char> group_used(soup.group_names.size(), 0);
+    std::int64_t groups = 0;
+    for (int g : soup.polygon_group)
+      if (g >= 0 && g < static_cast<int>(group_used.size()) && !group_used[g]) {
+        group_used[g] = 1;
+        ++groups;
+      }
+    if (groups > limits::kMaxComponents)
+      throw Error(cat(name, ": the faces form ", groups, " groups; Metamorph handles up to ", limits::kMaxComponents,
+                      " components per mesh (see docs/limits.md). Merge groups in your modelling tool"));
+  }
 
   if (soup.polygons.empty())
     throw Error(cat(name, ": the file has no faces (", n_file,

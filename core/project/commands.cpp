@@ -165,6 +165,9 @@ void SetColourCommand::revert(Document& doc) {
 std::string AddFeaturePairCommand::name() const { return "Pair features"; }
 
 void AddFeaturePairCommand::apply(Document& doc) {
+  for (Side side : {Side::kSource, Side::kTarget})
+    if (auto problem = feature_shape_problem(side == Side::kSource ? pair_.source : pair_.target))
+      throw Error(cat("the ", side_name(side), " feature: ", *problem));
   Project probe = doc.project();
   probe.features.push_back(pair_);
   check_references(probe, doc.model(Side::kSource), doc.model(Side::kTarget), "feature pair");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <set>
 
@@ -44,10 +45,7 @@ FeatureSpec feature_from_json(const JsonReader& r) {
     r.at("type").fail(cat("unknown feature type `", type, "`; use \"vertex\", \"line\" or \"loop\""));
   }
   f.vertices = r.at("vertices").int_list();
-  const size_t need = f.type == FeatureType::kVertex ? 1 : f.type == FeatureType::kLine ? 2 : 3;
-  if (f.type == FeatureType::kVertex ? f.vertices.size() != 1 : f.vertices.size() < need)
-    r.at("vertices").fail(f.type == FeatureType::kVertex ? std::string("a feature vertex has exactly one vertex")
-                                                         : cat("a feature ", type, " needs at least ", need, " vertices"));
+  if (auto problem = feature_shape_problem(f)) r.at("vertices").fail(*problem);
   for (size_t i = 0; i < f.vertices.size(); ++i)
     if (f.vertices[i] < 0) r.at("vertices").index(i).fail("vertex indices are 0-based and not negative");
   return f;
@@ -92,6 +90,24 @@ DecompositionEdit edit_from_json(const JsonReader& r) {
   r.at("op").fail(cat("unknown decomposition edit `", op, "`; use cut, assign, merge, pass, split or rename"));
 }
 
+// A section kept verbatim. nlohmann::json copies, compares and writes recursively, so a value nested
+// a hundred thousand levels deep would overflow the stack: refuse nesting beyond kMaxVerbatimDepth
+// (docs/limits.md), checked without recursion.
+constexpr int kMaxVerbatimDepth = 64;
+json verbatim(const JsonReader& r) {
+  std::vector<std::pair<const json*, int>> stack{{&r.value(), 1}};
+  while (!stack.empty()) {
+    const auto [value, depth] = stack.back();
+    stack.pop_back();
+    if (!value->is_structured()) continue;
+    if (depth > kMaxVerbatimDepth)
+      r.fail(cat("nested deeper than ", kMaxVerbatimDepth, " levels of arrays and objects; Metamorph reads sections nested up to ",
+                 kMaxVerbatimDepth, " levels (see docs/limits.md)"));
+    for (const auto& child : *value) stack.emplace_back(&child, depth + 1);
+  }
+  return r.value();
+}
+
 MeshSpec mesh_from_json(const JsonReader& r) {
   r.keys({"mesh", "decomposition", "colours"});
   MeshSpec m;
@@ -112,6 +128,13 @@ MeshSpec mesh_from_json(const JsonReader& r) {
 }
 
 }  // namespace
+
+std::optional<std::string> feature_shape_problem(const FeatureSpec& f) {
+  if (f.type == FeatureType::kVertex && f.vertices.size() != 1) return std::string("a feature vertex has exactly one vertex");
+  if (f.type == FeatureType::kLine && f.vertices.size() < 2) return std::string("a feature line needs at least 2 vertices");
+  if (f.type == FeatureType::kLoop && f.vertices.size() < 3) return std::string("a feature loop needs at least 3 vertices");
+  return std::nullopt;
+}
 
 nlohmann::json edit_to_json(const DecompositionEdit& edit) {
   return std::visit(
@@ -218,9 +241,9 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
       p.features.push_back({feature_from_json(f.at("source")), feature_from_json(f.at("target"))});
     }
   }
-  if (auto s = r.optional("skeleton")) p.skeleton = s->value();
-  if (auto k = r.optional("keyframes")) p.keyframes = k->value();
-  if (auto i = r.optional("interpolation")) p.interpolation = i->value();
+  if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);
+  if (auto k = r.optional("keyframes")) p.keyframes = verbatim(*k);
+  if (auto i = r.optional("interpolation")) p.interpolation = verbatim(*i);
   return p;
 }
 
@@ -232,6 +255,11 @@ Project read_project_file(const std::filesystem::path& path) {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
     throw Error(cat(path.filename().string(), ": not valid JSON: ", e.what()));
+  } catch (const std::ios_base::failure&) {
+    // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error(cat(path.string(), ": is a folder, not a project file"));
+    throw Error(cat(path.string(), ": read error (", std::strerror(errno), ")"));
   }
   return project_from_json(j, path.filename().string());
 }

@@ -94,6 +94,10 @@ struct FeatureSpec {
   std::vector<int> vertices;  // file indices, 0-based
   bool operator==(const FeatureSpec&) const = default;
 };
+// The rule every feature obeys (a vertex has one vertex, a line at least 2, a loop at least 3), as a
+// message, or nothing if `f` obeys it. The project reader and AddFeaturePairCommand share it, so that
+// every project the editor saves can be opened again.
+std::optional<std::string> feature_shape_problem(const FeatureSpec& f);
 struct FeaturePairSpec {
   FeatureSpec source, target;
   bool operator==(const FeaturePairSpec&) const = default;

@@ -1,0 +1,454 @@
+#include "tests/fuzz/command_script.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "core/base/error.h"
+#include "core/mesh/shapes.h"
+#include "core/project/commands.h"
+
+namespace mm::fuzz {
+
+void ScriptStats::add(const ScriptStats& other) {
+  for (const auto& [k, n] : other.accepted) accepted[k] += n;
+  for (const auto& [k, n] : other.refused) refused[k] += n;
+  steps += other.steps;
+}
+
+DecompositionPrint print_of(const Decomposition& d) {
+  DecompositionPrint p;
+  for (const auto& c : d.components()) p.components.emplace_back(c.id, c.name);
+  p.labels = d.face_labels();
+  for (const auto& c : d.connections())
+    p.connections.push_back({c.a, c.b, c.halfedges.empty() ? -1 : c.halfedges.front().idx()});
+  return p;
+}
+
+namespace {
+
+// Decodes one operation's parameters from the bytes, choosing mostly plausible values (names of
+// existing components, vertices of the component being edited, planes through it) and sometimes
+// invalid ones, so that both accepted and refused commands are common.
+class Decoder {
+ public:
+  Decoder(const Document& doc, ByteReader& in) : doc_(doc), in_(in) {}
+
+  Side side() { return in_.byte() & 1 ? Side::kTarget : Side::kSource; }
+  const Decomposition& decomposition(Side s) const { return doc_.model(s).decomposition; }
+
+  // A component name of `s`: existing (most of the time) or not.
+  std::string component(Side s) {
+    const auto& cs = decomposition(s).components();
+    const std::uint8_t b = in_.byte();
+    if (b < 232 && !cs.empty()) return cs[b % cs.size()].name;
+    static const char* const kOther[] = {"", "no-such-part", " left", "tab\there", "left ", "LEFT", "head"};
+    return kOther[b % std::size(kOther)];
+  }
+  const Component* component_record(Side s, const std::string& name) const { return decomposition(s).find(name); }
+
+  // A name for a new or renamed component: fresh, colliding with an existing one, or invalid.
+  std::string new_name(Side s) {
+    const std::uint8_t b = in_.byte();
+    if (b < 200) return cat("part-", b % 12);
+    if (b < 235) return component(s);
+    static const std::string kInvalid[] = {"", std::string(65, 'x'), "ctl\x01", " lead", "trail ", "del\x7f"};
+    return kInvalid[b % std::size(kInvalid)];
+  }
+
+  // A file index of `s` (0-based): usually valid, sometimes out of range.
+  int vertex_index(Side s) {
+    const int n = doc_.model(s).loaded.file_vertex_count;
+    const std::uint16_t r = in_.u16();
+    if (r % 32 == 0) return (r & 32) ? -1 - (r >> 8) : n + (r >> 8);
+    return n > 0 ? r % n : 0;
+  }
+
+  // A vertex of component `id` (a corner of one of its faces), or an invalid handle.
+  VertexHandle vertex_of(Side s, ComponentId id) {
+    const auto faces = decomposition(s).faces_of(id);
+    if (faces.empty()) return VertexHandle();
+    const auto f = faces[in_.u16() % faces.size()];
+    const int corner = in_.byte() % 3;
+    int k = 0;
+    for (auto v : decomposition(s).mesh().fv_range(f))
+      if (k++ == corner) return v;
+    return VertexHandle();
+  }
+  int file_index_of(Side s, VertexHandle v) const { return v.is_valid() ? file_index(decomposition(s).mesh(), v) : -1; }
+
+  // Picks for assign: vertices of the one-ring of a vertex of the component, counter-clockwise
+  // (usually) or clockwise, or plain random vertices.
+  std::vector<int> loop_picks(Side s, ComponentId id) {
+    std::vector<int> picks;
+    const std::uint8_t mode = in_.byte();
+    if (mode % 8 == 0) {
+      const int n = 2 + in_.byte() % 4;
+      for (int i = 0; i < n; ++i) picks.push_back(vertex_index(s));
+      return picks;
+    }
+    const VertexHandle v = vertex_of(s, id);
+    if (!v.is_valid()) return picks;
+    const auto& mesh = decomposition(s).mesh();
+    std::vector<VertexHandle> ring;
+    for (auto w : mesh.vv_ccw_range(v)) ring.push_back(w);
+    if (ring.empty()) return picks;
+    const size_t k = std::min<size_t>(ring.size(), 3 + in_.byte() % 3);
+    for (size_t i = 0; i < k; ++i) picks.push_back(file_index_of(s, ring[i * ring.size() / k]));
+    if (mode & 1) std::reverse(picks.begin(), picks.end());
+    return picks;
+  }
+
+  // Picks for pass: two vertices of one boundary loop of the component and one between them inside
+  // it, or random vertices.
+  std::vector<int> pass_picks(Side s, ComponentId id) {
+    std::vector<int> picks;
+    const std::uint8_t mode = in_.byte();
+    const auto& d = decomposition(s);
+    const auto loops = d.boundary_loops(id);
+    if (mode % 8 == 0 || loops.empty()) {
+      const int n = 1 + in_.byte() % 4;
+      for (int i = 0; i < n; ++i) picks.push_back(vertex_index(s));
+      return picks;
+    }
+    const auto& loop = loops[in_.byte() % loops.size()].halfedges;
+    const auto& mesh = d.mesh();
+    const size_t n = loop.size();
+    const size_t i = in_.byte() % n, span = 1 + in_.byte() % std::max<size_t>(1, n / 2);
+    const size_t j = (i + span) % n;
+    picks.push_back(file_index_of(s, mesh.from_vertex_handle(loop[i])));
+    // A vertex inside: the corner opposite a boundary edge between the two picks.
+    const auto h = loop[(i + span / 2) % n];
+    if (auto f = mesh.face_handle(h); f.is_valid() && (mode & 2)) {
+      for (auto w : mesh.fv_range(f))
+        if (w != mesh.from_vertex_handle(h) && w != mesh.to_vertex_handle(h)) picks.push_back(file_index_of(s, w));
+    }
+    picks.push_back(file_index_of(s, mesh.to_vertex_handle(loop[j])));
+    if (mode & 1) std::reverse(picks.begin(), picks.end());
+    return picks;
+  }
+
+  // A cutting plane through the component (its centroid moved along a principal axis), sometimes
+  // a random or degenerate one.
+  CutEdit cut(Side s) {
+    CutEdit e;
+    e.component = component(s);
+    const Component* c = component_record(s, e.component);
+    const std::uint8_t mode = in_.byte();
+    if (c && mode % 8 != 0) {
+      const ComponentStats st = decomposition(s).stats(c->id);
+      const int along = in_.byte() % 3, normal_axis = mode % 3;
+      e.point = st.centroid + st.axes.col(along) * st.spread[along] * in_.in_range(-1.5, 1.5);
+      e.normal = st.axes.col(normal_axis) * ((mode & 8) ? -1.0 : 1.0);
+      const int off = (normal_axis + 1) % 3;
+      e.seed = e.point + st.axes.col(off) * st.spread[off] * in_.in_range(-1.0, 1.0);
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        e.point[k] = in_.in_range(-4, 4);
+        e.normal[k] = in_.in_range(-1, 1);
+        e.seed[k] = in_.in_range(-4, 4);
+      }
+      if (mode == 0) e.normal.setZero();
+      if (mode == 8) e.point.x() = std::numeric_limits<double>::quiet_NaN();
+    }
+    e.above = new_name(s);
+    e.below = (in_.byte() % 4 == 0) ? e.component : new_name(s);
+    return e;
+  }
+
+  MergeEdit merge(Side s) {
+    const auto& connections = decomposition(s).connections();
+    MergeEdit e;
+    const std::uint8_t mode = in_.byte();
+    if (!connections.empty() && mode % 4 != 0) {
+      const auto& c = connections[in_.byte() % connections.size()];
+      e.first = decomposition(s).find(c.a)->name;
+      e.second = decomposition(s).find(c.b)->name;
+      if (mode & 4) std::swap(e.first, e.second);
+    } else {
+      e.first = component(s);
+      e.second = component(s);
+    }
+    const std::uint8_t n = in_.byte() % 4;
+    e.name = n == 0 ? e.first : n == 1 ? e.second : new_name(s);
+    return e;
+  }
+
+  std::vector<std::string> group(Side s) {
+    std::vector<std::string> names;
+    const std::uint8_t b = in_.byte();
+    if (b == 255) return names;  // empty: refused
+    const int n = 1 + b % 3;
+    for (int i = 0; i < n; ++i) {
+      std::string name = component(s);
+      // Duplicates are refused; keep them rare.
+      if (std::find(names.begin(), names.end(), name) != names.end() && (b & 0x80) == 0) continue;
+      names.push_back(std::move(name));
+    }
+    return names;
+  }
+
+  std::optional<Colour> colour() {
+    const std::uint8_t mode = in_.byte() % 8;
+    if (mode == 0) return std::nullopt;
+    if (mode == 1) return Colour{1.5f, 0.f, 0.f};
+    if (mode == 2) return Colour{std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f};
+    return Colour{in_.byte() / 255.f, in_.byte() / 255.f, in_.byte() / 255.f};
+  }
+
+  FeatureSpec feature(Side s) {
+    FeatureSpec f;
+    const std::uint8_t b = in_.byte();
+    f.type = static_cast<FeatureType>(b % 3);
+    size_t n = f.type == FeatureType::kVertex ? 1 : f.type == FeatureType::kLine ? 2 + b / 3 % 3 : 3 + b / 3 % 3;
+    if (b >= 240) n = (b - 240) % 3;  // a wrong count for the type: must be refused
+    for (size_t i = 0; i < n; ++i) f.vertices.push_back(vertex_index(s));
+    return f;
+  }
+
+  size_t index(size_t size) { return in_.byte() % (size + 2); }
+
+ private:
+  const Document& doc_;
+  ByteReader& in_;
+};
+
+std::string short_text(std::string s) {
+  if (s.size() > 160) s = s.substr(0, 160) + "...";
+  return s;
+}
+
+}  // namespace
+
+ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& options) {
+  ScriptStats stats;
+  if (doc.history_size() != 0) throw Finding("run_script needs a document with an empty undo history");
+  const std::string start = doc.text();
+  const bool modified_at_start = doc.modified();
+  const DecompositionPrint start_prints[2] = {print_of(doc.model(Side::kSource).decomposition),
+                                              print_of(doc.model(Side::kTarget).decomposition)};
+  // The model of the history: texts of the done states (done.front() is the start, done.back() the
+  // current text) and of the undone ones (most recently undone last).
+  std::vector<std::string> done{start}, undone;
+  std::vector<std::string> log;
+  auto fail = [&](const std::string& what) {
+    std::string message = what + "\nlast operations:";
+    for (size_t i = log.size() > 12 ? log.size() - 12 : 0; i < log.size(); ++i) message += "\n  " + log[i];
+    throw Finding(message);
+  };
+  auto expect_text = [&](const std::string& expected, const std::string& when) {
+    const std::string actual = doc.text();
+    if (actual != expected) fail(cat(when, ": the project text differs from the model's\nexpected:\n", short_text(expected),
+                                     "\nactual:\n", short_text(actual)));
+  };
+  auto check_parses = [&](const std::string& text, const std::string& when) {
+    try {
+      project_from_json(nlohmann::json::parse(text), "script.mmproj");
+    } catch (const std::exception& e) {
+      fail(cat(when, ": the project text does not parse as a project: ", e.what()));
+    }
+  };
+
+  auto undo = [&](const std::string& when) {
+    try {
+      doc.undo();
+    } catch (const Error& e) {
+      fail(cat(when, ": undo refused: ", e.what()));
+    }
+    undone.push_back(done.back());
+    done.pop_back();
+    expect_text(done.back(), when + ": after undo");
+  };
+  auto redo = [&](const std::string& when) {
+    try {
+      doc.redo();
+    } catch (const Error& e) {
+      fail(cat(when, ": redo refused: ", e.what()));
+    }
+    done.push_back(undone.back());
+    undone.pop_back();
+    expect_text(done.back(), when + ": after redo");
+  };
+  // Commands left for redo by an earlier script on the same document: not in our model, and never
+  // redone (a replay of one input must not depend on the inputs before it).
+  bool foreign_redo = doc.can_redo();
+
+  Decoder d(doc, in);
+  auto execute = [&](const std::string& kind, std::unique_ptr<Command> command) {
+    const std::string name = command->name();
+    const std::string before = doc.text();
+    const size_t history = doc.history_size();
+    const bool could_redo = doc.can_redo();
+    try {
+      doc.execute(std::move(command));
+    } catch (const Error& e) {
+      ++stats.refused[kind];
+      log.push_back(cat(name, " -> refused: ", short_text(e.what())));
+      expect_text(before, cat("refused `", name, "`"));
+      if (doc.history_size() != history || doc.can_redo() != could_redo)
+        fail(cat("refused `", name, "` changed the history"));
+      return;
+    }
+    ++stats.accepted[kind];
+    log.push_back(cat(name, " -> accepted"));
+    if (doc.history_size() != history + 1 || doc.can_redo()) fail(cat("accepted `", name, "`: history not updated"));
+    done.push_back(doc.text());
+    undone.clear();
+    foreign_redo = false;
+    if (options.check_parse_each_step) check_parses(done.back(), cat("after `", name, "`"));
+  };
+
+  for (int step = 0; step < options.max_steps && !in.done(); ++step) {
+    ++stats.steps;
+    const int op = in.byte() % 20;
+    if (op <= 1) {
+      if (done.size() > 1) {
+        log.push_back("undo");
+        undo(cat("step ", step));
+        ++stats.accepted["undo"];
+      } else {
+        if (doc.can_undo()) fail(cat("step ", step, ": the document can undo more than was done"));
+        try {
+          doc.undo();
+          fail(cat("step ", step, ": undo with an empty history was accepted"));
+        } catch (const Error&) {
+          ++stats.refused["undo"];
+        }
+        expect_text(done.back(), cat("step ", step, ": refused undo"));
+      }
+      continue;
+    }
+    if (op == 2) {
+      if (!undone.empty()) {
+        log.push_back("redo");
+        redo(cat("step ", step));
+        ++stats.accepted["redo"];
+      } else if (!foreign_redo) {
+        if (doc.can_redo()) fail(cat("step ", step, ": the document can redo although nothing was undone"));
+        try {
+          doc.redo();
+          fail(cat("step ", step, ": redo with nothing undone was accepted"));
+        } catch (const Error&) {
+          ++stats.refused["redo"];
+        }
+        expect_text(done.back(), cat("step ", step, ": refused redo"));
+      }
+      continue;
+    }
+    const Side s = d.side();
+    switch (op) {
+      case 3:
+      case 4: {
+        Constraint c{d.group(Side::kSource), d.group(Side::kTarget)};
+        execute("add_constraint", std::make_unique<AddConstraintCommand>(std::move(c)));
+        break;
+      }
+      case 5: execute("remove_constraint", std::make_unique<RemoveConstraintCommand>(d.index(doc.project().constraints.size()))); break;
+      case 6:
+      case 7: {
+        std::string name = d.component(s);
+        execute("set_colour", std::make_unique<SetColourCommand>(s, std::move(name), d.colour()));
+        break;
+      }
+      case 8:
+      case 9: {
+        FeaturePairSpec pair;
+        pair.source = d.feature(Side::kSource);
+        pair.target = d.feature(Side::kTarget);
+        if (pair.source.type != pair.target.type && in.byte() % 2) pair.target.type = pair.source.type;
+        execute("add_feature_pair", std::make_unique<AddFeaturePairCommand>(std::move(pair)));
+        break;
+      }
+      case 10: execute("remove_feature_pair", std::make_unique<RemoveFeaturePairCommand>(d.index(doc.project().features.size()))); break;
+      case 11:
+      case 12: execute("cut", std::make_unique<EditDecompositionCommand>(s, d.cut(s))); break;
+      case 13: {
+        AssignEdit e;
+        e.component = d.component(s);
+        const Component* c = d.component_record(s, e.component);
+        e.vertices = c ? d.loop_picks(s, c->id) : std::vector<int>{d.vertex_index(s), d.vertex_index(s), d.vertex_index(s)};
+        e.inside = d.new_name(s);
+        e.outside = in.byte() % 4 == 0 ? e.component : d.new_name(s);
+        execute("assign", std::make_unique<EditDecompositionCommand>(s, std::move(e)));
+        break;
+      }
+      case 14:
+      case 15: execute("merge", std::make_unique<EditDecompositionCommand>(s, d.merge(s))); break;
+      case 16: {
+        PassEdit e;
+        e.component = d.component(s);
+        const Component* c = d.component_record(s, e.component);
+        e.vertices = c ? d.pass_picks(s, c->id) : std::vector<int>{d.vertex_index(s), d.vertex_index(s)};
+        execute("pass", std::make_unique<EditDecompositionCommand>(s, std::move(e)));
+        break;
+      }
+      case 17: execute("split", std::make_unique<EditDecompositionCommand>(s, SplitEdit{d.component(s)})); break;
+      default: {
+        RenameEdit e;
+        e.component = d.component(s);
+        e.name = d.new_name(s);
+        execute("rename", std::make_unique<EditDecompositionCommand>(s, std::move(e)));
+        break;
+      }
+    }
+  }
+
+  // The final state reopens from scratch to the same text (what a save and a later open give).
+  const std::string final_text = doc.text();
+  if (options.check_reopen) {
+    try {
+      Document again = Document::from_project(project_from_json(nlohmann::json::parse(final_text), "script.mmproj"),
+                                              doc.base_dir(), "script.mmproj");
+      if (again.text() != final_text)
+        fail(cat("the final project reopened gives another text\nsaved:\n", short_text(final_text), "\nreopened:\n",
+                 short_text(again.text())));
+    } catch (const Error& e) {
+      fail(cat("the final project cannot be reopened: ", e.what()));
+    }
+  }
+  // Undo everything, redo everything, undo everything.
+  while (done.size() > 1) undo("undo all");
+  expect_text(start, "after undoing everything");
+  if (doc.history_size() != 0) fail("undoing everything left commands in the history");
+  if (!modified_at_start && doc.modified()) fail("undoing everything left the document marked modified");
+  for (Side s : {Side::kSource, Side::kTarget})
+    if (print_of(doc.model(s).decomposition) != start_prints[static_cast<int>(s)])
+      fail(cat("undoing everything did not restore the ", side_name(s), " decomposition"));
+  // Redoing everything reaches the furthest state of the history: the final one, or later when the
+  // script ended with undos.
+  const std::string furthest = undone.empty() ? start : undone.front();
+  while (!undone.empty()) redo("redo all");
+  expect_text(furthest, "after redoing everything");
+  while (done.size() > 1) undo("undo all again");
+  expect_text(start, "after undoing everything again");
+  return stats;
+}
+
+Document open_script_document(ScriptDocument which, const std::filesystem::path& assets, const std::filesystem::path& scratch) {
+  switch (which) {
+    case ScriptDocument::kTU: return Document::open(assets / "T-U.mmproj");
+    case ScriptDocument::kCowTriceratops: return Document::open(assets / "cow-triceratops.mmproj");
+    case ScriptDocument::kSplittableT: break;
+  }
+  std::filesystem::create_directories(scratch);
+  std::string t = t_shape_obj();
+  const auto at = t.find("g right");
+  MM_ASSERT(at != std::string::npos, "the T has no group `right`");
+  t.replace(at, 7, "g left");  // the two arms: one group of two pieces
+  auto write = [&](const char* name, const std::string& text) {
+    std::ofstream out(scratch / name, std::ios::binary);
+    out << text;
+    if (!out) throw Error(cat((scratch / name).string(), ": cannot write"));
+  };
+  write("T-arms.obj", t);
+  write("U.obj", u_shape_obj());
+  write("T-arms-U.mmproj",
+        R"({"format": "metamorph-project", "version": 1, "source": {"mesh": "T-arms.obj"}, "target": {"mesh": "U.obj"}})");
+  return Document::open(scratch / "T-arms-U.mmproj");
+}
+
+}  // namespace mm::fuzz
