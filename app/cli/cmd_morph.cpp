@@ -15,7 +15,7 @@
 namespace {
 
 struct Options {
-  std::string project, out, method = "linear";
+  std::string project, out, method = "linear", mode = "overlay";
   int frames = 30;
 };
 
@@ -35,7 +35,9 @@ void run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto doc = mm::Document::open(o.project);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  auto stage = mm::compute_morph(doc, progress_bar);
+  if (o.mode != "overlay" && o.mode != "resample")
+    throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
+  auto stage = mm::compute_morph(doc, progress_bar, o.mode == "overlay" ? mm::MetaMeshMode::kOverlay : mm::MetaMeshMode::kResample);
   stage.timings.load = load_ms;
   const auto& meta = stage.result.meta;
   const auto check = mm::check_meta_mesh(meta, doc.model(mm::Side::kSource).decomposition.mesh(),
@@ -65,6 +67,7 @@ void run(const Options& o) {
     auto report = mm::morph_report(doc, stage, check);
     report["frames"] = o.frames;
     report["method"] = o.method;
+    report["mode"] = o.mode;
     mm::write_file_atomically(temp / "report.json", report.dump(2) + "\n");
     written.push_back("report.json");
     for (const auto& name : written) std::filesystem::rename(temp / name, out / name);
@@ -87,6 +90,10 @@ void add_morph_command(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "Number of frames; frame i is at f = i / (N - 1)")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--method", o->method, "Interpolation method")->capture_default_str();
+  cmd->add_option("--mode", o->mode,
+                  "overlay: the exact common refinement of both meshes; resample: the source's connectivity mapped onto the\n"
+                  "target, smaller and faster, frame 1 approximating the target (report.json gives the error)")
+      ->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

@@ -11,9 +11,10 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
-                               const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress) {
+                               const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress,
+                               MetaMeshMode mode) {
   MetaMeshResult out;
-  MetaMeshBuilder builder(source, target);
+  MetaMeshBuilder builder(source, target, mode);
   const int total = static_cast<int>(pairs.size() + nulls.size());
   int done = 0;
   for (const auto& job : pairs) {

@@ -44,6 +44,7 @@ struct MetaMeshResult {
 // Builds the meta-mesh. `progress(done, total)` is called after each pair (may be empty). Throws
 // mm::Error naming the component pair that failed and why.
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
-                               const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress = {});
+                               const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress = {},
+                               MetaMeshMode mode = MetaMeshMode::kOverlay);
 
 }  // namespace mm

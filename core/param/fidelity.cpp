@@ -92,6 +92,13 @@ MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const
   c.source_max_distance = max_distance_to_surface(meta.source_position, source) / (ds > 0 ? ds : 1);
   c.target_max_distance = max_distance_to_surface(meta.target_position, target) / (dt > 0 ? dt : 1);
   const TriMesh f0 = linear_frame(meta, 0), f1 = linear_frame(meta, 1);
+  auto vertices_of = [](const TriMesh& m) {
+    std::vector<Eigen::Vector3d> out;
+    for (auto v : m.vertices()) out.push_back(to_eigen(m.point(v)));
+    return out;
+  };
+  c.source_coverage_error = max_distance_to_surface(vertices_of(source), f0) / (ds > 0 ? ds : 1);
+  c.target_coverage_error = max_distance_to_surface(vertices_of(target), f1) / (dt > 0 ? dt : 1);
   c.source_area = total_area(f0);
   c.target_area = total_area(f1);
   for (auto f : f0.faces()) c.degenerate_source += face_area(f0, f) == 0.0;

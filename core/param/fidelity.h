@@ -17,6 +17,9 @@ struct MetaMeshCheck {
   int vertices = 0, triangles = 0, genus = 0;
   bool closed = false, manifold = false;
   double source_max_distance = 0, target_max_distance = 0;  // relative to each mesh's bounding-box diagonal
+  // The other way round: how far the original meshes' vertices are from frames 0 and 1 (0 for the
+  // overlay, which contains them; the approximation error of the resample mode).
+  double source_coverage_error = 0, target_coverage_error = 0;
   double source_area = 0, target_area = 0;                  // of frames 0 and 1
   int degenerate_source = 0, degenerate_target = 0;         // zero-area triangles at frames 0 and 1
 };

@@ -107,6 +107,8 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
             const int n = q == 0 ? (against[s] ? l.source.sides[s].to : l.source.sides[s].from)
                                  : (against[s] ? l.source.sides[s].from : l.source.sides[s].to);
             id = index_.at({0, parent_id(0, l.source.nodes[n]), parent_id(1, l.target.nodes[n]), 0, 0});
+          } else if (mode_ == MetaMeshMode::kResample && mc.source_index[q] < 0) {
+            continue;  // a target-only point: not part of the source connectivity
           } else {
             const int si = mc.source_index[q], ti = mc.target_index[q];
             const Eigen::Vector3d spos = si >= 0 ? to_eigen(sm.point(cs[si])) : along(sm, cs, ts, mc.params[q]);
@@ -142,6 +144,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
       const auto& m = merged[s];
       for (size_t q = 1; q + 1 < m.params.size(); ++q) {
         const int si = m.source_index[q], ti = m.target_index[q];
+        if (mode_ == MetaMeshMode::kResample && si < 0) continue;
         const Eigen::Vector3d spos = si >= 0 ? to_eigen(sm.point(sp[si])) : along(sm, sp, ts, m.params[q]);
         const Eigen::Vector3d tpos = ti >= 0 ? to_eigen(tm.point(tp[ti])) : along(tm, tp, tt, m.params[q]);
         const auto origin = si >= 0 && ti >= 0 ? MetaVertexOrigin::kBothVertices
@@ -178,6 +181,37 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     if (smap.flipped || tmap.flipped)
       throw Error(cat(name, ": patch ", p, " folds over in its map (", smap.flipped, " source and ", tmap.flipped,
                       " target triangles flipped); add a feature pair near it or refine the mesh"));
+    if (mode_ == MetaMeshMode::kResample) {
+      // Each source vertex of the patch, located in the target map; the source triangles as they are.
+      const PointLocator locate(tmap.map);
+      std::map<int, int> meta_of;  // region vertex -> meta vertex
+      for (size_t i = 0; i < smap.map.points.size(); ++i) {
+        const int rv = smap.region_vertex[i];
+        if (rv < 0) continue;
+        if (smap.boundary_point[i] >= 0) {
+          meta_of[rv] = index_.at(boundary_key(boundary.points[smap.boundary_point[i]]));
+          continue;
+        }
+        const auto loc = locate.locate(smap.map.points[i]);
+        MM_ASSERT(loc.vertices[0] >= 0, "a source vertex lies outside the target map");
+        Eigen::Vector3d tpos = Eigen::Vector3d::Zero();
+        for (int k = 0; k < 3; ++k)
+          if (loc.vertices[k] >= 0) tpos += loc.weights[k] * tmap.position[loc.vertices[k]];
+        const int so = parent_id(0, l.source.region.mesh().vertex_handle(rv));
+        meta_of[rv] = vertex({6, node, rv, 0, 0}, smap.position[i], tpos,
+                             so >= 0 ? MetaVertexOrigin::kSourceVertex : MetaVertexOrigin::kRefinement, so, -1, false);
+      }
+      const auto& rm = l.source.region.mesh();
+      for (size_t f = 0; f < l.source.face_patch.size(); ++f) {
+        if (l.source.face_patch[f] != static_cast<int>(p)) continue;
+        std::array<int, 3> t;
+        int k = 0;
+        for (auto v : rm.fv_range(rm.face_handle(static_cast<int>(f)))) t[k++] = meta_of.at(v.idx());
+        faces_.push_back(t);
+        face_component_.push_back(node);
+      }
+      continue;
+    }
     const auto ov = overlay_maps(smap.map, tmap.map);
     std::vector<int> ids(ov.vertices.size());
     for (size_t i = 0; i < ov.vertices.size(); ++i) {
@@ -218,6 +252,9 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
 
 void MetaMeshBuilder::add_null(int node, Side side, const std::vector<FaceHandle>& faces, const std::string& name) {
   const int k = side_index(side);
+  if (mode_ == MetaMeshMode::kResample && side == Side::kTarget)
+    throw Error(cat(name, ": a component that grows from nothing needs the full overlay; the resample preview keeps the source's "
+                          "connectivity only. Use the overlay mode"));
   const TriMesh& m = k == 0 ? source_ : target_;
   std::set<int> in;
   for (auto f : faces) in.insert(f.idx());

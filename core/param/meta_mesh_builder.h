@@ -28,9 +28,16 @@ struct MetaMeshStats {
   int uniform_fallbacks = 0;     // patches mapped with uniform weights because mean-value weights failed
 };
 
+// kOverlay: the topological merging of 4.2.5 — the common refinement of both meshes, exact at both
+// ends. kResample: the source connectivity (with any refinement vertices), each source vertex mapped
+// onto the target through the patch maps — much smaller and faster, for previews; frame 1 then only
+// approximates the target surface (check_meta_mesh reports how well).
+enum class MetaMeshMode { kOverlay, kResample };
+
 class MetaMeshBuilder {
  public:
-  MetaMeshBuilder(const TriMesh& source, const TriMesh& target) : source_(source), target_(target) {}
+  MetaMeshBuilder(const TriMesh& source, const TriMesh& target, MetaMeshMode mode = MetaMeshMode::kOverlay)
+      : source_(source), target_(target), mode_(mode) {}
 
   // Maps and overlays every patch pair of a component pair; `node` is its G_st node index. Throws
   // mm::Error naming the pair if a map folds over.
@@ -54,6 +61,7 @@ class MetaMeshBuilder {
 
   const TriMesh& source_;
   const TriMesh& target_;
+  MetaMeshMode mode_;
   std::map<Key, int> index_;
   std::vector<Eigen::Vector3d> source_position_, target_position_;
   std::vector<MetaVertexOrigin> origin_;

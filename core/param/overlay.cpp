@@ -203,6 +203,40 @@ MapLocation on_edge(int p, int q, double t) {
 
 }  // namespace
 
+PointLocator::PointLocator(const PlanarMap& map) : map_(map) {
+  int64_t hi_x = INT64_MIN, hi_y = INT64_MIN;
+  lo_x_ = lo_y_ = INT64_MAX;
+  for (const auto& p : map.points) lo_x_ = std::min(lo_x_, p.x), lo_y_ = std::min(lo_y_, p.y), hi_x = std::max(hi_x, p.x), hi_y = std::max(hi_y, p.y);
+  cells_ = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(map.triangles.size()))));
+  cell_w_ = std::max(1.0, static_cast<double>(hi_x - lo_x_) / cells_);
+  cell_h_ = std::max(1.0, static_cast<double>(hi_y - lo_y_) / cells_);
+  grid_.assign(static_cast<size_t>(cells_) * cells_, {});
+  for (size_t t = 0; t < map.triangles.size(); ++t) {
+    int x0 = cells_, x1 = -1, y0 = cells_, y1 = -1;
+    for (int k = 0; k < 3; ++k) {
+      const auto& p = map.points[map.triangles[t][k]];
+      const int cx = std::clamp(static_cast<int>((p.x - lo_x_) / cell_w_), 0, cells_ - 1);
+      const int cy = std::clamp(static_cast<int>((p.y - lo_y_) / cell_h_), 0, cells_ - 1);
+      x0 = std::min(x0, cx), x1 = std::max(x1, cx), y0 = std::min(y0, cy), y1 = std::max(y1, cy);
+    }
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) grid_[static_cast<size_t>(y) * cells_ + x].push_back(static_cast<int>(t));
+  }
+}
+
+MapLocation PointLocator::locate(const exact::Point& p) const {
+  const int cx = std::clamp(static_cast<int>((p.x - lo_x_) / cell_w_), 0, cells_ - 1);
+  const int cy = std::clamp(static_cast<int>((p.y - lo_y_) / cell_h_), 0, cells_ - 1);
+  for (int t : grid_[static_cast<size_t>(cy) * cells_ + cx]) {
+    const auto& tri = map_.triangles[t];
+    const auto& a = map_.points[tri[0]];
+    const auto& b = map_.points[tri[1]];
+    const auto& c = map_.points[tri[2]];
+    if (exact::orient(a, b, p) >= 0 && exact::orient(b, c, p) >= 0 && exact::orient(c, a, p) >= 0) return barycentric(map_, t, p);
+  }
+  return {};
+}
+
 Overlay overlay_maps(const PlanarMap& source, const PlanarMap& target) {
   for (const auto* m : {&source, &target})
     for (const auto& t : m->triangles)

@@ -33,6 +33,23 @@ struct Overlay {
   std::vector<std::array<int, 3>> triangles;  // counter-clockwise in the domain
 };
 
+// Point location in a planar map through a uniform grid of its triangles' bounding boxes; exact
+// containment tests (a point on an edge or a vertex is found in an incident triangle).
+class PointLocator {
+ public:
+  explicit PointLocator(const PlanarMap& map);
+  // The map triangle containing `p` as barycentric weights of its corners, or vertices all -1 if
+  // `p` lies outside the map.
+  MapLocation locate(const exact::Point& p) const;
+
+ private:
+  const PlanarMap& map_;
+  int64_t lo_x_ = 0, lo_y_ = 0;
+  double cell_w_ = 1, cell_h_ = 1;
+  int cells_ = 1;
+  std::vector<std::vector<int>> grid_;
+};
+
 // Overlays `source` and `target`, two triangulations of the same convex region whose boundary
 // vertices coincide exactly (same snapped points). Every triangle of both maps must be strictly
 // counter-clockwise (MM_ASSERT). Each face of the overlay is the intersection of a source and a

@@ -13,7 +13,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
-MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress) {
+MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress,
+                         MetaMeshMode mode) {
   MorphStage stage;
   auto t = std::chrono::steady_clock::now();
   stage.global = compute_global(doc);
@@ -40,7 +41,8 @@ MorphStage compute_morph(const Document& doc, const std::function<void(const std
   stage.result = build_meta_mesh(doc.model(Side::kSource).decomposition.mesh(), doc.model(Side::kTarget).decomposition.mesh(),
                                  pairs, nulls, [&](int done, int total) {
                                    if (progress) progress("meta-mesh", done, total);
-                                 });
+                                 },
+                                 mode);
   stage.timings.patches = stage.result.patches_ms;
   stage.timings.param = stage.result.param_ms;
   stage.timings.merge = stage.result.merge_ms;
@@ -57,6 +59,8 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
                 {"patches", stage.result.stats.patches},
                 {"uniform_fallbacks", stage.result.stats.uniform_fallbacks}};
   j["fidelity"] = {{"source_max_distance", check.source_max_distance}, {"target_max_distance", check.target_max_distance},
+                   {"source_coverage_error", check.source_coverage_error},
+                   {"target_coverage_error", check.target_coverage_error},
                    {"source_area", check.source_area}, {"target_area", check.target_area},
                    {"source_mesh_area", total_area(doc.model(Side::kSource).decomposition.mesh())},
                    {"target_mesh_area", total_area(doc.model(Side::kTarget).decomposition.mesh())}};

@@ -29,7 +29,8 @@ struct MorphStage {
 
 // Runs every stage. `progress(stage, done, total)` reports the meta-mesh stage per component pair.
 // Throws mm::Error naming the stage and the component pair that failed.
-MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress = {});
+MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress = {},
+                         MetaMeshMode mode = MetaMeshMode::kOverlay);
 
 // report.json of `metamorph-cli morph` (issue 6): meta_mesh, param, fidelity, features, components
 // and timings_ms.

@@ -54,3 +54,23 @@ TEST(MorphPipeline, CowTriceratops) {
   expect_exact_meta_mesh(doc, stage, false);
   EXPECT_EQ(stage.result.pairs.size(), 9u);
 }
+
+TEST(MorphPipeline, ResampleKeepsTheSourceConnectivity) {
+  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto stage = compute_morph(doc, {}, MetaMeshMode::kResample);
+  const auto& source = doc.model(Side::kSource).decomposition.mesh();
+  const auto& target = doc.model(Side::kTarget).decomposition.mesh();
+  const auto check = check_meta_mesh(stage.result.meta, source, target);
+  EXPECT_TRUE(check.closed);
+  EXPECT_TRUE(check.manifold);
+  EXPECT_EQ(check.genus, 0);
+  // The source's vertices plus the few that layout refinement added.
+  EXPECT_GE(stage.result.meta.n_vertices(), source.n_vertices());
+  EXPECT_LT(stage.result.meta.n_vertices(), source.n_vertices() + source.n_vertices() / 20);
+  // Frame 0 is the source exactly; frame 1 lies on the target surface but only approximates it.
+  EXPECT_LE(check.source_max_distance, 1e-9);
+  EXPECT_LE(check.source_coverage_error, 1e-9);
+  EXPECT_LE(check.target_max_distance, 1e-9);
+  EXPECT_GT(check.target_coverage_error, 0.0);
+  EXPECT_LT(check.target_coverage_error, 0.2);
+}
