@@ -183,4 +183,27 @@ std::string cylinder_obj(int stacks, int segments, double radius, double height)
   return b.text(cat("capped cylinder, ", stacks, " stacks x ", segments, " segments"));
 }
 
+std::string torus_obj(int rings, int sides, double major, double minor) {
+  if (rings < 3 || sides < 3 || !(major > minor) || !(minor > 0))
+    throw Error("torus_obj: needs rings >= 3, sides >= 3 and major > minor > 0");
+  ObjBuilder b;
+  std::vector<std::vector<int>> id(rings, std::vector<int>(sides));
+  for (int i = 0; i < rings; ++i) {
+    const double u = 2 * M_PI * i / rings;
+    for (int j = 0; j < sides; ++j) {
+      const double v = 2 * M_PI * j / sides;
+      id[i][j] = b.vertex({(major + minor * std::cos(v)) * std::cos(u), (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)});
+    }
+  }
+  b.group("torus");
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < sides; ++j) {
+      const int i2 = (i + 1) % rings, j2 = (j + 1) % sides;
+      const double u = 2 * M_PI * (i + 0.5) / rings, v = 2 * M_PI * (j + 0.5) / sides;
+      const Eigen::Vector3d out(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
+      b.quad(id[i][j], id[i2][j], id[i2][j2], id[i][j2], out);
+    }
+  return b.text(cat("torus, ", rings, " x ", sides));
+}
+
 }  // namespace mm

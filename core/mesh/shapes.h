@@ -26,4 +26,8 @@ std::string sphere_obj(int rings, int segments, double radius = 1.0);
 // around; one group `cylinder`.
 std::string cylinder_obj(int stacks, int segments, double radius = 1.0, double height = 2.0);
 
+// A torus around the z axis: ring radius `major`, tube radius `minor`, `rings` >= 3 segments around
+// the ring and `sides` >= 3 around the tube; one group `torus`. Genus 1.
+std::string torus_obj(int rings, int sides, double major = 3.0, double minor = 1.0);
+
 }  // namespace mm
