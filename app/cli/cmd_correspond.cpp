@@ -1,16 +1,19 @@
 // metamorph-cli correspond PROJECT.mmproj: the correspondence a project deduces, as JSON — the
 // global level (constraints, leaves, the complete correspondence; the format of `metamorph-cli
-// global`), and the local levels as their stages land.
+// global`) and the local level ("local": per component pair the user, implied and assumed feature
+// pairs, the potential features, counts by origin; format in core/local/report.h).
 #include "app/cli/command.h"
 #include "core/base/error.h"
 #include "core/global/report.h"
+#include "core/local/report.h"
 #include "core/project/pipeline.h"
 
 namespace {
 
 void add_correspond_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("correspond", "Print the correspondence a project deduces: the constraints, the\n"
-                                               "constraint tree's leaves and the complete correspondence (G_st).");
+                                               "constraint tree's leaves, the complete correspondence (G_st) and the\n"
+                                               "local feature pairs of every component pair.");
   auto project = std::make_shared<std::string>();
   cmd->add_option("project", *project, "The project (.mmproj)")->required();
   cmd->callback([project] {
@@ -20,6 +23,7 @@ void add_correspond_command(CLI::App& app) {
     out["constraints"] = mm::global::constraints_json(stage.tree);
     out["leaves"] = mm::global::leaves_json(stage.tree);
     out["correspondence"] = mm::global::correspondence_json(stage.tree, stage.common);
+    out["local"] = mm::local::local_json(doc, mm::local::compute_local(doc, stage));
     mm::cli::emit(out.dump(2) + "\n");
   });
 }

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/local/correspondence.h"
 
 namespace mm {
 
@@ -171,6 +172,9 @@ void AddFeaturePairCommand::apply(Document& doc) {
   Project probe = doc.project();
   probe.features.push_back(pair_);
   check_references(probe, doc.model(Side::kSource), doc.model(Side::kTarget), "feature pair");
+  // Thesis 4.2.1: features lie within corresponding components, lines and loops can be built, a
+  // boundary pairs with a boundary (or, for a component without counterpart, a line or vertex).
+  local::check_feature_pair(doc, pair_);
   doc.mutable_project().features.push_back(pair_);
 }
 

@@ -74,7 +74,12 @@ class SetColourCommand : public Command {
   std::optional<Colour> colour_, previous_;
 };
 
-// Adds a user local feature pair (thesis 4.2.1) at the end of the list; the vertices must exist.
+// Adds a user local feature pair (thesis 4.2.1) at the end of the list. Refused (mm::Error, project
+// unchanged) unless the vertices exist and the pair is usable by the local stage
+// (local::check_feature_pair): both features within one corresponding component pair, lines and
+// loops that can be built inside their components, boundaries paired with boundaries (or the
+// boundary of a component without counterpart with a line or vertex, Fig 4.22), no vertex paired
+// twice.
 class AddFeaturePairCommand : public Command {
  public:
   explicit AddFeaturePairCommand(FeaturePairSpec pair) : pair_(std::move(pair)) {}
