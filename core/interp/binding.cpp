@@ -8,20 +8,28 @@
 
 namespace mm {
 
-SegmentLocation locate(const BoneRows& bone, double ratio) {
+SegmentLocation locate(const BoneRows& bone, double ratio, bool earlier) {
   SegmentLocation at;
   const int m = bone.count;
   if (bone.length > 0) {
-    const double s = ratio * bone.length;
+    // Within a relative 1e-12 of a joint the ratio is at the joint (the same skeletal point reached
+    // through either segment's arithmetic).
+    const double s = ratio * bone.length, tol = 1e-12 * bone.length;
     int j = 0;
-    while (j < m - 1 && bone.rows[j + 1].start <= s) ++j;
+    if (earlier)
+      while (j < m - 1 && bone.rows[j + 1].start < s - tol) ++j;
+    else
+      while (j < m - 1 && bone.rows[j + 1].start <= s + tol) ++j;
     at.segment = j;
     at.distance = s - bone.rows[j].start;
     at.fraction = bone.rows[j].length > 0 ? at.distance / bone.rows[j].length : 0.0;
     return at;
   }
   int j = 0;
-  while (j < m - 1 && bone.partition[j + 1] <= ratio) ++j;
+  if (earlier)
+    while (j < m - 1 && bone.partition[j + 1] < ratio - 1e-12) ++j;
+  else
+    while (j < m - 1 && bone.partition[j + 1] <= ratio + 1e-12) ++j;
   at.segment = j;
   const double span = bone.partition[j + 1] - bone.partition[j];
   at.fraction = span > 0 ? std::clamp((ratio - bone.partition[j]) / span, 0.0, 1.0) : 0.0;
@@ -57,34 +65,33 @@ double nearest_ratio_on(const BoneRows& bone, int s, const Eigen::Vector3d& x) {
 
 }  // namespace
 
-BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, double ratio_if_no_length) {
-  BindingParameters p;
-  if (bone.length > 0) {
-    // Step 1: the nearest skeletal point (ties to the earlier segment).
-    double best = std::numeric_limits<double>::infinity();
-    for (int s = 0; s < bone.count; ++s) {
-      const SegmentRow& row = bone.rows[s];
-      const double d = std::clamp((x - row.origin).dot(row.frame.col(0)), 0.0, row.length);
-      const double dist2 = (x - (row.origin + d * row.frame.col(0))).squaredNorm();
-      if (dist2 < best) {
-        best = dist2;
-        p.ratio = std::clamp((row.start + d) / bone.length, 0.0, 1.0);
-      }
+double nearest_ratio(const BoneRows& bone, const Eigen::Vector3d& x) {
+  MM_ASSERT(bone.length > 0, "the nearest skeletal point of a bone without length");
+  double best = std::numeric_limits<double>::infinity(), ratio = 0;
+  for (int s = 0; s < bone.count; ++s) {
+    const SegmentRow& row = bone.rows[s];
+    const double d = std::clamp((x - row.origin).dot(row.frame.col(0)), 0.0, row.length);
+    const double dist2 = (x - (row.origin + d * row.frame.col(0))).squaredNorm();
+    if (dist2 < best) {
+      best = dist2;
+      ratio = std::clamp((row.start + d) / bone.length, 0.0, 1.0);
     }
-  } else {
-    p.ratio = ratio_if_no_length;
   }
-  // Steps 2-3 in the frame that placement will use at this ratio, so that binding and placement
-  // are inverse to each other also where the skeletal point is a joint.
-  const SegmentLocation at = locate(bone, p.ratio);
+  return ratio;
+}
+
+BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, double ratio, double toward) {
+  BindingParameters p;
+  p.ratio = ratio;
+  const SegmentLocation at = locate(bone, ratio, toward < ratio - 1e-12);
   p.local = bone.rows[at.segment].frame.transpose() * (x - origin_at(bone, at));
   return p;
 }
 
-DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x, const DoubleBindingParameters& if_no_length) {
+DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x, double ratio, double toward) {
   DoubleBindingParameters p;
-  p.primary = bind_single(bone, x, if_no_length.primary.ratio);
-  const SegmentLocation at = locate(bone, p.primary.ratio);
+  p.primary = bind_single(bone, x, ratio, toward);
+  const SegmentLocation at = locate(bone, ratio, toward < ratio - 1e-12);
   const int s = secondary_segment(bone, at);
   if (s < 0) {
     p.secondary = p.primary;
@@ -92,10 +99,56 @@ DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d&
   }
   // Step 4: the skeletal point of the secondary segment nearest to x; Step 5: local coordinates in
   // the secondary segment's frame moved to that point (Alg 5.4 Step 6 rebuilds exactly this frame).
-  p.secondary.ratio = bone.length > 0 ? nearest_ratio_on(bone, s, x) : if_no_length.secondary.ratio;
+  p.secondary.ratio = bone.length > 0 ? nearest_ratio_on(bone, s, x) : ratio;
   const SegmentLocation at2 = locate(bone, p.secondary.ratio);
   p.secondary.local = bone.rows[s].frame.transpose() * (x - origin_at(bone, at2));
   return p;
+}
+
+BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x) {
+  const double r = nearest_ratio(bone, x);
+  return bind_single(bone, x, r, r);
+}
+
+DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x) {
+  const double r = nearest_ratio(bone, x);
+  return bind_double(bone, x, r, r);
+}
+
+std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, bool twice) {
+  const size_t n = bones.size();
+  MM_ASSERT(n >= 2 && x.size() == n, "binding keys: ", n, " bones for ", x.size(), " positions");
+  std::vector<double> ratio(n, 0.0);
+  std::vector<char> known(n, 0);
+  for (size_t i = 0; i < n; ++i)
+    if (bones[i].length > 0) {
+      ratio[i] = nearest_ratio(bones[i], x[i]);
+      known[i] = 1;
+    }
+  for (size_t i = 0; i < n; ++i) {
+    if (known[i]) continue;
+    for (size_t k = 1; k < n; ++k) {
+      if (i >= k && known[i - k]) {
+        ratio[i] = ratio[i - k];
+        break;
+      }
+      if (i + k < n && known[i + k]) {
+        ratio[i] = ratio[i + k];
+        break;
+      }
+    }
+  }
+  auto bind = [&](size_t i, double toward) {
+    if (twice) return bind_double(bones[i], x[i], ratio[i], toward);
+    const auto p = bind_single(bones[i], x[i], ratio[i], toward);
+    return DoubleBindingParameters{p, p};
+  };
+  std::vector<KeyBinding> keys(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (i > 0) keys[i].before = bind(i, ratio[i - 1]);
+    if (i + 1 < n) keys[i].after = bind(i, ratio[i + 1]);
+  }
+  return keys;
 }
 
 }  // namespace mm

@@ -48,13 +48,14 @@ struct BoneRows {
   const double* partition = nullptr;  // count + 1 entries
 };
 
-// Where a relative length falls on a bone: segment, distance from its start, fraction of it.
+// Where a relative length falls on a bone: segment, distance from its start, fraction of it. At a
+// joint the later segment is taken (distance 0), or with `earlier` the segment ending there.
 struct SegmentLocation {
   int segment = 0;
   double distance = 0;
   double fraction = 0;
 };
-SegmentLocation locate(const BoneRows& bone, double ratio);
+SegmentLocation locate(const BoneRows& bone, double ratio, bool earlier = false);
 
 // Alg 5.3 Step 3 / Alg 5.4 Step 5: the secondary segment of a primary location (-1 for a bone of one
 // segment).
@@ -73,17 +74,19 @@ inline double primary_weight(const BoneRows& bone, const SegmentLocation& at) {
 
 // Alg 5.2 Steps 3-5: the world position from binding parameters; `at`, if given, receives the
 // primary location.
-inline Eigen::Vector3d place_single(const BoneRows& bone, const BindingParameters& p, SegmentLocation* at = nullptr) {
-  const SegmentLocation loc = locate(bone, p.ratio);
+// `earlier`: at a joint, use the segment ending there (as bind_single does toward a smaller ratio).
+inline Eigen::Vector3d place_single(const BoneRows& bone, const BindingParameters& p, SegmentLocation* at = nullptr,
+                                    bool earlier = false) {
+  const SegmentLocation loc = locate(bone, p.ratio, earlier);
   if (at) *at = loc;
   const SegmentRow& row = bone.rows[loc.segment];
   return row.origin + row.frame * (p.local + Eigen::Vector3d(loc.distance, 0, 0));
 }
 
 // Alg 5.4 Steps 2, 5-9.
-inline Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingParameters& p) {
+inline Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingParameters& p, bool earlier = false) {
   SegmentLocation at;
-  const Eigen::Vector3d x = place_single(bone, p.primary, &at);
+  const Eigen::Vector3d x = place_single(bone, p.primary, &at, earlier);
   const double w = primary_weight(bone, at);
   if (w >= 1.0) return x;
   const int s = secondary_segment(bone, at);
@@ -98,12 +101,32 @@ inline Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingPar
 // Flattens a bone pose into rows (reusing `rows`).
 BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows);
 
-// Alg 5.1 Steps 1-3 at one frame: the binding of world position x to the bone. `ratio_if_no_length`
-// is used where the bone has no length (see the header comment).
-BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, double ratio_if_no_length = 0);
-// Alg 5.3 Steps 1-5 at one frame. Where the bone has no length, `if_no_length` gives both ratios.
-DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x,
-                                    const DoubleBindingParameters& if_no_length = {});
+// Alg 5.1 Step 1: the relative length of the skeletal point nearest to x (ties to the earlier
+// segment). The bone must have length.
+double nearest_ratio(const BoneRows& bone, const Eigen::Vector3d& x);
+
+// Alg 5.1 Steps 2-3 at one frame: the local coordinates of x at the skeletal point of relative length
+// `ratio`, in the frame that placement uses for the ratios next to it: those toward `toward` (the
+// vertex's ratio at the neighbouring keyframe). This matters where the skeletal point is a joint (every
+// vertex in the wedge outside a bend projects onto the joint): placement at the frames next to this
+// one uses the segment on the side the ratio comes from, and the local coordinates must be in that
+// segment's frame, or the vertex jumps.
+BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, double ratio, double toward);
+// Alg 5.3 Steps 1-5 at one frame, likewise; the secondary binding's ratio is its nearest point on the
+// secondary segment (the primary ratio where the bone has no length).
+DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x, double ratio, double toward);
+// The binding at one frame with the nearest ratio (bones with length).
+BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x);
+DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x);
+
+// The bindings of one vertex at a sequence of keyframes (frames 0 and 1 and any vertex keyframes in
+// between): x[i] on bone pose bones[i]. Per key, the parameters for the interval before it (`before`,
+// toward the previous key) and after it (`after`). A key where the bone has no length takes the ratio
+// of the nearest key (earlier first) where it has.
+struct KeyBinding {
+  DoubleBindingParameters before, after;
+};
+std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, bool twice);
 
 // Linear interpolation of binding parameters (Alg 5.2 Step 2, Alg 5.4 Steps 1, 4), exact at u = 0, 1.
 inline BindingParameters lerp(const BindingParameters& a, const BindingParameters& b, double u) {

@@ -1,5 +1,7 @@
 #include "core/interp/blending.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <array>

@@ -30,22 +30,13 @@ inline BindingParameters read_record(const double* r, double f) {
   return {g * r[0] + f * r[1], Eigen::Vector3d(g * r[2] + f * r[5], g * r[3] + f * r[6], g * r[4] + f * r[7])};
 }
 
-// Binds a vertex at both end frames; a bone without length at one end takes the other end's ratios.
+// Binds a vertex at both end frames (a bone without length at one end takes the other end's ratio).
 std::pair<Params, Params> bind_ends(const BoneRows& b0, const BoneRows& b1, const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
                                     BindingKind kind) {
-  auto bind = [&](const BoneRows& b, const Eigen::Vector3d& x, const Params& other) {
-    if (kind == BindingKind::kSingle) {
-      const auto p = bind_single(b, x, other.primary.ratio);
-      return Params{p, p};
-    }
-    return bind_double(b, x, other);
-  };
-  if (b0.length > 0 || !(b1.length > 0)) {
-    const Params p0 = bind(b0, x0, {});
-    return {p0, bind(b1, x1, p0)};
-  }
-  const Params p1 = bind(b1, x1, {});
-  return {bind(b0, x0, p1), p1};
+  const BoneRows bones[2] = {b0, b1};
+  const Eigen::Vector3d x[2] = {x0, x1};
+  const auto keys = bind_keys(bones, x, kind == BindingKind::kDouble);
+  return {keys[0].after, keys[1].before};
 }
 
 inline Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bool twice) {
@@ -53,17 +44,34 @@ inline Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bo
   return place_double(bone, Params{read_record(r, f), read_record(r + 8, f)});
 }
 
-inline Eigen::Vector3d place(const BoneRows& bone, const Params& p, bool twice) {
-  return twice ? place_double(bone, p) : place_single(bone, p.primary);
+inline Eigen::Vector3d place(const BoneRows& bone, const Params& p, bool twice, bool earlier = false) {
+  return twice ? place_double(bone, p, earlier) : place_single(bone, p.primary, nullptr, earlier);
+}
+
+// The parameters of a keyed vertex at frame f, and whether placement must take the segment ending at
+// a joint (exactly at a key, where the parameters were bound toward the next key).
+Params keyed_params(const std::vector<double>& times, const std::vector<KeyBinding>& keys, double f, bool& earlier) {
+  const auto [i, u] = locate_interval(times, f);
+  earlier = false;
+  if (u == 0.0) {
+    earlier = keys[i + 1].before.primary.ratio < keys[i].after.primary.ratio - 1e-12;
+    return keys[i].after;
+  }
+  if (u == 1.0) {
+    earlier = keys[i].after.primary.ratio < keys[i + 1].before.primary.ratio - 1e-12;
+    return keys[i + 1].before;
+  }
+  return lerp(keys[i].after, keys[i + 1].before, u);
 }
 
 }  // namespace
 
 struct FrameEvaluator::KeyedVertex {
   int vertex = -1;
-  std::vector<double> times;                    // 0, keyframe frames..., 1
-  std::vector<Eigen::Vector3d> positions;       // linear method: the positions at `times`
-  std::vector<Params> home_keys, partner_keys;  // skeleton method: binding parameters at `times`
+  std::vector<double> times;               // 0, keyframe frames..., 1
+  std::vector<Eigen::Vector3d> positions;  // the positions at `times` (the linear method's keys)
+  // Skeleton method: binding parameters at `times`, for the interval before and after each key.
+  std::vector<KeyBinding> home_keys, partner_keys;
 };
 
 FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph, const InterpolationSettings& settings,
@@ -223,36 +231,23 @@ void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& 
     kv.times.push_back(1.0);
     kv.positions.push_back(target_[v]);
     if (skeleton) {
-      const int h = home_bone_[v];
-      auto end_params = [&](const double* r, int end) {
-        Params p{read_record(r, end), read_record(r, end)};
-        if (twice) p.secondary = read_record(r + 8, end);
-        return p;
-      };
-      const double* hr = &home_[static_cast<size_t>(v) * stride_];
-      const auto pk = std::lower_bound(partner_vertex_.begin(), partner_vertex_.end(), v);
-      const bool blended = pk != partner_vertex_.end() && *pk == v;
-      const double* pr = blended ? &partner_[static_cast<size_t>(pk - partner_vertex_.begin()) * (2 + stride_) + 2] : nullptr;
-      const int pb = blended ? blend_.partner[v] : -1;
-      kv.home_keys.push_back(end_params(hr, 0));
-      if (blended) kv.partner_keys.push_back(end_params(pr, 0));
-      for (const auto* k : list) {
-        // 5.5: the edited position converted into binding parameters with the skeleton at its frame.
-        morph_.pose(k->frame, pose);
-        for (size_t b = 0; b < rows.size(); ++b) rows[b] = bone_rows(pose.bones[b], partition_[b], store[b]);
-        auto bind = [&](int bone, const double* r) {
-          const Params guess = lerp(end_params(r, 0), end_params(r, 1), k->frame);
-          if (!twice) {
-            const auto p = bind_single(rows[bone], k->position, guess.primary.ratio);
-            return Params{p, p};
-          }
-          return bind_double(rows[bone], k->position, guess);
-        };
-        kv.home_keys.push_back(bind(h, hr));
-        if (blended) kv.partner_keys.push_back(bind(pb, pr));
+      // 5.5: the edited positions converted into binding parameters with the skeleton at their
+      // frames, together with the end frames' bindings (recomputed toward the neighbouring keys).
+      const size_t keys = kv.times.size();
+      std::vector<std::vector<std::vector<SegmentRow>>> store(keys, std::vector<std::vector<SegmentRow>>(morph_.bone_count()));
+      std::vector<std::vector<BoneRows>> rows(keys, std::vector<BoneRows>(morph_.bone_count()));
+      std::vector<SkeletonPose> poses(keys);
+      for (size_t i = 0; i < keys; ++i) {
+        morph_.pose(kv.times[i], poses[i]);
+        for (size_t b = 0; b < morph_.bone_count(); ++b) rows[i][b] = bone_rows(poses[i].bones[b], partition_[b], store[i][b]);
       }
-      kv.home_keys.push_back(end_params(hr, 1));
-      if (blended) kv.partner_keys.push_back(end_params(pr, 1));
+      auto bind = [&](int bone) {
+        std::vector<BoneRows> bones;
+        for (size_t i = 0; i < keys; ++i) bones.push_back(rows[i][bone]);
+        return bind_keys(bones, kv.positions, twice);
+      };
+      kv.home_keys = bind(home_bone_[v]);
+      if (blend_.partner[v] >= 0) kv.partner_keys = bind(blend_.partner[v]);
     }
     keyed_.push_back(std::move(kv));
   }
@@ -299,11 +294,13 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
       out[v] = (1.0 - u) * kv.positions[i] + u * kv.positions[i + 1];
       continue;
     }
-    Eigen::Vector3d x = place(bones_[home_bone_[v]], lerp(kv.home_keys[i], kv.home_keys[i + 1], u), twice);
+    bool earlier = false;
+    const Params home = keyed_params(kv.times, kv.home_keys, fh, earlier);
+    Eigen::Vector3d x = place(bones_[home_bone_[v]], home, twice, earlier);
     if (!kv.partner_keys.empty()) {
       const int pb = blend_.partner[v];
-      const auto [j, w] = locate_interval(kv.times, frames_[pb]);
-      const Eigen::Vector3d xp = place(bones_[pb], lerp(kv.partner_keys[j], kv.partner_keys[j + 1], w), twice);
+      const Params partner = keyed_params(kv.times, kv.partner_keys, frames_[pb], earlier);
+      const Eigen::Vector3d xp = place(bones_[pb], partner, twice, earlier);
       const double wb = blend_.weight(v, fh);
       x = wb * x + (1.0 - wb) * xp;
     }

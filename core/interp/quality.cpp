@@ -1,5 +1,7 @@
 #include "core/interp/quality.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -1,0 +1,411 @@
+// Skeleton-guided interpolation (thesis 5.4), trajectory editing (5.5) and the linear baseline.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/base/error.h"
+#include "core/interp/evaluator.h"
+#include "core/interp/quality.h"
+#include "core/project/document.h"
+#include "tests/interp/morphs.h"
+#include "tests/support.h"
+
+namespace mm {
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+using Positions = std::vector<Vector3d>;
+
+Positions evaluate(FrameEvaluator& ev, double t) {
+  Positions out(ev.n_vertices());
+  ev.evaluate(t, out);
+  return out;
+}
+
+double max_distance(const Positions& a, const Positions& b) {
+  double d = 0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+std::vector<InterpolationSettings> every_setting() {
+  std::vector<InterpolationSettings> all;
+  InterpolationSettings linear;
+  linear.method = InterpolationMethod::kLinear;
+  all.push_back(linear);
+  for (auto binding : {BindingKind::kSingle, BindingKind::kDouble})
+    for (auto blend : {BlendMode::kNone, BlendMode::kTopology, BlendMode::kDistance}) {
+      InterpolationSettings s;
+      s.binding = binding;
+      s.blend = blend;
+      all.push_back(s);
+    }
+  return all;
+}
+
+std::string name(const InterpolationSettings& s) {
+  return cat(method_name(s.method), "/", binding_name(s.binding), "/", blend_name(s.blend));
+}
+
+// Issue 7: frames 0 and 1 reproduce the source and the target exactly, with or without keyframes
+// and time warps.
+TEST(FrameEvaluator, EndFramesAreTheSourceAndTargetExactly) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const auto plain = m.morph();
+  KeyframeSpec keys;
+  keys.bones.push_back(plain.rotate_key(m.skeleton.traversal.anchor, 0.5, Quaterniond(Eigen::AngleAxisd(1, Vector3d::UnitY()))));
+  keys.vertices.push_back({0.4, Side::kSource, 100, Vector3d(1, 2, 3)});
+  for (auto s : every_setting()) {
+    for (bool extras : {false, true}) {
+      SCOPED_TRACE(name(s) + (extras ? " with keyframes and warps" : ""));
+      if (extras) {
+        s.time_warp = {0.5, 0.5, {}};
+        s.component_time_warps.push_back({BoneRef{{"top"}, {"top"}}, TimeWarp{1, 0, {}}});
+      }
+      auto ev = m.evaluator(s, extras ? keys : KeyframeSpec{});
+      EXPECT_EQ(evaluate(ev, 0), m.mesh.source_position);
+      EXPECT_EQ(evaluate(ev, 1), m.mesh.target_position);
+      // No jump next to the ends (the exact copies are not hiding a discontinuity).
+      EXPECT_LT(max_distance(evaluate(ev, 1e-7), m.mesh.source_position), 1e-5);
+      EXPECT_LT(max_distance(evaluate(ev, 1 - 1e-7), m.mesh.target_position), 1e-5);
+    }
+  }
+}
+
+TEST(FrameEvaluator, LinearIsTheLinearBlend) {
+  const auto m = test::bent_tube(0.2, 1.0);
+  InterpolationSettings s;
+  s.method = InterpolationMethod::kLinear;
+  auto ev = m.evaluator(s);
+  const auto out = evaluate(ev, 0.3);
+  for (size_t v = 0; v < out.size(); ++v)
+    EXPECT_EQ(out[v], 0.7 * m.mesh.source_position[v] + 0.3 * m.mesh.target_position[v]);
+}
+
+TEST(Binding, PlacementInvertsBindingOnEveryFrame) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const auto morph = m.morph();
+  SkeletonPose pose;
+  std::vector<SegmentRow> rows;
+  for (double f : {0.0, 0.37, 1.0}) {
+    morph.pose(f, pose);
+    const int top = m.bone("top");
+    const BoneRows bone = bone_rows(pose.bones[top], m.skeleton.bones[top].ratios, rows);
+    for (int i = 0; i < 500; ++i) {
+      const Vector3d x = pose.bones[top].points[i % pose.bones[top].points.size()] + 0.4 * Vector3d(g(rng), g(rng), g(rng));
+      EXPECT_NEAR((place_single(bone, bind_single(bone, x)) - x).norm(), 0, 1e-12);
+      EXPECT_NEAR((place_double(bone, bind_double(bone, x)) - x).norm(), 0, 1e-12);
+    }
+  }
+}
+
+// Fig 5.11: a mesh morphed into a copy of itself turned by 75 degrees about the vertical axis. The
+// skeleton-guided morph turns it (volume kept), the linear one squashes it (cos^2 37.5 = 0.63).
+TEST(FrameEvaluator, OrientationExperimentOfFig511) {
+  const Document doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto m = test::rotated_copy(doc.model(Side::kSource).decomposition, 75);
+  ASSERT_EQ(m.skeleton.bones.size(), 15u);
+  QualityMeter meter(m.mesh.mesh, m.mesh.source_position, m.mesh.target_position);
+  const double v0 = meter.measure(m.mesh.source_position, 0).volume, v1 = meter.measure(m.mesh.target_position, 1).volume;
+  const double ends = (v0 + v1) / 2;
+  InterpolationSettings linear;
+  linear.method = InterpolationMethod::kLinear;
+  auto lin = m.evaluator(linear);
+  const double linear_loss = std::abs(meter.measure(evaluate(lin, 0.5), 0.5).volume - ends) / ends;
+  EXPECT_GT(linear_loss, 0.3);
+  for (auto s : every_setting()) {
+    if (s.method == InterpolationMethod::kLinear) continue;
+    SCOPED_TRACE(name(s));
+    auto ev = m.evaluator(s);
+    const auto q = meter.measure(evaluate(ev, 0.5), 0.5);
+    const double loss = std::abs(q.volume - ends) / ends;
+    EXPECT_LT(loss, 0.10);
+    EXPECT_GT(linear_loss / std::max(loss, 1e-12), 5.0);  // the ratio between the two methods
+    EXPECT_LT(q.max_edge_deviation, 0.01);                // and it is a rigid turn
+  }
+}
+
+// Fig 6.15: a keyframe of the meta-skeleton at f = 0.5 turning the anchor (and everything hanging from
+// it) is met exactly there, and changes the morph in between.
+TEST(FrameEvaluator, SkeletonKeyframeAtHalfIsMetExactly) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const int anchor = m.skeleton.traversal.anchor;
+  const Quaterniond turn(Eigen::AngleAxisd(2.2, Vector3d::UnitY()));
+  KeyframeSpec keys;
+  keys.bones.push_back(m.morph().rotate_key(anchor, 0.5, turn));
+  for (auto s : every_setting()) {
+    if (s.method == InterpolationMethod::kLinear) continue;
+    for (CurveKind kind : {CurveKind::kLinear, CurveKind::kSpline}) {
+      SCOPED_TRACE(name(s));
+      s.rotation = s.translation = kind;
+      auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
+      const auto a = evaluate(plain, 0.5), b = evaluate(keyed, 0.5);
+      const Vector3d pivot = keyed.pose().bones[anchor].points.front();
+      double err = 0;
+      for (size_t v = 0; v < a.size(); ++v) err = std::max(err, (b[v] - (pivot + turn * (a[v] - pivot))).norm());
+      EXPECT_LT(err, 1e-9);
+      EXPECT_GT(max_distance(evaluate(plain, 0.25), evaluate(keyed, 0.25)), 0.3);
+    }
+  }
+}
+
+// 5.5: an edited vertex position at frame f becomes binding parameters; the morph meets it there and
+// leaves every other vertex as it was.
+TEST(FrameEvaluator, VertexKeyframeIsMetExactly) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  int vertex = 0;  // a vertex of the top, in the bend
+  while (m.mesh.source_position[vertex].z() < 1.0) ++vertex;
+  KeyframeSpec keys;
+  keys.vertices.push_back({0.4, Side::kSource, vertex, Vector3d(0.3, -0.2, 1.1)});
+  keys.vertices.push_back({0.7, Side::kTarget, vertex, Vector3d(0.1, -0.6, 1.0)});
+  for (auto s : every_setting()) {
+    SCOPED_TRACE(name(s));
+    auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
+    EXPECT_TRUE(keyed.warnings().empty());
+    for (const auto& k : keys.vertices) {
+      const auto a = evaluate(plain, k.frame), b = evaluate(keyed, k.frame);
+      EXPECT_NEAR((b[vertex] - k.position).norm(), 0, 1e-9);
+      for (size_t v = 0; v < a.size(); ++v)
+        if (static_cast<int>(v) != vertex) ASSERT_EQ(a[v], b[v]) << v;
+    }
+  }
+  KeyframeSpec stale;
+  stale.vertices.push_back({0.5, Side::kTarget, 999999, Vector3d::Zero()});
+  auto ev = m.evaluator({}, stale);
+  ASSERT_EQ(ev.warnings().size(), 1u);
+  EXPECT_THAT(ev.warnings()[0], testing::HasSubstr("target vertex 999999"));
+}
+
+TEST(TimeWarp, EaseAndCurve) {
+  const TimeWarp none;
+  EXPECT_TRUE(none.identity());
+  EXPECT_EQ(none(0.3), 0.3);
+  const TimeWarp ease{1, 1, {}};
+  EXPECT_EQ(ease(0), 0);
+  EXPECT_EQ(ease(1), 1);
+  EXPECT_NEAR(ease(0.5), 0.5, 1e-15);
+  EXPECT_LT(ease(0.1), 0.1);  // starts slowly
+  double last = 0;
+  for (int i = 1; i <= 100; ++i) {
+    EXPECT_GE(ease(i / 100.0), last);
+    last = ease(i / 100.0);
+  }
+  const TimeWarp curve{0, 0, {{0, 0}, {0.5, 0.8}, {1, 1}}};
+  EXPECT_NEAR(curve(0.5), 0.8, 1e-15);
+  EXPECT_THROW(check_time_warp({0, 0, {{0, 0}, {1, 0.9}}}), Error);
+  EXPECT_THROW(check_time_warp({1.5, 0, {}}), Error);
+  EXPECT_THROW(check_time_warp({0, 0, {{0, 0}, {0.5, 0.2}, {0.5, 0.3}, {1, 1}}}), Error);
+}
+
+TEST(FrameEvaluator, TimeWarpsReparameteriseTheMorph) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  InterpolationSettings s;
+  auto plain = m.evaluator(s);
+  s.time_warp = {0.8, 0.3, {}};
+  auto warped = m.evaluator(s);
+  for (double t : {0.2, 0.5, 0.9}) EXPECT_EQ(evaluate(warped, t), evaluate(plain, s.time_warp(t)));
+  // A warp on the top alone leaves the bottom (away from its boundary) as it was.
+  InterpolationSettings c;
+  c.component_time_warps.push_back({BoneRef{{"top"}, {"top"}}, TimeWarp{1, 0, {}}});
+  auto per = m.evaluator(c);
+  const auto a = evaluate(plain, 0.4), b = evaluate(per, 0.4);
+  double bottom = 0, top = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    const double z = m.mesh.source_position[v].z();
+    if (z < -0.8) bottom = std::max(bottom, (a[v] - b[v]).norm());
+    if (z > 0.8) top = std::max(top, (a[v] - b[v]).norm());
+  }
+  EXPECT_EQ(bottom, 0);
+  EXPECT_GT(top, 0.05);
+}
+
+// Triangles turned over at frame f: an odd number of normal flips between consecutive frames on the
+// way from frame 0 (so a triangle that only turns with its component does not count).
+int inverted_at(FrameEvaluator& ev, const MetaMesh& mesh, double f, int steps) {
+  Positions prev = mesh.source_position, cur(mesh.n_vertices());
+  std::vector<int> parity(mesh.n_faces(), 0);
+  for (int i = 1; i <= steps; ++i) {
+    ev.evaluate(f * i / steps, cur);
+    for (auto face : mesh.mesh.faces()) {
+      int t[3], k = 0;
+      for (auto v : mesh.mesh.fv_range(face)) t[k++] = v.idx();
+      const Vector3d a = (prev[t[1]] - prev[t[0]]).cross(prev[t[2]] - prev[t[0]]);
+      const Vector3d b = (cur[t[1]] - cur[t[0]]).cross(cur[t[2]] - cur[t[0]]);
+      if (a.dot(b) < 0) parity[face.idx()] ^= 1;
+    }
+    prev = cur;
+  }
+  return std::accumulate(parity.begin(), parity.end(), 0);
+}
+
+// Fig 5.9 on a tube bent by a quarter turn (the T-U version waits for the meta-mesh): single binding
+// folds triangles over at the bends of the meta-bone at f = 0.5, double binding does not.
+TEST(FrameEvaluator, DoubleBindingRemovesTheFoldOverOfSingleBinding) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  ASSERT_GE(m.skeleton.bones[m.bone("top")].segments(), 3u);
+  InterpolationSettings single, twice;
+  single.binding = BindingKind::kSingle;
+  twice.binding = BindingKind::kDouble;
+  auto s = m.evaluator(single), d = m.evaluator(twice);
+  const int folded_single = inverted_at(s, m.mesh, 0.5, 50);
+  const int folded_double = inverted_at(d, m.mesh, 0.5, 50);
+  EXPECT_GT(folded_single, 0);
+  EXPECT_EQ(folded_double, 0);
+  // With the top's vertices also sliding along the bone (Fig 5.8), as right-T's do into right-U:
+  // again no fold at f = 0.5 with double binding, and far fewer flips over the whole morph.
+  const auto sliding = test::bent_tube(0.15, M_PI / 2, 0.5, 1.0, 1.5);
+  auto ss = sliding.evaluator(single), sd = sliding.evaluator(twice);
+  EXPECT_GT(inverted_at(ss, sliding.mesh, 0.5, 50), 0);
+  EXPECT_EQ(inverted_at(sd, sliding.mesh, 0.5, 50), 0);
+  QualityMeter meter(sliding.mesh.mesh, sliding.mesh.source_position, sliding.mesh.target_position);
+  int flips_single = 0, flips_double = 0;
+  Positions ps = sliding.mesh.source_position, pd = ps;
+  for (int i = 1; i <= 100; ++i) {
+    const auto a = evaluate(ss, i / 100.0), b = evaluate(sd, i / 100.0);
+    flips_single += meter.measure(a, i / 100.0, ps).normal_flips;
+    flips_double += meter.measure(b, i / 100.0, pd).normal_flips;
+    ps = a;
+    pd = b;
+  }
+  EXPECT_LT(2 * flips_double, flips_single);
+}
+
+double bend_angle(const TriMesh& mesh, const Positions& p, EdgeHandle e) {
+  auto h = mesh.halfedge_handle(e, 0);
+  auto normal = [&](FaceHandle f) {
+    int t[3], k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    return Vector3d((p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).normalized());
+  };
+  return std::acos(std::clamp(normal(mesh.face_handle(h)).dot(normal(mesh.opposite_face_handle(h))), -1.0, 1.0));
+}
+
+// 5.4.4: across component boundaries the blended morph bends no edge (much) more than the source or
+// the target does; without blending the boundary creases.
+TEST(FrameEvaluator, BoundaryBlendingLeavesNoCrease) {
+  const auto m = test::bent_tube(0.15, M_PI / 2, 0.3, 0.4, 1.0, 60, 16);
+  auto worst_excess = [&](BlendMode blend) {
+    InterpolationSettings s;
+    s.blend = blend;
+    auto ev = m.evaluator(s);
+    double worst = 0;
+    for (int i = 1; i < 20; ++i) {
+      const auto p = evaluate(ev, i / 20.0);
+      for (auto e : m.mesh.mesh.edges()) {
+        const double z = m.mesh.source_position[m.mesh.mesh.from_vertex_handle(m.mesh.mesh.halfedge_handle(e, 0)).idx()].z();
+        if (std::abs(std::abs(z) - 0.5) > 0.2) continue;  // edges near the two boundaries
+        const double excess = bend_angle(m.mesh.mesh, p, e) -
+                              std::max(bend_angle(m.mesh.mesh, m.mesh.source_position, e), bend_angle(m.mesh.mesh, m.mesh.target_position, e));
+        worst = std::max(worst, excess);
+      }
+    }
+    return worst * 180 / M_PI;
+  };
+  const double none = worst_excess(BlendMode::kNone), topology = worst_excess(BlendMode::kTopology),
+               distance = worst_excess(BlendMode::kDistance);
+  EXPECT_LT(topology, 5.0);
+  EXPECT_LT(distance, 5.0);
+  EXPECT_LT(topology, none);
+  EXPECT_LT(distance, none);
+}
+
+TEST(FrameEvaluator, ThreadsDoNotChangeTheResult) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  for (auto s : every_setting()) {
+    auto one = m.evaluator(s, {}, 1), two = m.evaluator(s, {}, 2);
+    EXPECT_EQ(evaluate(one, 0.37), evaluate(two, 0.37)) << name(s);
+  }
+}
+
+TEST(FrameEvaluator, RefusesMismatchedInput) {
+  auto m = test::bent_tube(0.2, 1.0);
+  auto bad = m.mesh;
+  bad.face_component[0] = 17;
+  EXPECT_THAT([&] { FrameEvaluator(bad, m.morph(), {}); }, testing::ThrowsMessage<Error>(testing::HasSubstr("meta-component 17")));
+  bad = m.mesh;
+  bad.target_position.pop_back();
+  EXPECT_THROW(FrameEvaluator(bad, m.morph(), {}), Error);
+  auto ev = m.evaluator({});
+  Positions small(3);
+  EXPECT_THROW(ev.evaluate(0.5, small), Error);
+}
+
+TEST(BlendWeights, BoundaryVerticesAreHalfAndWeightsGrowInward) {
+  const auto m = test::bent_tube(0.2, 1.0, 0.5, 1.0, 1.0, 30, 16);
+  const auto w = blend_weights(m.mesh, BlendMode::kTopology, 3, 0.25);
+  for (size_t v = 0; v < m.mesh.n_vertices(); ++v) {
+    const double z = m.mesh.source_position[v].z();
+    if (std::abs(z - 0.5) < 1e-9) {
+      EXPECT_EQ(w.weight(v, 0.3), 0.5);
+      EXPECT_GE(w.partner[v], 0);
+    }
+    if (std::abs(z - 0.6) < 1e-9) EXPECT_NEAR(w.weight(v, 0.3), 0.5 + 0.5 / 3, 1e-12);  // one edge in
+    if (std::abs(z - 1.0) < 1e-9) EXPECT_EQ(w.partner[v], -1);                          // far from boundaries
+  }
+  const auto d = blend_weights(m.mesh, BlendMode::kDistance, 3, 0.25);
+  for (size_t v = 0; v < m.mesh.n_vertices(); ++v)
+    if (d.partner[v] >= 0) {
+      EXPECT_GE(d.weight(v, 0.5), 0.5);
+      EXPECT_LT(d.weight(v, 0.5), 1.0);
+    }
+}
+
+TEST(Quality, FiguresOfKnownShapes) {
+  const auto m = test::bent_tube(0.2, 1.0, 0.5, 1.0, 1.0, 30, 16);
+  QualityMeter meter(m.mesh.mesh, m.mesh.source_position, m.mesh.source_position);
+  const auto q = meter.measure(m.mesh.source_position, 0.5);
+  const double n = 16;
+  EXPECT_NEAR(q.volume, 0.5 * n * std::sin(2 * M_PI / n) * 0.04 * 3, 1e-9);  // the inscribed prism
+  EXPECT_EQ(q.mean_edge_deviation, 0);
+  Positions scaled = m.mesh.source_position;
+  for (auto& p : scaled) p *= 2;
+  const auto s = meter.measure(scaled, 0.5);
+  EXPECT_NEAR(s.volume, 8 * q.volume, 1e-9);
+  EXPECT_NEAR(s.area, 4 * q.area, 1e-9);
+  EXPECT_NEAR(s.mean_edge_deviation, 1, 1e-12);
+  EXPECT_NEAR(s.max_edge_deviation, 1, 1e-12);
+  // Mirrored in x, a triangle turns over unless its normal is mostly along x.
+  Positions mirrored = m.mesh.source_position;
+  for (auto& p : mirrored) p.x() = -p.x();
+  int expected = 0;
+  for (auto f : m.mesh.mesh.faces()) {
+    const Vector3d nf = face_normal(m.mesh.mesh, f);
+    expected += nf.x() * nf.x() < nf.y() * nf.y() + nf.z() * nf.z();  // mirrored normal: (x, -y, -z)
+  }
+  EXPECT_GT(expected, 0);
+  EXPECT_EQ(meter.measure(mirrored, 0.5, m.mesh.source_position).normal_flips, expected);
+  EXPECT_EQ(meter.measure(scaled, 0.5, m.mesh.source_position).normal_flips, 0);
+}
+
+TEST(InterpolationSettings, RoundTripAndErrors) {
+  InterpolationSettings s;
+  s.method = InterpolationMethod::kLinear;
+  s.binding = BindingKind::kSingle;
+  s.blend = BlendMode::kDistance;
+  s.blend_hops = 5;
+  s.blend_distance = 0.4;
+  s.translation = CurveKind::kSpline;
+  s.time_warp = {0, 0, {{0, 0}, {0.3, 0.5}, {1, 1}}};
+  s.component_time_warps.push_back({BoneRef{{"a"}, {"b"}}, TimeWarp{0.5, 0, {}}});
+  EXPECT_EQ(interpolation_settings_from_json(interpolation_settings_to_json(s), "x"), s);
+  EXPECT_TRUE(interpolation_settings_to_json({}).is_null());
+  auto error = [](const char* text) {
+    try {
+      interpolation_settings_from_json(nlohmann::json::parse(text), "p.mmproj");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error(R"({"binding": "triple"})"), testing::HasSubstr("p.mmproj: interpolation.binding: unknown value `triple`"));
+  EXPECT_THAT(error(R"({"kind": "linear"})"), testing::HasSubstr("unknown key `kind`"));
+  EXPECT_THAT(error(R"({"time_warp": {"curve": [[0, 0], [1, 0.5]]}})"), testing::HasSubstr("interpolation.time_warp"));
+  EXPECT_THAT(error(R"({"blend_hops": 0})"), testing::HasSubstr("blend_hops"));
+}
+
+}  // namespace
+}  // namespace mm
