@@ -1,10 +1,13 @@
-// The only file of the editor that includes core/global (see correspondence.h for why).
 #include "gui/correspondence.h"
+
+#include <algorithm>
 
 #include "core/base/error.h"
 #include "core/global/candidates.h"
 #include "core/global/constraint_tree.h"
 #include "core/global/correspondence.h"
+#include "core/project/document.h"
+#include "core/project/pipeline.h"
 
 namespace mm::gui {
 
@@ -26,15 +29,6 @@ namespace {
 
 Side side_of(int side) {
   return side == kSourceSide ? Side::kSource : Side::kTarget;
-}
-
-ConnectivityGraph make_graph(const GraphInput& input) {
-  ConnectivityGraph graph;
-  for (const auto& c : input.components)
-    graph.add_component(c.id, c.name, Eigen::Vector3d(c.position[0], c.position[1], c.position[2]));
-  for (const auto& e : input.connections)
-    graph.add_connection(e.id, e.a, e.b, Eigen::Vector3d(e.position[0], e.position[1], e.position[2]));
-  return graph;
 }
 
 std::string rule_text(PairRule rule) {
@@ -59,12 +53,32 @@ std::string rule_text(PairRule rule) {
 
 }  // namespace
 
+CorrespondenceInput correspondence_input(const Document& doc) {
+  CorrespondenceInput in;
+  in.revision = doc.revision();
+  const auto& source = doc.model(Side::kSource).decomposition;
+  const auto& target = doc.model(Side::kTarget).decomposition;
+  std::vector<ComponentId> anchors[2];
+  for (const auto& c : doc.project().constraints) {
+    PairingInput p;
+    for (const auto& name : c.source)
+      if (const auto* x = source.find(name)) p.source.push_back(x->id), anchors[0].push_back(x->id);
+    for (const auto& name : c.target)
+      if (const auto* x = target.find(name)) p.target.push_back(x->id), anchors[1].push_back(x->id);
+    std::sort(p.source.begin(), p.source.end());
+    std::sort(p.target.begin(), p.target.end());
+    in.constraints.push_back(std::move(p));
+  }
+  in.graphs[0] = connectivity_graph(source, anchors[0]);
+  in.graphs[1] = connectivity_graph(target, anchors[1]);
+  return in;
+}
+
 std::shared_ptr<const Correspondence> Correspondence::compute(const CorrespondenceInput& input) {
   std::shared_ptr<Correspondence> result(new Correspondence());
   result->revision_ = input.revision;
-  // The graphs move into the tree (never copied).
-  result->tree_ =
-      std::make_unique<Tree>(Tree{ConstraintTree(make_graph(input.graphs[0]), make_graph(input.graphs[1]))});
+  // The tree gets copies of the graphs: the input may be shared.
+  result->tree_ = std::make_unique<Tree>(Tree{ConstraintTree(input.graphs[0], input.graphs[1])});
   ConstraintTree& tree = result->tree_->tree;
   for (size_t i = 0; i < input.constraints.size(); ++i) {
     try {

@@ -1,11 +1,11 @@
 // The editor's view of the global-level correspondence (thesis 4.1): the constraint tree built from
 // the project's constraints, the candidates of a selection (4.1.5), the validity check of a pairing
-// (4.1.5) and the complete correspondence G_st (4.1.6), computed by core/global.
+// (4.1.5) and the complete correspondence G_st (4.1.6), computed by core/global exactly as
+// mm::compute_global (core/project/pipeline.h) does for the CLI.
 //
-// The interface uses plain types (component ids and names) so that the views need not know
-// core/global's types, and core/global need not know the document: only correspondence.cpp
-// includes core/global, and correspondence_input() in object_view.cpp builds the input from the
-// document.
+// The input is taken from the document on the UI thread (correspondence_input: the connectivity
+// graphs and the constraints as component ids), so that the tree and G_st can be computed on the
+// worker while the document changes; the result is immutable.
 #pragma once
 
 #include <array>
@@ -14,40 +14,34 @@
 #include <string>
 #include <vector>
 
+#include "core/global/graph.h"
+
+namespace mm {
+class Document;
+}
+
 namespace mm::gui {
 
 inline constexpr int kSourceSide = 0, kTargetSide = 1;  // as mm::Side's values
-
-// One mesh's connectivity graph: components (Decomposition ids and names) and connections.
-struct GraphInput {
-  struct Node {
-    int id = 0;
-    std::string name;
-    std::array<double, 3> position{};  // centroid, in the mesh's normalised frame (tie-breaking only)
-  };
-  struct Edge {
-    std::string id;
-    int a = 0, b = 0;
-    std::array<double, 3> position{};
-  };
-  std::vector<Node> components;
-  std::vector<Edge> connections;
-};
 
 struct PairingInput {
   std::vector<int> source, target;  // component ids
 };
 
 struct CorrespondenceInput {
-  std::array<GraphInput, 2> graphs;
+  std::array<global::ConnectivityGraph, 2> graphs;
   std::vector<PairingInput> constraints;  // the project's constraints in order
   std::uint64_t revision = 0;             // of the document the input was taken from
 };
 
+// The graphs (mm::connectivity_graph, with the constrained components as anchors, as
+// mm::compute_global builds them) and the constraints of a document.
+CorrespondenceInput correspondence_input(const Document& doc);
+
 // One node of G_st: components paired (either side empty: the null component).
 struct DeducedPair {
   std::vector<int> source, target;
-  std::string rule;      // which rule of 4.1.6 produced it ("last in leaf", "heuristic 3", ...)
+  std::string rule;      // which rule of 4.1.6 produced it ("deduced", "assumed (H3)", ...)
   bool assumed = false;  // a heuristic's assumption, not forced by the constraints
   bool null() const { return source.empty() || target.empty(); }
 };
@@ -57,11 +51,11 @@ struct PairingCheck {
   std::string warning;  // empty when similar; names the components that are not candidates
 };
 
-// An immutable result; queries may run on any thread.
+// An immutable result; its queries may run on any thread.
 class Correspondence {
  public:
-  // Builds the graphs, applies the constraints in order and computes G_st. A constraint that
-  // core/global refuses (it names a component twice, say) is skipped and reported in problems().
+  // Applies the constraints in order and computes G_st. A constraint that core/global refuses is
+  // skipped and reported in problems().
   static std::shared_ptr<const Correspondence> compute(const CorrespondenceInput& input);
   ~Correspondence();
 

@@ -48,9 +48,6 @@ glm::dvec3 to_glm(const Eigen::Vector3d& p) {
 Eigen::Vector3d to_eigen(const glm::dvec3& p) {
   return {p.x, p.y, p.z};
 }
-ImVec2 im(const glm::dvec2& p) {
-  return ImVec2(static_cast<float>(p.x), static_cast<float>(p.y));
-}
 ImVec4 im_colour(const glm::vec3& c, float a = 1) {
   return ImVec4(c.r, c.g, c.b, a);
 }
@@ -88,47 +85,6 @@ bool key_pressed(int key) {
   return ImGui::IsKeyPressed(key, false);
 }
 
-// The project's constraints and the decompositions as plain graphs for core/global
-// (correspondence.h). Positions are normalised per mesh (bounding box centre and half diagonal) so
-// that tie-breaking compares the two meshes in a common frame.
-CorrespondenceInput correspondence_input(const Document& doc) {
-  CorrespondenceInput in;
-  in.revision = doc.revision();
-  for (int s = 0; s < 2; ++s) {
-    const Decomposition& d = doc.model(side_enum(s)).decomposition;
-    const TriMesh& mesh = d.mesh();
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (auto v : mesh.vertices()) {
-      const Eigen::Vector3d p = mm::to_eigen(mesh.point(v));
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const Eigen::Vector3d centre = (lo + hi) / 2;
-    const double scale = std::max((hi - lo).norm() / 2, 1e-12);
-    auto normalised = [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d q = (p - centre) / scale;
-      return std::array<double, 3>{q.x(), q.y(), q.z()};
-    };
-    for (const auto& c : d.components())
-      in.graphs[s].components.push_back({c.id, c.name, normalised(d.stats(c.id).centroid)});
-    for (const auto& c : d.connections()) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (auto h : c.halfedges) sum += mm::to_eigen(mesh.point(mesh.from_vertex_handle(h)));
-      if (!c.halfedges.empty()) sum /= static_cast<double>(c.halfedges.size());
-      in.graphs[s].connections.push_back({std::to_string(c.index), c.a, c.b, normalised(sum)});
-    }
-  }
-  for (const auto& c : doc.project().constraints) {
-    PairingInput p;
-    for (const auto& n : c.source)
-      if (const Component* x = doc.model(Side::kSource).decomposition.find(n)) p.source.push_back(x->id);
-    for (const auto& n : c.target)
-      if (const Component* x = doc.model(Side::kTarget).decomposition.find(n)) p.target.push_back(x->id);
-    in.constraints.push_back(std::move(p));
-  }
-  return in;
-}
-
 }  // namespace
 
 // GPU data and caches of one viewport; derived from the document, rebuilt when it changes.
@@ -140,6 +96,7 @@ struct ObjectView::SideData {
   double radius = 1;                        // half its diagonal
   std::vector<ComponentId> slot_component;  // slot -> component id, in the decomposition's order
   std::map<ComponentId, int> slot_of;
+  std::map<ComponentId, Eigen::Vector3d> centroids;  // area-weighted, for the name labels
   std::vector<int> face_slots;
   std::uint64_t face_slots_revision = ~std::uint64_t{0}, face_slots_preview = ~std::uint64_t{0};
   // Picking buffer cache.
@@ -177,6 +134,7 @@ void ObjectView::set_tool(Tool t) {
 
 void ObjectView::document_replaced(const Document* doc) {
   doc_ = doc;
+  ++generation_;
   revision_ = ~std::uint64_t{0};
   for (int s = 0; s < 2; ++s) {
     sides_[s].selection.clear();
@@ -227,6 +185,18 @@ void ObjectView::sync_geometry(const Document& doc, int s) {
     d.slot_of[c.id] = static_cast<int>(d.slot_component.size());
     d.slot_component.push_back(c.id);
   }
+  // Centroids in one pass over the faces.
+  d.centroids.clear();
+  std::map<ComponentId, double> area;
+  for (auto f : d.mesh->faces()) {
+    const ComponentId c = dec.component_of(f);
+    const double a = face_area(*d.mesh, f);
+    auto& sum = d.centroids.try_emplace(c, Eigen::Vector3d::Zero()).first->second;
+    sum += face_centroid(*d.mesh, f) * a;
+    area[c] += a;
+  }
+  for (auto& [c, sum] : d.centroids)
+    if (area[c] > 0) sum /= area[c];
   // Boundaries: every connection's edges, and the mesh's own holes in red.
   const TriMesh& mesh = *d.mesh;
   std::vector<glm::vec3> lines, holes;
@@ -278,9 +248,10 @@ void ObjectView::request_correspondence(FrameContext& ctx) {
   auto input = std::make_shared<CorrespondenceInput>(correspondence_input(*ctx.doc));
   ctx.worker->submit(
       "correspondence", "Deducing the complete correspondence",
-      [this, input](Worker::Progress&) -> Worker::Finish {
+      [this, input, generation = generation_](Worker::Progress&) -> Worker::Finish {
         auto result = Correspondence::compute(*input);
-        return [this, result] {
+        return [this, result, generation] {
+          if (generation != generation_) return;  // computed for a document no longer shown
           correspondence_ = result;
           update_candidates();
         };
@@ -650,7 +621,9 @@ void ObjectView::finish_cut_line(FrameContext& ctx, int s) {
 void ObjectView::request_cut_preview(FrameContext& ctx) {
   if (!cut_.active() || !ctx.doc) return;
   auto probe_copy = std::make_shared<Decomposition>(ctx.doc->model(side_enum(cut_.side)).decomposition);
-  const std::uint64_t request = ++cut_.request;
+  // Request numbers never repeat, so that a preview of an earlier cut (or document) is never taken
+  // for this one's.
+  const std::uint64_t request = cut_.request = ++cut_requests_;
   cut_.computing = true;
   cut_.error.clear();
   cut_.parts.clear();
@@ -942,7 +915,9 @@ void ObjectView::draw_overlays(FrameContext& ctx, int s) {
   if (display_.names) {
     const Decomposition& dec = ctx.doc->model(side_enum(s)).decomposition;
     for (const auto& c : dec.components()) {
-      auto p = project(s, dec.stats(c.id).centroid);
+      auto it = data_[s]->centroids.find(c.id);
+      if (it == data_[s]->centroids.end()) continue;
+      auto p = project(s, it->second);
       if (!p) continue;
       const ImVec2 sz = ImGui::CalcTextSize(c.name.c_str());
       const ImVec2 q = at(*p);

@@ -180,6 +180,8 @@ class ObjectView {
   bool open_pairing_popup_ = false;
   std::shared_ptr<const Correspondence> correspondence_;
   std::uint64_t correspondence_requested_ = ~std::uint64_t{0};
+  std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
+  std::uint64_t cut_requests_ = 0;  // cut previews ever requested
   ComponentColours colours_;
   std::array<std::map<ComponentId, int>, 2> palette_;  // palette entry per component (view state)
   // Colour being dragged in the colour editor (view state until the gesture ends: STYLE.md §7).

@@ -2,6 +2,7 @@
 // shift-click, Enter), undo a constraint from the history panel, save and reopen.
 #include <gtest/gtest.h>
 
+#include "core/project/pipeline.h"
 #include "core/project/project.h"
 #include "gui/colours.h"
 #include "tests/gui/gui_driver.h"
@@ -128,9 +129,16 @@ TEST(Demos, CowTriceratopsOpensTheSameWay) {
   // Undo the first constraint (bodies) from the history panel; the others stay, in order.
   d.click_widget("history/undo/0");
   ASSERT_EQ(d.constraints(), (Rows{{"head", "|", "head"}, {"tail", "|", "tail"}}));
-  // The deduced correspondence follows live.
+  // The deduced correspondence follows live, and is the one the CLI computes (mm::compute_global).
   ASSERT_TRUE(d.view().correspondence());
   EXPECT_EQ(d.view().correspondence()->revision(), d.doc().revision());
+  const auto stage = compute_global(d.doc());
+  const auto& shown = d.view().correspondence()->pairs();
+  ASSERT_EQ(shown.size(), stage.common.nodes.size());
+  for (size_t i = 0; i < shown.size(); ++i) {
+    EXPECT_EQ(shown[i].source, stage.common.nodes[i].source) << "node " << i;
+    EXPECT_EQ(shown[i].target, stage.common.nodes[i].target) << "node " << i;
+  }
 }
 
 TEST(Demos, ScreenshotCommandWritesTheObjectView) {

@@ -32,11 +32,13 @@ TEST(Worker, ResultsArriveOnlyAtDeliver) {
              };
            },
            {});
-  while (w.busy("b")) {
-    if (value == 0) EXPECT_EQ(value, 0);
-    w.deliver();
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  // Wait until both jobs have run (nothing queued or running) without delivering: the result has
+  // not reached the UI yet.
+  while (!w.activities().empty()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_TRUE(w.busy("b"));  // finished, not delivered
+  EXPECT_EQ(value, 0);
+  EXPECT_EQ(w.deliver(), 2);
+  EXPECT_FALSE(w.busy());
   EXPECT_EQ(value, 42);
   EXPECT_EQ(finished_on, ui_thread);
 }
