@@ -20,32 +20,47 @@ namespace mm::local {
 
 const char* origin_name(Origin origin) {
   switch (origin) {
-    case Origin::kUser: return "user";
-    case Origin::kImplied: return "implied";
-    case Origin::kAssumed: return "assumed";
+    case Origin::kUser:
+      return "user";
+    case Origin::kImplied:
+      return "implied";
+    case Origin::kAssumed:
+      return "assumed";
   }
   return "?";
 }
 
 const char* rule_name(Rule rule) {
   switch (rule) {
-    case Rule::kUser: return "user";
-    case Rule::kConnectionPair: return "connection-pair";
-    case Rule::kCarriedAcross: return "carried-across";
-    case Rule::kNullComponent: return "null-component";
-    case Rule::kMergedBoundary: return "merged-boundary";
-    case Rule::kLoopOpposite: return "loop-opposite";
-    case Rule::kLoopNearestFeature: return "loop-nearest-feature";
-    case Rule::kSharedLoop: return "shared-loop";
-    case Rule::kTip: return "tip";
-    case Rule::kParallelConnections: return "parallel-connections";
-    case Rule::kPrincipalAxes: return "principal-axes";
+    case Rule::kUser:
+      return "user";
+    case Rule::kConnectionPair:
+      return "connection-pair";
+    case Rule::kCarriedAcross:
+      return "carried-across";
+    case Rule::kNullComponent:
+      return "null-component";
+    case Rule::kMergedBoundary:
+      return "merged-boundary";
+    case Rule::kLoopOpposite:
+      return "loop-opposite";
+    case Rule::kLoopNearestFeature:
+      return "loop-nearest-feature";
+    case Rule::kSharedLoop:
+      return "shared-loop";
+    case Rule::kTip:
+      return "tip";
+    case Rule::kParallelConnections:
+      return "parallel-connections";
+    case Rule::kPrincipalAxes:
+      return "principal-axes";
   }
   return "?";
 }
 
 int PairFeatures::count(Origin origin) const {
-  return static_cast<int>(std::count_if(pairs.begin(), pairs.end(), [&](const FeaturePair& p) { return p.origin == origin; }));
+  return static_cast<int>(
+      std::count_if(pairs.begin(), pairs.end(), [&](const FeaturePair& p) { return p.origin == origin; }));
 }
 
 int LocalStage::pair_of_node(int node) const {
@@ -94,7 +109,7 @@ struct SideLoops {
 // A loop pair while it is being built.
 struct WorkLoopPair {
   Key key[2];
-  bool interior = false;    // a user loop pair that is not on boundaries (its own loops, one pair)
+  bool interior = false;  // a user loop pair that is not on boundaries (its own loops, one pair)
   std::vector<VertexHandle> interior_path[2];
   int interior_pair = -1;
   Origin origin = Origin::kImplied;
@@ -118,7 +133,9 @@ struct UserPair {
   bool mixed = false;
 };
 
-std::string user_label(int index) { return cat("feature pair ", index + 1); }
+std::string user_label(int index) {
+  return cat("feature pair ", index + 1);
+}
 
 // A user pair that cannot be used; compute_local reports it as inactive, check_feature_pair refuses it.
 struct UserPairError : Error {
@@ -257,12 +274,14 @@ class Builder {
         const FeatureSpec& f = k == 0 ? specs_[i].source : specs_[i].target;
         const std::string what = cat(user_label(u.index), ", ", side_name(side));
         u.type[k] = f.type;
-        if (f.vertices.empty()) throw UserPairError(u.index, cat(what, ": the feature has no vertices; pick at least one"));
+        if (f.vertices.empty())
+          throw UserPairError(u.index, cat(what, ": the feature has no vertices; pick at least one"));
         if (f.type == FeatureType::kVertex && f.vertices.size() != 1)
           throw UserPairError(u.index, cat(what, ": a feature vertex is one vertex, got ", f.vertices.size(),
-                          "; make it a line or pick one vertex"));
+                                           "; make it a line or pick one vertex"));
         if (f.type == FeatureType::kLine && f.vertices.size() < 2)
-          throw UserPairError(u.index, cat(what, ": a feature line needs at least two picked vertices, got ", f.vertices.size()));
+          throw UserPairError(
+              u.index, cat(what, ": a feature line needs at least two picked vertices, got ", f.vertices.size()));
         for (int v : f.vertices) {
           try {
             u.picks[k].push_back(doc_.model(side).vertex(v));
@@ -353,28 +372,32 @@ class Builder {
         std::set<ComponentId> both;
         std::set_intersection(common[k].begin(), common[k].end(), t.begin(), t.end(), std::inserter(both, both.end()));
         if (both.empty())
-          throw UserPairError(u.index, cat(who, ": the ", side_name(side), " feature's vertices ", vid(k, u.picks[k][0]), " and ", vid(k, v),
-                          " lie in different components (", comp_names(k, common[k]), " and ", comp_names(k, t),
-                          "); a feature lies within one component"));
+          throw UserPairError(
+              u.index, cat(who, ": the ", side_name(side), " feature's vertices ", vid(k, u.picks[k][0]), " and ",
+                           vid(k, v), " lie in different components (", comp_names(k, common[k]), " and ",
+                           comp_names(k, t), "); a feature lies within one component"));
         common[k] = both;
       }
       bool any_paired = false;
       for (auto c : common[k]) any_paired |= pair_of_comp(k, c) >= 0;
       if (!any_paired)
-        throw UserPairError(u.index, cat(who, ": the ", side_name(side), " feature lies in ", comp_names(k, common[k]),
-                        ", which has no counterpart on the ", side_name(opposite(side)),
-                        " mesh; pair features only within corresponding components (to say where a component "
-                        "without counterpart grows from, pair its boundary with a line or vertex, Fig 4.22)"));
+        throw UserPairError(u.index,
+                            cat(who, ": the ", side_name(side), " feature lies in ", comp_names(k, common[k]),
+                                ", which has no counterpart on the ", side_name(opposite(side)),
+                                " mesh; pair features only within corresponding components (to say where a component "
+                                "without counterpart grows from, pair its boundary with a line or vertex, Fig 4.22)"));
     }
     std::string counterparts;
     for (auto c : common[0]) {
       const int p = pair_of_comp(0, c);
-      if (p >= 0) counterparts += cat(counterparts.empty() ? "" : "; ", "`", comp_name(0, c), "` corresponds to ",
-                                      comp_names(1, out_.pairs[p].target_components));
+      if (p >= 0)
+        counterparts += cat(counterparts.empty() ? "" : "; ", "`", comp_name(0, c), "` corresponds to ",
+                            comp_names(1, out_.pairs[p].target_components));
     }
-    throw UserPairError(u.index, cat(who, ": it pairs a feature of ", comp_names(0, common[0]), " (source) with one of ",
-                    comp_names(1, common[1]), " (target), which are not corresponding components (", counterparts,
-                    "); pair features of corresponding components, or add a constraint that pairs them"));
+    throw UserPairError(
+        u.index, cat(who, ": it pairs a feature of ", comp_names(0, common[0]), " (source) with one of ",
+                     comp_names(1, common[1]), " (target), which are not corresponding components (", counterparts,
+                     "); pair features of corresponding components, or add a constraint that pairs them"));
   }
 
   // ---- 4. user loops on boundaries, mixed pairs ----
@@ -413,20 +436,25 @@ class Builder {
         const int other = 1 - k;
         const bool towards_null = null_across(k, u.boundary_across[k]) >= 0;
         if (u.type[other] == FeatureType::kLoop && !u.boundary[other])
-          throw UserPairError(u.index, cat(who, ": it pairs the ", side_name(side), " boundary between ",
-                          comp_names(k, pre_pair_comps(u.boundary_pair, k)), " and ", comp_names(k, u.boundary_across[k]),
-                          " with an interior loop of the ", side_name(opposite(side)),
-                          " mesh; pair a boundary with a boundary, or (for a component without counterpart) with a "
-                          "line or a vertex"));
+          throw UserPairError(
+              u.index,
+              cat(who, ": it pairs the ", side_name(side), " boundary between ",
+                  comp_names(k, pre_pair_comps(u.boundary_pair, k)), " and ", comp_names(k, u.boundary_across[k]),
+                  " with an interior loop of the ", side_name(opposite(side)),
+                  " mesh; pair a boundary with a boundary, or (for a component without counterpart) with a "
+                  "line or a vertex"));
         if (u.type[other] != FeatureType::kLoop) {
           if (!towards_null)
-            throw UserPairError(u.index, cat(who, ": the ", side_name(side), " loop is the boundary between ",
-                            comp_names(k, pre_pair_comps(u.boundary_pair, k)), " and ",
-                            comp_names(k, u.boundary_across[k]),
-                            ", which both have counterparts; a boundary between corresponding components can only be "
-                            "paired with a boundary (mixed pairs are for the boundary of a component without "
-                            "counterpart, Fig 4.22)"));
-          if (u.mixed) throw UserPairError(u.index, cat(who, ": both features are loops on boundaries of components without counterpart"));
+            throw UserPairError(
+                u.index,
+                cat(who, ": the ", side_name(side), " loop is the boundary between ",
+                    comp_names(k, pre_pair_comps(u.boundary_pair, k)), " and ", comp_names(k, u.boundary_across[k]),
+                    ", which both have counterparts; a boundary between corresponding components can only be "
+                    "paired with a boundary (mixed pairs are for the boundary of a component without "
+                    "counterpart, Fig 4.22)"));
+          if (u.mixed)
+            throw UserPairError(u.index,
+                                cat(who, ": both features are loops on boundaries of components without counterpart"));
           u.mixed = true;
         }
       }
@@ -466,7 +494,8 @@ class Builder {
     std::set<Key> user_keys[2];
     for (const auto& u : users_) {
       if (!u.boundary[0] || !u.boundary[1]) continue;
-      add_loop_pair(*u.boundary[0], *u.boundary[1], Origin::kUser, Rule::kUser, "the user's pair of boundaries", u.index);
+      add_loop_pair(*u.boundary[0], *u.boundary[1], Origin::kUser, Rule::kUser, "the user's pair of boundaries",
+                    u.index);
       user_keys[0].insert(*u.boundary[0]);
       user_keys[1].insert(*u.boundary[1]);
     }
@@ -564,7 +593,8 @@ class Builder {
             for (const auto& other : pre_[p][y].loops) {
               if (claimed(pre_, static_cast<int>(p), y, other.loop.key)) continue;
               bool all = !other.across.empty();
-              for (auto c : other.across) all &= std::find(counterpart.begin(), counterpart.end(), c) != counterpart.end();
+              for (auto c : other.across)
+                all &= std::find(counterpart.begin(), counterpart.end(), c) != counterpart.end();
               if (all) {
                 found.insert(other.loop.key);
                 via = cat("`", comp_name(k, c2), "` (", side_name(static_cast<Side>(k)), ") corresponds to ",
@@ -576,11 +606,12 @@ class Builder {
           Proposal prop;
           prop.key[k] = info.loop.key;
           prop.key[y] = *found.begin();
-          prop.reason = cat(comp_names(k, group), " has no counterpart and lies between ",
-                            comp_names(k, out_.pairs[p].components(static_cast<Side>(k))), " and the component(s) beyond it; ",
-                            via, ", so this boundary pairs with the boundary between ",
-                            comp_names(y, out_.pairs[p].components(static_cast<Side>(y))), " and ",
-                            comp_names(y, pre_[p][y].find(prop.key[y])->across), " (thesis 4.2.2, Fig 4.14)");
+          prop.reason =
+              cat(comp_names(k, group), " has no counterpart and lies between ",
+                  comp_names(k, out_.pairs[p].components(static_cast<Side>(k))), " and the component(s) beyond it; ",
+                  via, ", so this boundary pairs with the boundary between ",
+                  comp_names(y, out_.pairs[p].components(static_cast<Side>(y))), " and ",
+                  comp_names(y, pre_[p][y].find(prop.key[y])->across), " (thesis 4.2.2, Fig 4.14)");
           proposals.push_back(std::move(prop));
         }
       }
@@ -589,7 +620,8 @@ class Builder {
         int clashes = 0;
         for (const auto& other : proposals)
           if ((other.key[0] == prop.key[0]) != (other.key[1] == prop.key[1])) ++clashes;
-        if (clashes == 0) add_loop_pair(prop.key[0], prop.key[1], Origin::kImplied, Rule::kNullComponent, prop.reason, -1);
+        if (clashes == 0)
+          add_loop_pair(prop.key[0], prop.key[1], Origin::kImplied, Rule::kNullComponent, prop.reason, -1);
       }
     }
   }
@@ -686,10 +718,10 @@ class Builder {
           pot.side = side;
           pot.loop = info.loop.vertices;
           pot.across.assign(info.across.begin(), info.across.end());
-          pot.note = cat("the boundary with ", comp_names(k, info.across), ", which has no counterpart, is unpaired: ",
-                         comp_names(k, info.across), " is merged back into ", pf.name,
-                         " (pair this boundary with a line or vertex of the ", side_name(opposite(side)),
-                         " mesh to make it grow from there instead, Fig 4.22)");
+          pot.note = cat("the boundary with ", comp_names(k, info.across),
+                         ", which has no counterpart, is unpaired: ", comp_names(k, info.across),
+                         " is merged back into ", pf.name, " (pair this boundary with a line or vertex of the ",
+                         side_name(opposite(side)), " mesh to make it grow from there instead, Fig 4.22)");
           pf.potential.push_back(std::move(pot));
         }
         for (const auto& info : final_[p][k].loops) {
@@ -735,8 +767,9 @@ class Builder {
         const int lp = find_loop_pair(*u.boundary[0], *u.boundary[1]);
         MM_ASSERT(lp >= 0, "user boundary pair missing");
         if (lps_[lp].pairs.empty())
-          out_.inactive.push_back({u.index, cat(who, " pairs boundaries that are no longer boundaries of one component "
-                                                     "pair (a component without counterpart was merged back)")});
+          out_.inactive.push_back({u.index, cat(who,
+                                                " pairs boundaries that are no longer boundaries of one component "
+                                                "pair (a component without counterpart was merged back)")});
         continue;
       }
       if (u.mixed) {
@@ -745,7 +778,8 @@ class Builder {
         for (size_t q = 0; q < out_.pairs.size(); ++q)
           if (final_[q][k].find(*u.boundary[k])) p = static_cast<int>(q);
         if (p < 0) {
-          out_.inactive.push_back({u.index, cat(who, " pairs a boundary that vanished (its component was merged back)")});
+          out_.inactive.push_back(
+              {u.index, cat(who, " pairs a boundary that vanished (its component was merged back)")});
           continue;
         }
         FeaturePair fp;
@@ -771,9 +805,10 @@ class Builder {
       if (candidates.empty()) refuse_placement(u);
       for (int k = 0; k < 2; ++k)
         if (u.type[k] != u.type[1 - k])
-          throw UserPairError(u.index, cat(who, ": it pairs a ", type_word(u.type[0]), " with a ", type_word(u.type[1]),
-                          "; features of different types can be paired only when one is the boundary of a component "
-                          "without counterpart (Fig 4.22)"));
+          throw UserPairError(
+              u.index, cat(who, ": it pairs a ", type_word(u.type[0]), " with a ", type_word(u.type[1]),
+                           "; features of different types can be paired only when one is the boundary of a component "
+                           "without counterpart (Fig 4.22)"));
       const int primary = candidates.front();
       FeaturePair fp;
       fp.source.type = u.type[0];
@@ -791,9 +826,9 @@ class Builder {
           const size_t last = u.type[k] == FeatureType::kLine ? path.size() - 1 : path.size();
           for (size_t i = first; i < last; ++i)
             if (regions_[primary][k]->on_boundary(path[i]))
-              throw UserPairError(u.index, cat(who, ": the ", side_name(static_cast<Side>(k)), " ", type_word(u.type[k]),
-                                               " touches a boundary of its component at vertex ", vid(k, path[i]),
-                                               "; a feature ", type_word(u.type[k]),
+              throw UserPairError(u.index, cat(who, ": the ", side_name(static_cast<Side>(k)), " ",
+                                               type_word(u.type[k]), " touches a boundary of its component at vertex ",
+                                               vid(k, path[i]), "; a feature ", type_word(u.type[k]),
                                                " inside a component must stay off its boundaries (only a line's ends "
                                                "may lie on one); pick vertices away from the boundary"));
         }
@@ -849,9 +884,10 @@ class Builder {
           if (!inserted) {
             const VertexHandle w0 = k == 0 ? it->second->t : it->second->s;
             if (w0 != w)
-              throw UserPairError(pt.user_index, cat(user_label(pt.user_index), ": ", side_name(static_cast<Side>(k)), " vertex ", vid(k, v),
-                              " is already paired with vertex ", vid(1 - k, w0), " by ", user_label(it->second->user_index),
-                              "; a vertex can be paired only once"));
+              throw UserPairError(pt.user_index,
+                                  cat(user_label(pt.user_index), ": ", side_name(static_cast<Side>(k)), " vertex ",
+                                      vid(k, v), " is already paired with vertex ", vid(1 - k, w0), " by ",
+                                      user_label(it->second->user_index), "; a vertex can be paired only once"));
           }
         }
         place_on_loops(static_cast<int>(p), pt);
@@ -868,7 +904,8 @@ class Builder {
     switch (u.type[k]) {
       case FeatureType::kVertex:
         if (!region.contains(u.picks[k][0]))
-          throw UserPairError(u.index, cat(what, ": vertex ", vid(k, u.picks[k][0]), " is not on ", out_.pairs[p].name));
+          throw UserPairError(u.index,
+                              cat(what, ": vertex ", vid(k, u.picks[k][0]), " is not on ", out_.pairs[p].name));
         return u.picks[k];
       case FeatureType::kLine:
       case FeatureType::kLoop:
@@ -892,7 +929,8 @@ class Builder {
       if (std::find(lp.pairs.begin(), lp.pairs.end(), p) == lp.pairs.end()) continue;
       for (int k = 0; k < 2; ++k) {
         const auto& path = loop_vertices(static_cast<int>(i), k);
-        if (std::find(path.begin(), path.end(), k == 0 ? pt.s : pt.t) != path.end() && on[k] < 0) on[k] = static_cast<int>(i);
+        if (std::find(path.begin(), path.end(), k == 0 ? pt.s : pt.t) != path.end() && on[k] < 0)
+          on[k] = static_cast<int>(i);
       }
     }
     if (on[0] < 0 && on[1] < 0) return;
@@ -900,11 +938,12 @@ class Builder {
       const int k = on[0] >= 0 ? 0 : 1;
       const VertexHandle v = k == 0 ? pt.s : pt.t, w = k == 0 ? pt.t : pt.s;
       // The later of the two user pairs involved is the one refused.
-      throw UserPairError(std::max(pt.user_index, lps_[on[k]].user_index), cat(user_label(pt.user_index), ": the ", pt.what, "'s ", side_name(static_cast<Side>(k)), " vertex ", vid(k, v),
-                      " lies on a paired feature loop (", lps_[on[k]].reason, ") but its ",
-                      side_name(static_cast<Side>(1 - k)), " vertex ", vid(1 - k, w),
-                      " does not lie on the corresponding loop; pair a vertex of a loop with a vertex of its "
-                      "counterpart"));
+      throw UserPairError(std::max(pt.user_index, lps_[on[k]].user_index),
+                          cat(user_label(pt.user_index), ": the ", pt.what, "'s ", side_name(static_cast<Side>(k)),
+                              " vertex ", vid(k, v), " lies on a paired feature loop (", lps_[on[k]].reason,
+                              ") but its ", side_name(static_cast<Side>(1 - k)), " vertex ", vid(1 - k, w),
+                              " does not lie on the corresponding loop; pair a vertex of a loop with a vertex of its "
+                              "counterpart"));
     }
     add_vertex(on[0], pt.s, pt.t, Origin::kUser, Rule::kUser, cat(user_label(pt.user_index), " (", pt.what, ")"),
                pt.user_index, false);
@@ -1111,7 +1150,8 @@ class Builder {
     std::vector<FaceHandle> null_faces;
     std::vector<ComponentId> comps;
     for (const auto& nf : out_.nulls)
-      if (side_index(nf.side) == k && nf.merged_into < 0) comps.insert(comps.end(), nf.components.begin(), nf.components.end());
+      if (side_index(nf.side) == k && nf.merged_into < 0)
+        comps.insert(comps.end(), nf.components.begin(), nf.components.end());
     const auto cost = edge_length_cost(mesh(k));
     if (!comps.empty()) {
       Region between(mesh(k), faces_of(k, comps));
@@ -1171,7 +1211,8 @@ class Builder {
     const auto list = anchors(p, lp);
     std::vector<VertexHandle> targets;
     for (const auto& a : list) targets.insert(targets.end(), a.source.begin(), a.source.end());
-    const std::string reason_base = "the loop pair had no vertex pair: the ends of the shortest paths to the nearest feature";
+    const std::string reason_base =
+        "the loop pair had no vertex pair: the ends of the shortest paths to the nearest feature";
     if (!targets.empty()) {
       const auto& from_s = loop_vertices(lp, 0);
       const auto path_s = feature_path(*regions_[p][0], from_s, targets, edge_length_cost(mesh(0)));
@@ -1179,7 +1220,8 @@ class Builder {
         const VertexHandle vs = path_s.front(), vs2 = path_s.back();
         const Anchor* owner = nullptr;
         for (const auto& a : list)
-          if (std::find(a.source.begin(), a.source.end(), vs2) != a.source.end() && (!owner || a.partner.count(vs2.idx())))
+          if (std::find(a.source.begin(), a.source.end(), vs2) != a.source.end() &&
+              (!owner || a.partner.count(vs2.idx())))
             owner = &a;
         MM_ASSERT(owner, "nearest feature not found");
         const auto& from_t = loop_vertices(lp, 1);
@@ -1314,8 +1356,8 @@ class Builder {
           if (w.origin == Origin::kUser && !user_primary(w.user_index, static_cast<int>(p))) {
             fp.origin = Origin::kImplied;
             fp.rule = Rule::kCarriedAcross;
-            fp.reason = cat(user_label(w.user_index), " pairs boundaries shared with ", out_.pairs[w.pairs.front()].name,
-                            ", so it holds here too (thesis 4.2.2)");
+            fp.reason = cat(user_label(w.user_index), " pairs boundaries shared with ",
+                            out_.pairs[w.pairs.front()].name, ", so it holds here too (thesis 4.2.2)");
           }
           list.push_back(std::move(fp));
         }
@@ -1348,9 +1390,11 @@ class Builder {
                                                                {fp.source.path.back(), fp.target.path.back()}};
         for (const auto& [s, t] : ends) {
           auto [it, inserted] = used[0].emplace(s.idx(), t.idx());
-          MM_ASSERT(inserted || it->second == t.idx(), "source vertex ", vid(0, s), " paired twice in ", out_.pairs[p].name);
+          MM_ASSERT(inserted || it->second == t.idx(), "source vertex ", vid(0, s), " paired twice in ",
+                    out_.pairs[p].name);
           auto [jt, inserted2] = used[1].emplace(t.idx(), s.idx());
-          MM_ASSERT(inserted2 || jt->second == s.idx(), "target vertex ", vid(1, t), " paired twice in ", out_.pairs[p].name);
+          MM_ASSERT(inserted2 || jt->second == s.idx(), "target vertex ", vid(1, t), " paired twice in ",
+                    out_.pairs[p].name);
         }
       }
     }
@@ -1371,7 +1415,8 @@ class Builder {
           std::vector<int> a, bkey;
           if (mine.type != FeatureType::kLoop) continue;
           for (size_t j = 0; j < mine.path.size(); ++j)
-            a.push_back(mesh(k).edge_handle(mesh(k).find_halfedge(mine.path[j], mine.path[(j + 1) % mine.path.size()])).idx());
+            a.push_back(
+                mesh(k).edge_handle(mesh(k).find_halfedge(mine.path[j], mine.path[(j + 1) % mine.path.size()])).idx());
           std::sort(a.begin(), a.end());
           if (a == key) boundary.counterpart = k == 0 ? fp.target : fp.source;
         }

@@ -80,8 +80,8 @@ struct FeaturePair {
 // An unpaired boundary: the editor prompts the user to pair it or leave it (4.2.2, last paragraph).
 struct PotentialFeature {
   Side side = Side::kSource;
-  std::vector<VertexHandle> loop;        // region on its left
-  std::vector<ComponentId> across;       // the components on the other side
+  std::vector<VertexHandle> loop;   // region on its left
+  std::vector<ComponentId> across;  // the components on the other side
   // What happens if it stays unpaired, e.g. "`teat-back-left` has no counterpart and is merged
   // back into `body`".
   std::string note;
@@ -90,12 +90,12 @@ struct PotentialFeature {
 
 // The local features of one non-null component pair.
 struct PairFeatures {
-  int node = -1;  // index into CommonGraph::nodes
+  int node = -1;     // index into CommonGraph::nodes
   std::string name;  // "body ↔ body"
   // The components of each side: the node's, then the null components merged back into it.
   std::vector<ComponentId> source_components, target_components;
   std::vector<ComponentId> merged_source, merged_target;  // the merged-back ones (subsets)
-  std::vector<FeaturePair> pairs;        // user pairs first (by user index), then implied, assumed
+  std::vector<FeaturePair> pairs;                         // user pairs first (by user index), then implied, assumed
   std::vector<PotentialFeature> potential;
   int adjacent_components = 0;  // neighbours of both sides: the processing order of Fig 4.15
 
@@ -111,9 +111,9 @@ struct NullFeatures {
   Side side = Side::kSource;  // the side that has the components
   std::vector<ComponentId> components;
   struct Boundary {
-    std::vector<VertexHandle> loop;   // on `side`, the null component on its right
-    ComponentId adjacent = -1;        // the component across (in a non-null pair)
-    int pair = -1;                    // index into LocalStage::pairs of the adjacent pair
+    std::vector<VertexHandle> loop;  // on `side`, the null component on its right
+    ComponentId adjacent = -1;       // the component across (in a non-null pair)
+    int pair = -1;                   // index into LocalStage::pairs of the adjacent pair
     // The counterpart on the other mesh, in that pair; none if unpaired.
     std::optional<Feature> counterpart;
     std::string reason;

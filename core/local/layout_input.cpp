@@ -32,8 +32,9 @@ LayoutInput to_layout_input(const Document& doc, const PairFeatures& pair) {
       throw Error(cat(pair.name, ": ", pot.note, "; patch partitioning needs every boundary paired"));
   for (const auto& fp : pair.pairs) {
     if (fp.mixed())
-      throw Error(cat(pair.name, ": ", fp.user_index >= 0 ? cat("feature pair ", fp.user_index + 1) : std::string("a pair"),
-                      " pairs a ", type_name(fp.source.type), " with a ", type_name(fp.target.type),
+      throw Error(cat(pair.name, ": ",
+                      fp.user_index >= 0 ? cat("feature pair ", fp.user_index + 1) : std::string("a pair"), " pairs a ",
+                      type_name(fp.source.type), " with a ", type_name(fp.target.type),
                       " (Fig 4.22); the meta-mesh stage opens the line or vertex into a slit loop before patch "
                       "partitioning (docs/local.md), which is not available yet"));
     LayoutFeaturePair lp;

@@ -61,7 +61,9 @@ Json feature_json(const TriMesh& m, const Feature& f, const std::vector<VertexHa
   return j;
 }
 
-Json counts(int user, int implied, int assumed) { return {{"user", user}, {"implied", implied}, {"assumed", assumed}}; }
+Json counts(int user, int implied, int assumed) {
+  return {{"user", user}, {"implied", implied}, {"assumed", assumed}};
+}
 
 }  // namespace
 
@@ -77,7 +79,8 @@ nlohmann::ordered_json local_json(const Document& doc, const LocalStage& stage) 
       f["rule"] = rule_name(fp.rule);
       f["reason"] = fp.reason;
       f["user_pair"] = fp.user_index >= 0 ? Json(fp.user_index + 1) : Json(nullptr);
-      f["type"] = fp.mixed() ? cat(type_name(fp.source.type), "-", type_name(fp.target.type)) : std::string(type_name(fp.source.type));
+      f["type"] = fp.mixed() ? cat(type_name(fp.source.type), "-", type_name(fp.target.type))
+                             : std::string(type_name(fp.source.type));
       f["source"] = feature_json(ms, fp.source, feature_vertices(pair, fp.source, true));
       f["target"] = feature_json(mt, fp.target, feature_vertices(pair, fp.target, false));
       features.push_back(std::move(f));

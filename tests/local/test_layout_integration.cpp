@@ -50,8 +50,8 @@ void expect_all_layouts(const std::string& project, size_t pairs) {
     EXPECT_EQ(r.error, "") << project << ": " << r.pair;
     EXPECT_GE(r.patches, 1u) << project << ": " << r.pair;
     ::testing::Test::RecordProperty(r.pair, static_cast<int>(r.patches));
-    std::cout << project << ": " << r.pair << ": " << r.patches << " patches" << (r.error.empty() ? "" : " ERROR " + r.error)
-              << "\n";
+    std::cout << project << ": " << r.pair << ": " << r.patches << " patches"
+              << (r.error.empty() ? "" : " ERROR " + r.error) << "\n";
   }
 }
 
@@ -79,9 +79,13 @@ std::map<std::set<int>, std::set<std::pair<int, int>>> vertices_on_loops(const l
 
 }  // namespace
 
-TEST(LayoutHandOver, EveryTUPairPartitions) { expect_all_layouts("T-U.mmproj", 2); }
+TEST(LayoutHandOver, EveryTUPairPartitions) {
+  expect_all_layouts("T-U.mmproj", 2);
+}
 
-TEST(LayoutHandOver, EveryCowTriceratopsPairPartitions) { expect_all_layouts("cow-triceratops.mmproj", 9); }
+TEST(LayoutHandOver, EveryCowTriceratopsPairPartitions) {
+  expect_all_layouts("cow-triceratops.mmproj", 9);
+}
 
 // Invariant (5): a loop pair listed in two component pairs carries identical vertex pairs in both.
 TEST(LayoutHandOver, SharedBoundariesCarryTheSameVertexPairs) {

@@ -46,7 +46,9 @@ std::string bevelled_cube_obj(double b, int levels) {
   };
   std::vector<std::vector<int>> polygons;
   for (int axis = 0; axis < 3; ++axis)
-    for (int sign : {-1, 1}) polygons.push_back({vertex(axis, sign, -1, -1), vertex(axis, sign, -1, 1), vertex(axis, sign, 1, 1), vertex(axis, sign, 1, -1)});
+    for (int sign : {-1, 1})
+      polygons.push_back(
+          {vertex(axis, sign, -1, -1), vertex(axis, sign, -1, 1), vertex(axis, sign, 1, 1), vertex(axis, sign, 1, -1)});
   for (int a1 = 0; a1 < 3; ++a1)
     for (int a2 = a1 + 1; a2 < 3; ++a2)
       for (int s1 : {-1, 1})
@@ -141,13 +143,15 @@ TEST(FeaturePaths, FollowTheCreaseOfABevelledCube) {
   ASSERT_NEAR((to_eigen(m.point(to)) - Eigen::Vector3d(a, y0 / 2, 1)).norm(), 0, 1e-12);
   const auto on_crease = [&](VertexHandle v) {
     const auto p = to_eigen(m.point(v));
-    return std::abs(p.z() - 1) < 1e-12 && (std::abs(std::abs(p.x()) - a) < 1e-12 || std::abs(std::abs(p.y()) - a) < 1e-12);
+    return std::abs(p.z() - 1) < 1e-12 &&
+           (std::abs(std::abs(p.x()) - a) < 1e-12 || std::abs(std::abs(p.y()) - a) < 1e-12);
   };
   const auto crease = local::feature_path(whole, {from}, {to});
   ASSERT_GE(crease.size(), 2u);
   EXPECT_EQ(crease.front(), from);
   EXPECT_EQ(crease.back(), to);
-  for (auto v : crease) EXPECT_TRUE(on_crease(v)) << "vertex at " << to_eigen(m.point(v)).transpose() << " is off the crease";
+  for (auto v : crease)
+    EXPECT_TRUE(on_crease(v)) << "vertex at " << to_eigen(m.point(v)).transpose() << " is off the crease";
   EXPECT_NEAR(local::path_length(m, crease), 2 * a + a / 2, 1e-9);  // along the crease, round the corner
   // Cheaper than even the straight line across the flat square (cost = length there), which is
   // shorter: the dihedral cost prefers the crease to the geometric shortcut.
@@ -176,7 +180,8 @@ TEST(FeaturePaths, SetToSetIsTheBestOfAllVertexPairs) {
     // Region: everything, or the faces above a random plane through the centre.
     std::vector<FaceHandle> faces;
     const Eigen::Vector3d normal = Eigen::Vector3d(std::normal_distribution<>()(rng), std::normal_distribution<>()(rng),
-                                                   std::normal_distribution<>()(rng)).normalized();
+                                                   std::normal_distribution<>()(rng))
+                                       .normalized();
     for (auto f : m.faces())
       if (seed % 2 == 0 || face_centroid(m, f).dot(normal) > -0.2) faces.push_back(f);
     const local::Region region(m, faces);
@@ -239,15 +244,21 @@ TEST(FeaturePaths, RefusesPicksThatMakeNoFeature) {
   const VertexHandle p = nearest(m, {-0.75, -0.75, 1}), q = nearest(m, {0.75, 0.75, 1});
   EXPECT_THAT([&] { local::line_through(whole, {p}, "pair 1, source"); },
               ::testing::ThrowsMessage<Error>(HasSubstr("at least 2 picked vertices")));
-  EXPECT_THAT([&] { local::line_through(whole, {p, q, p}, "pair 1, source"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("picked twice")));
+  EXPECT_THAT(
+      [&] {
+        local::line_through(whole, {p, q, p}, "pair 1, source");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("picked twice")));
   // Picks off the region.
   std::vector<FaceHandle> top;
   for (auto f : m.faces())
     if (face_centroid(m, f).z() > 0.9) top.push_back(f);
   const local::Region lid(m, top);
-  EXPECT_THAT([&] { local::line_through(lid, {p, nearest(m, {0, 0, -1})}, "pair 1, source"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("is not on the component")));
+  EXPECT_THAT(
+      [&] {
+        local::line_through(lid, {p, nearest(m, {0, 0, -1})}, "pair 1, source");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("is not on the component")));
   // Two triangles that share only a vertex (a bow tie): a line through it, but no loop.
   const VertexHandle centre = nearest(m, {0, 0, 1});
   std::vector<FaceHandle> fan;
@@ -265,6 +276,9 @@ TEST(FeaturePaths, RefusesPicksThatMakeNoFeature) {
   if (m.find_halfedge(x, y).is_valid()) y = other(fan[2], 1);
   const auto line = local::line_through(bowtie, {x, y}, "pair 1, source");
   EXPECT_EQ(line.size(), 3u);  // through the shared vertex
-  EXPECT_THAT([&] { local::loop_through(bowtie, {x, y}, "pair 1, source"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("cannot be closed inside the component")));
+  EXPECT_THAT(
+      [&] {
+        local::loop_through(bowtie, {x, y}, "pair 1, source");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("cannot be closed inside the component")));
 }
