@@ -4,6 +4,8 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -25,21 +27,12 @@ namespace {
 
 const char* kSystemFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-std::string file_time(const fs::path& p) {
-  std::error_code ec;
-  const auto t = fs::last_write_time(p, ec);
-  if (ec) return "?";
+std::string file_time(fs::file_time_type t) {
   const auto sys = std::chrono::file_clock::to_sys(t);
   const std::time_t tt = std::chrono::system_clock::to_time_t(sys);
   char buffer[64];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%d %H:%M:%S", std::localtime(&tt));
   return buffer;
-}
-
-bool newer(const fs::path& a, const fs::path& b) {
-  std::error_code ec1, ec2;
-  const auto ta = fs::last_write_time(a, ec1), tb = fs::last_write_time(b, ec2);
-  return !ec1 && (ec2 || ta > tb);
 }
 
 fs::path autosave_of(const fs::path& project) {
@@ -105,7 +98,26 @@ App::App(AppOptions options) : options_(std::move(options)) {
   recent_ = std::make_unique<RecentProjects>(options_.config_dir);
   worker_ = std::make_unique<Worker>([] { Window::post_empty_event(); });
   start_ = last_frame_ = std::chrono::steady_clock::now();
+  session_ = cat(
+      ::getpid(), "-",
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count());
   update_title();
+}
+
+AutosavePolicy App::autosave_policy() const {
+  AutosavePolicy policy;
+  if (options_.autosave_interval_s <= 0) {
+    policy.commands = 0;
+    policy.interval = std::chrono::seconds(0);
+  } else {
+    policy.commands = options_.autosave_after_commands;
+    policy.interval = std::chrono::seconds(std::max<long long>(1, std::llround(options_.autosave_interval_s)));
+  }
+  return policy;
+}
+
+AutosaveSchedule::Clock::time_point App::clock() const {
+  return start_ + std::chrono::duration_cast<AutosaveSchedule::Clock::duration>(std::chrono::duration<double>(time_));
 }
 
 void App::make_current() {
@@ -209,53 +221,57 @@ void App::after_saving_or_discarding(std::function<void()> then) {
 
 void App::open(const fs::path& project) {
   after_saving_or_discarding([this, project] {
-    const fs::path autosave = autosave_of(fs::absolute(project));
-    std::error_code ec;
-    if (fs::exists(autosave, ec) && newer(autosave, project)) {
-      ask_recover_ = fs::absolute(project).lexically_normal();
+    const fs::path absolute = fs::absolute(project).lexically_normal();
+    if (auto recovery = find_recovery(absolute)) {
+      ask_recover_ = *recovery;
       return;
     }
-    start_open(project, false);
+    start_open(absolute);
   });
 }
 
-fs::path App::untitled_project() const {
-  return (options_.config_dir / "untitled.mmproj").lexically_normal();
+void App::offer_unsaved_recovery() {
+  auto recoveries = find_unsaved_recoveries();
+  if (!recoveries.empty()) ask_recover_ = recoveries.front();
 }
 
-void App::offer_untitled_recovery() {
-  std::error_code ec;
-  if (fs::exists(autosave_of(untitled_project()), ec)) ask_recover_ = untitled_project();
-}
-
-void App::start_open(const fs::path& project, bool recover) {
+void App::start_open(const fs::path& project) {
   const fs::path absolute = fs::absolute(project).lexically_normal();
   message(cat("Opening ", absolute.filename().string(), "..."));
   worker_->submit(
       "document", cat("Opening ", absolute.filename().string()),
-      [this, absolute, recover](Worker::Progress&) -> Worker::Finish {
-        std::shared_ptr<Document> doc;
-        if (recover) {
-          Project p = read_project_file(autosave_of(absolute));
-          doc = std::make_shared<Document>(
-              Document::from_project(std::move(p), absolute.parent_path(), absolute.filename().string()));
-        } else {
-          doc = std::make_shared<Document>(Document::open(absolute));
-        }
-        return [this, doc, absolute, recover] {
-          const std::string text = recover ? cat("Recovered unsaved work of ", absolute.filename().string(),
-                                                 " from its autosave; save to keep it")
-                                           : cat("Opened ", absolute.filename().string(), ".", load_report(*doc));
+      [this, absolute](Worker::Progress&) -> Worker::Finish {
+        auto doc = std::make_shared<Document>(Document::open(absolute));
+        return [this, doc, absolute] {
+          const std::string text = cat("Opened ", absolute.filename().string(), ".", load_report(*doc));
           install(std::make_unique<Document>(std::move(*doc)), text);
-          recovered_ = recover;
-          recovered_for_ = recover && absolute != untitled_project() ? absolute : fs::path();
           recent_->add(absolute);
-          update_title();
         };
       },
       [this, absolute](const std::string& what) {
         error(cat("Cannot open ", absolute.filename().string(), ": ", what));
       });
+}
+
+void App::start_recover(const Recovery& recovery) {
+  const std::string name =
+      recovery.project.empty() ? std::string("the unsaved project") : recovery.project.filename().string();
+  message(cat("Recovering ", name, "..."));
+  worker_->submit(
+      "document", cat("Recovering ", name),
+      [this, recovery, name](Worker::Progress&) -> Worker::Finish {
+        auto doc = std::make_shared<Document>(recover(recovery));
+        return [this, doc, recovery, name] {
+          install(std::make_unique<Document>(std::move(*doc)),
+                  cat("Recovered the unsaved work of ", name, " from its autosave; save to keep it"));
+          recovered_ = true;
+          recovered_for_ = recovery.project;
+          recovered_autosave_ = recovery.autosave;
+          if (!recovery.project.empty()) recent_->add(recovery.project);
+          update_title();
+        };
+      },
+      [this, name](const std::string& what) { error(cat("Cannot recover ", name, ": ", what)); });
 }
 
 void App::new_from_meshes(const fs::path& source, const fs::path& target) {
@@ -284,33 +300,35 @@ void App::install(std::unique_ptr<Document> doc, std::string text) {
   undone_notes_.clear();
   command_log_.clear();
   shown_revision_ = doc_->revision();
-  autosaved_revision_ = doc_->revision();
-  last_autosave_ = time_;
+  recovered_autosave_.clear();
+  schedule_.emplace(autosave_policy(), doc_->revision(), clock());
   view_ = ViewKind::kObject;
   message(text);
   update_title();
 }
 
 fs::path App::autosave_path() const {
-  if (doc_ && !doc_->file().empty()) return autosave_of(doc_->file());
-  if (!recovered_for_.empty()) return autosave_of(recovered_for_);
-  return options_.config_dir / "untitled.mmproj.autosave";
+  if (!doc_) return {};
+  if (doc_->file().empty() && !recovered_for_.empty()) return mm::autosave_path(recovered_for_);
+  return autosave_path_for(*doc_, session_);
 }
 
 void App::autosave_now() {
   if (!doc_ || !unsaved()) return;
-  // Mesh paths absolute, so that the autosave opens wherever it lies.
-  Project copy = doc_->project();
-  for (Side side : {Side::kSource, Side::kTarget}) copy.mesh(side).mesh = doc_->model(side).absolute_path.string();
-  const std::string text = project_text(copy);
-  const fs::path path = autosave_path();
-  autosaved_revision_ = doc_->revision();
-  last_autosave_ = time_;
+  // What mm::write_autosave writes (an unsaved project's autosave with absolute mesh paths), with
+  // the text made here and the file written on the worker.
+  const fs::path path = fs::absolute(autosave_path()).lexically_normal();
+  const bool unsaved_project = doc_->file().empty() && recovered_for_.empty();
+  const std::string text = project_text_in(*doc_, unsaved_project ? fs::path() : path.parent_path());
+  if (schedule_) schedule_->autosaved(doc_->revision(), clock());
   worker_->submit(
       "autosave", "Autosaving",
       [path, text](Worker::Progress&) -> Worker::Finish {
         std::error_code ec;
         fs::create_directories(path.parent_path(), ec);
+        if (ec)
+          throw Error(cat(path.parent_path().string(), ": cannot create the autosave folder (", ec.message(),
+                          "); your work is not autosaved, save it yourself"));
         write_file_atomically(path, text);
         return {};
       },
@@ -318,8 +336,9 @@ void App::autosave_now() {
 }
 
 void App::remove_autosave() {
-  std::error_code ec;
-  fs::remove(autosave_path(), ec);
+  if (doc_) mm::remove_autosave(autosave_path());
+  if (!recovered_autosave_.empty()) mm::remove_autosave(recovered_autosave_);
+  recovered_autosave_.clear();
 }
 
 bool App::save() {
@@ -342,6 +361,7 @@ bool App::save() {
   remove_autosave();
   recovered_ = false;
   recovered_for_.clear();
+  if (schedule_) schedule_->autosaved(doc_->revision(), clock());
   recent_->add(doc_->file());
   message(cat("Saved ", doc_->file().filename().string()));
   update_title();
@@ -357,11 +377,11 @@ bool App::save_as(const fs::path& path) {
     error(cat("Not saved: ", e.what()));
     return false;
   }
-  std::error_code ec;
-  fs::remove(old_autosave, ec);
+  mm::remove_autosave(old_autosave);
   remove_autosave();
   recovered_ = false;
   recovered_for_.clear();
+  if (schedule_) schedule_->autosaved(doc_->revision(), clock());
   recent_->add(doc_->file());
   message(cat("Saved ", doc_->file().filename().string()));
   update_title();
@@ -490,9 +510,7 @@ void App::step() {
     object_view_->document_changed(*doc_);
   }
   update_title();
-  if (options_.autosave_interval_s > 0 && unsaved() && doc_->revision() != autosaved_revision_ &&
-      time_ - last_autosave_ >= options_.autosave_interval_s)
-    autosave_now();
+  if (doc_ && schedule_ && schedule_->due(doc_->revision(), unsaved(), clock())) autosave_now();
 
   renderer_->begin_frame(fb, glm::vec3(0.09f, 0.10f, 0.11f));
   if (view_ == ViewKind::kObject) object_view_->render(*renderer_, pixel_scale_);
@@ -830,34 +848,49 @@ void App::draw_dialogs() {
   if (ImGui::BeginPopupModal(recover_id, nullptr,
                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
     if (ask_recover_) {
-      const fs::path project = *ask_recover_;
-      if (project == untitled_project()) {
-        ImGui::Text("A new project of an earlier session was never saved; its autosave is from %s.",
-                    file_time(autosave_of(project)).c_str());
+      const Recovery r = *ask_recover_;
+      auto probe_item = [&](const char* name) {
+        probes_[name] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                             {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+      };
+      if (r.project.empty()) {
+        ImGui::Text("A project that was never saved was left by an earlier session.");
+        ImGui::Text("Its autosave is from %s.", file_time(r.autosave_time).c_str());
       } else {
-        ImGui::Text("%s has an autosave from %s,", project.filename().string().c_str(),
-                    file_time(autosave_of(project)).c_str());
-        ImGui::Text("newer than the project file (%s).", file_time(project).c_str());
+        ImGui::Text("%s has an autosave from %s,", r.project.filename().string().c_str(),
+                    file_time(r.autosave_time).c_str());
+        if (r.project_time)
+          ImGui::Text("newer than the project file (%s).", file_time(*r.project_time).c_str());
+        else
+          ImGui::Text("and the project file is gone.");
       }
       ImGui::TextDisabled("It holds changes of a session that ended without saving them.");
       ImGui::Spacing();
+      bool close = false;
       if (ImGui::Button("Recover the autosave")) {
-        ask_recover_.reset();
-        ImGui::CloseCurrentPopup();
-        start_open(project, true);
+        close = true;
+        start_recover(r);
       }
-      probes_["dialog/recover"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
-                                       {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+      probe_item("dialog/recover");
       ImGui::SameLine();
-      if (project != untitled_project() && ImGui::Button("Open the saved project")) {
-        ask_recover_.reset();
-        ImGui::CloseCurrentPopup();
-        start_open(project, false);
+      if (!r.project.empty()) {
+        if (ImGui::Button("Open the saved project")) {
+          close = true;
+          mm::remove_autosave(r.autosave);  // declined: the autosave goes
+          start_open(r.project);
+        }
+        probe_item("dialog/open-saved");
+      } else {
+        if (ImGui::Button("Discard it")) {
+          close = true;
+          mm::remove_autosave(r.autosave);
+        }
+        probe_item("dialog/discard-autosave");
       }
-      probes_["dialog/open-saved"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
-                                          {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
       ImGui::SameLine();
-      if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(key::kEscape, false)) {
+      if (ImGui::Button("Not now") || ImGui::IsKeyPressed(key::kEscape, false)) close = true;  // the file stays
+      probe_item("dialog/not-now");
+      if (close) {
         ask_recover_.reset();
         ImGui::CloseCurrentPopup();
       }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/project/autosave.h"
 #include "core/project/document.h"
 #include "gui/frame.h"
 #include "gui/image.h"
@@ -34,8 +35,11 @@ class RecentProjects;
 
 struct AppOptions {
   WindowOptions window;
-  std::filesystem::path config_dir;  // recent projects, untitled autosave; empty: default_config_dir()
-  double autosave_interval_s = 30;   // seconds between autosaves of unsaved work; <= 0: never
+  std::filesystem::path config_dir;  // recent projects; empty: default_config_dir()
+  // Autosave (core/project/autosave.h): after this many changes, or this many seconds after a
+  // change, whichever comes first; an interval <= 0 turns autosaving off.
+  int autosave_after_commands = AutosavePolicy{}.commands;
+  double autosave_interval_s = static_cast<double>(AutosavePolicy{}.interval.count());
   // Each step advances the clock by exactly 1/60 s (deterministic blinking, tests, screenshots).
   bool fixed_clock = false;
   float ui_scale = 0;            // 0: the monitor's content scale (HiDPI)
@@ -61,14 +65,16 @@ class App {
   App& operator=(const App&) = delete;
 
   // ---- Documents (asynchronous: the document arrives a few frames later; see busy()) ----
-  // Opens a project; asks first to save unsaved work, and offers an autosave newer than the file.
+  // Opens a project; asks first to save unsaved work, and offers its autosave if it is newer than
+  // the file and differs from it (mm::find_recovery).
   void open(const std::filesystem::path& project);
   void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target);
   // Saves to the project file (asks for one if there is none). Returns false if it did not save.
   bool save();
   bool save_as(const std::filesystem::path& path);
-  // If a new, never saved project of an earlier session left an autosave, offers to recover it.
-  void offer_untitled_recovery();
+  // If a never saved project of an earlier session left an autosave, offers to recover it
+  // (mm::find_unsaved_recoveries, the newest).
+  void offer_unsaved_recovery();
   // Quit as the menu does: asks to save unsaved work first.
   void request_quit();
 
@@ -108,7 +114,8 @@ class App {
   Image screenshot() const;
   void save_screenshot(const std::filesystem::path& path) const;
   float pixel_scale() const { return pixel_scale_; }
-  // The autosave file of the current document (beside the project, or in the config folder).
+  // The autosave file of the current document: beside its project, or for a project never saved in
+  // mm::unsaved_autosave_dir() under this session's name.
   std::filesystem::path autosave_path() const;
   // Writes the autosave now (if there is unsaved work).
   void autosave_now();
@@ -124,11 +131,14 @@ class App {
   void draw_placeholder_view(const Rect& area);
   void apply_actions();
   void install(std::unique_ptr<Document> doc, std::string message);
-  void start_open(const std::filesystem::path& project, bool recover);
+  void start_open(const std::filesystem::path& project);
+  void start_recover(const Recovery& recovery);
+  AutosavePolicy autosave_policy() const;
+  AutosaveSchedule::Clock::time_point clock() const;  // the App's clock (fixed steps in tests)
   // Runs `then` once unsaved work has been saved or deliberately discarded.
   void after_saving_or_discarding(std::function<void()> then);
+  // Removes the document's autosave, and the one it was recovered from.
   void remove_autosave();
-  std::filesystem::path untitled_project() const;
   void message(const std::string& text);
   void error(const std::string& text);
   void update_title();
@@ -154,10 +164,11 @@ class App {
   std::string status_;
   bool status_error_ = false;
   bool quit_ = false;
-  bool recovered_ = false;               // the document came from an autosave and is not saved yet
-  std::filesystem::path recovered_for_;  // the project file it belongs to
-  std::uint64_t autosaved_revision_ = ~std::uint64_t{0};
-  double last_autosave_ = 0;
+  bool recovered_ = false;                    // the document came from an autosave and is not saved yet
+  std::filesystem::path recovered_for_;       // the project file it belongs to (empty: never saved)
+  std::filesystem::path recovered_autosave_;  // the autosave it came from, removed once it is saved
+  std::optional<AutosaveSchedule> schedule_;
+  std::string session_;  // names this session's autosave of a project never saved
   double time_ = 0;
   std::chrono::steady_clock::time_point start_, last_frame_;
   float ui_scale_ = 1, pixel_scale_ = 1, font_scale_ = 0, font_pixel_scale_ = 0;
@@ -165,12 +176,11 @@ class App {
 
   // Dialog state.
   std::function<void()> after_save_;  // continuation of "save or discard?"
-  bool ask_save_ = false, ask_save_open_ = false;
-  std::optional<std::filesystem::path> ask_recover_;  // the project whose autosave is newer
-  bool ask_recover_open_ = false;
+  bool ask_save_ = false;
+  std::optional<Recovery> ask_recover_;  // an autosave to offer
   enum class FileAction { kNone, kOpen, kSaveAs, kNewSource, kNewTarget };
   FileAction file_action_ = FileAction::kNone;
-  bool new_dialog_ = false, new_dialog_open_ = false;
+  bool new_dialog_ = false;
   std::string new_source_, new_target_;
   bool about_ = false;
 };

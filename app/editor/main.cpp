@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     else if (files.size() == 2)
       app.new_from_meshes(files[0], files[1]);
     else if (!shot)
-      app.offer_untitled_recovery();
+      app.offer_unsaved_recovery();
 
     if (shot) {
       app.step();

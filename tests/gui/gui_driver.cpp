@@ -1,5 +1,6 @@
 #include "tests/gui/gui_driver.h"
 
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -42,7 +43,10 @@ double chroma_distance(const Rgb& a, const Rgb& b) {
   return std::sqrt(d);
 }
 
-Driver::Driver(const std::string& test_name, bool autosave, float ui_scale) : dir_(scratch(test_name)) {
+Driver::Driver(const std::string& test_name, bool autosave, float ui_scale, std::filesystem::path state_dir)
+    : dir_(scratch(test_name)) {
+  if (state_dir.empty()) state_dir = dir_ / "state";
+  ::setenv("XDG_STATE_HOME", std::filesystem::absolute(state_dir).c_str(), 1);
   AppOptions options;
   options.window.width = 1280;
   options.window.height = 800;
@@ -50,7 +54,7 @@ Driver::Driver(const std::string& test_name, bool autosave, float ui_scale) : di
   options.config_dir = dir_ / "config";
   options.fixed_clock = true;
   options.ui_scale = ui_scale;
-  options.autosave_interval_s = autosave ? 0.5 : 0;
+  options.autosave_interval_s = autosave ? 1 : 0;
   app_ = std::make_unique<App>(options);
   app_->step();
 }

@@ -29,8 +29,10 @@ double chroma_distance(const Rgb& a, const Rgb& b);
 class Driver {
  public:
   // An editor window of 1280 x 800 logical pixels, fixed clock, UI scale 1 (unless given), autosave
-  // off (or every 0.5 s of the test clock), its own config folder.
-  explicit Driver(const std::string& test_name, bool autosave = false, float ui_scale = 1);
+  // off (or 1 s of the test clock after a change), its own config folder, and $XDG_STATE_HOME (where
+  // unsaved projects autosave) set to `state_dir` (default: the test's folder/state).
+  explicit Driver(const std::string& test_name, bool autosave = false, float ui_scale = 1,
+                  std::filesystem::path state_dir = {});
   App& app() { return *app_; }
   ObjectView& view() { return app_->object_view(); }
   const Document& doc() const;

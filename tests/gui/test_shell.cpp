@@ -65,8 +65,9 @@ TEST(Shell, NewProjectFromTwoMeshes) {
   EXPECT_EQ(d.doc().model(Side::kSource).decomposition.components().size(), 3u);  // the OBJ groups
   EXPECT_TRUE(d.doc().project().constraints.empty());
   EXPECT_TRUE(d.frame_has_content());
-  // Unsaved and untitled: its autosave goes to the config folder; Save asks for a file name.
-  EXPECT_EQ(d.app().autosave_path(), d.dir() / "config" / "untitled.mmproj.autosave");
+  // Never saved: it autosaves under the session's name in the state folder; Save asks for a name.
+  EXPECT_EQ(d.app().autosave_path().parent_path(), d.dir() / "state" / "metamorph" / "autosave");
+  EXPECT_EQ(d.app().autosave_path().filename().string().rfind("unsaved-", 0), 0u);
   d.key('S', Modifiers{.ctrl = true});
   EXPECT_TRUE(d.app().file_dialog().is_open());
   d.click_widget("file-dialog/folder");
@@ -151,7 +152,7 @@ TEST(Shell, AutosaveIsOfferedForRecoveryAfterACrash) {
     ASSERT_TRUE(d.app().unsaved());
     autosave = d.app().autosave_path();
     EXPECT_EQ(autosave, fs::path(project.string() + ".autosave"));
-    d.frames(40);  // more than the 0.5 s autosave interval of the test clock
+    d.frames(80);  // more than the 1 s autosave interval of the test clock
     d.idle();
     ASSERT_TRUE(fs::exists(autosave));
     EXPECT_EQ(read_project_file(autosave).constraints.size(), 1u);
@@ -176,6 +177,60 @@ TEST(Shell, AutosaveIsOfferedForRecoveryAfterACrash) {
   EXPECT_FALSE(e.app().unsaved()) << e.app().status();
   EXPECT_EQ(read_project_file(project).constraints.size(), 1u);
   EXPECT_FALSE(fs::exists(autosave));  // saved: the autosave is gone
+}
+
+TEST(Shell, ANeverSavedProjectIsRecoveredAtTheNextStart) {
+  const fs::path state = scratch("shell-unsaved-state");
+  fs::path autosave;
+  {
+    Driver d("shell-unsaved", /*autosave=*/true, 1, state);
+    d.app().new_from_meshes(asset("T.obj"), asset("U.obj"));
+    d.idle();
+    d.idle();
+    d.click(d.where(0, "left"));
+    d.click(d.where(1, "left"), Modifiers{.shift = true});
+    d.key(key::kEnter);
+    ASSERT_EQ(d.doc().project().constraints.size(), 1u);
+    d.frames(80);
+    d.idle();
+    autosave = d.app().autosave_path();
+    ASSERT_TRUE(fs::exists(autosave));
+  }
+  Driver e("shell-unsaved-2", false, 1, state);
+  e.app().offer_unsaved_recovery();
+  e.frames(3);
+  ASSERT_TRUE(e.has_widget("dialog/recover"));
+  e.click_widget("dialog/recover");
+  e.idle();
+  ASSERT_NE(e.app().document(), nullptr) << e.app().status();
+  EXPECT_EQ(e.doc().project().constraints.size(), 1u);
+  EXPECT_TRUE(e.app().unsaved());
+  EXPECT_TRUE(e.doc().file().empty());
+  // Saving it (under a name) removes the autosave it came from.
+  ASSERT_TRUE(e.app().save_as(e.dir() / "recovered.mmproj")) << e.app().status();
+  EXPECT_FALSE(fs::exists(autosave));
+  EXPECT_EQ(read_project_file(e.dir() / "recovered.mmproj").constraints.size(), 1u);
+}
+
+TEST(Shell, DecliningARecoveryRemovesTheAutosave) {
+  Driver d("shell-decline");
+  const fs::path project = copy_tu(d.dir());
+  // An autosave that differs from the project and is newer.
+  Project changed = read_project_file(project);
+  changed.constraints.pop_back();
+  changed.source.mesh = (d.dir() / "T.obj").string();
+  changed.target.mesh = (d.dir() / "U.obj").string();
+  write_file_atomically(fs::path(project.string() + ".autosave"), project_text(changed));
+  fs::last_write_time(project, fs::last_write_time(fs::path(project.string() + ".autosave")) - std::chrono::seconds(5));
+  d.app().open(project);
+  d.frames(3);
+  ASSERT_TRUE(d.has_widget("dialog/open-saved"));
+  d.click_widget("dialog/open-saved");
+  d.idle();
+  ASSERT_NE(d.app().document(), nullptr);
+  EXPECT_EQ(d.doc().project().constraints.size(), 2u);  // the saved project
+  EXPECT_FALSE(d.app().unsaved());
+  EXPECT_FALSE(fs::exists(project.string() + ".autosave"));
 }
 
 TEST(Shell, ErrorsOpeningLeaveTheCurrentProject) {
