@@ -1307,12 +1307,36 @@ class Builder {
       for (size_t i = 0; i < lps_.size(); ++i)
         if (!lps_[i].aligned && std::find(lps_[i].pairs.begin(), lps_[i].pairs.end(), p) != lps_[i].pairs.end())
           loops.push_back(static_cast<int>(i));
-      // Longest loops first (the neck before the legs): they have the most to lose from a twist.
+      // The order within a pair (the thesis leaves it open): the longest loop first when nothing is
+      // placed yet (the neck before the legs: it has the most to lose from a twist), then always the
+      // loop nearest (source path length) to the feature vertices placed so far, so that each loop
+      // is aligned from a close, already aligned neighbour rather than from a distant bare loop.
       std::vector<double> length(lps_.size(), 0);
       for (int i : loops)
         length[i] = path_length(mesh(0), loop_vertices(i, 0), true) + path_length(mesh(1), loop_vertices(i, 1), true);
       std::stable_sort(loops.begin(), loops.end(), [&](int a, int b) { return length[a] > length[b] * (1 + kTie); });
-      for (int i : loops) {
+      while (!loops.empty()) {
+        std::vector<VertexHandle> placed;
+        for (const auto& lq : lps_)
+          if (std::find(lq.pairs.begin(), lq.pairs.end(), p) != lq.pairs.end())
+            for (const auto& vp : lq.vertices) placed.push_back(vp.source);
+        for (const auto& fp : pair_lists_[p])
+          if (!fp.mixed() && fp.source.type != FeatureType::kLoop) {
+            placed.push_back(fp.source.path.front());
+            placed.push_back(fp.source.path.back());
+          }
+        size_t next = 0;
+        if (!placed.empty()) {
+          const auto dist = distances_from(*regions_[p][0], placed);
+          double best = std::numeric_limits<double>::infinity();
+          for (size_t j = 0; j < loops.size(); ++j) {
+            double d = std::numeric_limits<double>::infinity();
+            for (auto v : loop_vertices(loops[j], 0)) d = std::min(d, dist[v.idx()]);
+            if (d < best * (1 - kTie)) best = d, next = j;
+          }
+        }
+        const int i = loops[next];
+        loops.erase(loops.begin() + static_cast<long>(next));
         if (lps_[i].vertices.empty()) nearest_feature(p, i);
         if (lps_[i].vertices.size() == 1) add_opposite(i);
         lps_[i].aligned = true;
