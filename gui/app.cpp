@@ -35,10 +35,6 @@ std::string file_time(fs::file_time_type t) {
   return buffer;
 }
 
-fs::path autosave_of(const fs::path& project) {
-  return fs::path(project.string() + ".autosave");
-}
-
 // What validation repaired while loading, for the status bar.
 std::string load_report(const Document& doc) {
   std::string s;
@@ -195,7 +191,8 @@ void App::update_title() {
                                                  : std::string("untitled");
     title = cat(name, unsaved() ? " *" : "", " - Metamorph");
   }
-  window_->set_title(title);
+  if (title != title_) window_->set_title(title);  // not every frame: it is a round trip to the server
+  title_ = title;
 }
 
 const std::vector<fs::path>& App::recent_projects() const {

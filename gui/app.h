@@ -163,6 +163,7 @@ class App {
   std::map<std::string, Rect> probes_;
   std::string status_;
   bool status_error_ = false;
+  std::string title_;
   bool quit_ = false;
   bool recovered_ = false;                    // the document came from an autosave and is not saved yet
   std::filesystem::path recovered_for_;       // the project file it belongs to (empty: never saved)
