@@ -164,7 +164,7 @@ std::string run_global(const std::string& path) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
     throw Error(cat(path, ": not valid JSON (", e.what(), ")"));
   } catch (const std::ios_base::failure&) {
     // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.

@@ -17,6 +17,22 @@ std::optional<std::string> component_name_problem(const std::string& name) {
   if (name.size() > 64) return cat("the name `", name.substr(0, 20), "...` is longer than 64 characters");
   for (unsigned char c : name)
     if (c < 32 || c == 127) return cat("the name `", name, "` contains a control character");
+  // Names are saved in the JSON project file, which holds UTF-8 only (RFC 3629: no overlong forms,
+  // no surrogates, nothing above U+10FFFF).
+  for (size_t i = 0; i < name.size();) {
+    const auto byte = [&](size_t k) { return i + k < name.size() ? static_cast<unsigned char>(name[i + k]) : 0; };
+    const unsigned char c = byte(0);
+    size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // range of the second byte
+    if (c < 0x80) n = 1;
+    else if (c >= 0xc2 && c <= 0xdf) n = 2;
+    else if (c >= 0xe0 && c <= 0xef) n = 3, lo = c == 0xe0 ? 0xa0 : 0x80, hi = c == 0xed ? 0x9f : 0xbf;
+    else if (c >= 0xf0 && c <= 0xf4) n = 4, lo = c == 0xf0 ? 0x90 : 0x80, hi = c == 0xf4 ? 0x8f : 0xbf;
+    bool valid = n > 0 && (n == 1 || (byte(1) >= lo && byte(1) <= hi));
+    for (size_t k = 2; valid && k < n; ++k) valid = byte(k) >= 0x80 && byte(k) <= 0xbf;
+    if (!valid) return std::string("a component name must be UTF-8 text");
+    i += n;
+  }
   if (name.front() == ' ' || name.back() == ' ') return cat("the name `", name, "` has leading or trailing spaces");
   return std::nullopt;
 }

@@ -359,24 +359,69 @@ void check_stl_header(std::string_view contents, const std::string& name) {
                     contents.size(), " bytes; the file is truncated or not an STL file"));
 }
 
+// OpenMesh's PLY reader trusts its header: a property before any element makes it write through an
+// empty list (a crash), a missing end_header makes it read forever. So the header is checked line by
+// line against the PLY grammar first; OpenMesh only ever sees well-formed headers.
 void check_ply_header(std::string_view contents, const std::string& name) {
-  const size_t end = contents.find("end_header");
-  if (end == std::string_view::npos) return;  // OpenMesh refuses it as unreadable
-  const std::uint64_t data_bytes = contents.size() - end;
-  std::istringstream header{std::string(contents.substr(0, end))};
-  std::string line;
-  while (std::getline(header, line)) {
-    std::istringstream words(line);
-    std::string keyword, element;
-    std::uint64_t count = 0;
-    if (!(words >> keyword) || keyword != "element") continue;
-    if (!(words >> element >> count))
-      throw Error(cat(name, ": the PLY header line `", line, "` needs an element name and a count"));
+  auto fail = [&](int line, const std::string& what) {
+    throw Error(cat(name, ":", line, ": ", what, "; the file is not a valid PLY file"));
+  };
+  static const char* const kTypes[] = {"char",  "uchar", "short",  "ushort", "int",    "uint",   "float",   "double",
+                                       "int8",  "uint8", "int16",  "uint16", "int32",  "uint32", "float32", "float64"};
+  auto is_type = [](const std::string& t) { return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes); };
+  size_t pos = 0;
+  int number = 0;
+  bool format = false, element = false;
+  std::vector<std::pair<std::string, std::uint64_t>> elements;
+  while (true) {
+    if (pos >= contents.size()) fail(number, "the header has no `end_header` line");
+    size_t end = contents.find('\n', pos);
+    if (end == std::string_view::npos) end = contents.size();
+    std::istringstream words{std::string(contents.substr(pos, end - pos))};
+    pos = end + 1;
+    ++number;
+    std::vector<std::string> w;
+    for (std::string word; words >> word;) w.push_back(word);
+    if (number == 1) {
+      if (w.size() != 1 || w[0] != "ply") fail(1, "the first line must be `ply`");
+      continue;
+    }
+    if (w.empty()) fail(number, "an empty header line");
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "end_header") {
+      if (w.size() != 1 || !format) fail(number, "`end_header` must follow the format line and stand alone");
+      break;
+    }
+    if (w[0] == "format") {
+      if (format || element || w.size() != 3 ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian") || w[2] != "1.0")
+        fail(number, "expected one `format ascii|binary_little_endian|binary_big_endian 1.0` line before the elements");
+      format = true;
+    } else if (w[0] == "element") {
+      std::uint64_t count = 0;
+      size_t used = 0;
+      try {
+        if (w.size() == 3 && !w[2].empty() && w[2][0] != '-') count = std::stoull(w[2], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (!format || w.size() != 3 || used != w[2].size()) fail(number, "expected `element <name> <count>` after the format line");
+      elements.emplace_back(w[1], count);
+      element = true;
+    } else if (w[0] == "property") {
+      const bool ok = element && ((w.size() == 3 && is_type(w[1])) || (w.size() == 5 && w[1] == "list" && is_type(w[2]) && is_type(w[3])));
+      if (!ok) fail(number, "expected `property <type> <name>` or `property list <type> <type> <name>` after an element");
+    } else {
+      fail(number, cat("unknown header line `", w[0], "`"));
+    }
+  }
+  const std::uint64_t data_bytes = contents.size() - std::min(pos, contents.size());
+  for (const auto& [element_name, count] : elements) {
     const auto announced = static_cast<std::int64_t>(std::min<std::uint64_t>(count, std::numeric_limits<std::int64_t>::max()));
-    if (element == "vertex" && announced > limits::kMaxVertices) refuse_vertex_count(name + ": ", announced);
-    if (element == "face" && announced > limits::kMaxTriangles) refuse_face_count(name + ": ", announced);
+    if (element_name == "vertex" && announced > limits::kMaxVertices) refuse_vertex_count(name + ": ", announced);
+    if (element_name == "face" && announced > limits::kMaxTriangles) refuse_face_count(name + ": ", announced);
     if (count > data_bytes)
-      throw Error(cat(name, ": the PLY header announces ", count, " elements `", element, "`, but only ", data_bytes,
+      throw Error(cat(name, ": the PLY header announces ", count, " elements `", element_name, "`, but only ", data_bytes,
                       " bytes follow the header; the file is truncated or the counts are wrong"));
   }
 }

@@ -253,7 +253,7 @@ Project read_project_file(const std::filesystem::path& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
     throw Error(cat(path.filename().string(), ": not valid JSON: ", e.what()));
   } catch (const std::ios_base::failure&) {
     // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.
@@ -264,7 +264,14 @@ Project read_project_file(const std::filesystem::path& path) {
   return project_from_json(j, path.filename().string());
 }
 
-std::string project_text(const Project& project) { return project_to_json(project).dump(2) + "\n"; }
+std::string project_text(const Project& project) {
+  try {
+    return project_to_json(project).dump(2) + "\n";
+  } catch (const json::type_error& e) {  // a string that is not UTF-8 (JSON cannot hold it)
+    throw Error(cat("the project cannot be written as JSON: a name or mesh path is not valid UTF-8 (", e.what(),
+                    "); rename the file or component"));
+  }
+}
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");

@@ -56,7 +56,7 @@ class Decoder {
     const std::uint8_t b = in_.byte();
     if (b < 200) return cat("part-", b % 12);
     if (b < 235) return component(s);
-    static const std::string kInvalid[] = {"", std::string(65, 'x'), "ctl\x01", " lead", "trail ", "del\x7f"};
+    static const std::string kInvalid[] = {"", std::string(65, 'x'), "ctl\x01", " lead", "trail ", "del\x7f", "bad\xff", "sur\xed\xa0\x80"};
     return kInvalid[b % std::size(kInvalid)];
   }
 

@@ -127,8 +127,8 @@ void run_project(const std::uint8_t* data, size_t size) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(data, data + size);
-  } catch (const nlohmann::json::parse_error&) {
-    return;  // read_project_file turns this into mm::Error
+  } catch (const nlohmann::json::exception&) {
+    return;  // read_project_file turns parse_error and out_of_range into mm::Error
   }
   Project p;
   try {
