@@ -404,12 +404,12 @@ void require_valid_parts(const Decomposition& before, const std::vector<Componen
 }
 }  // namespace
 
-EditReport Decomposition::cut_by_plane(ComponentId c, const Plane& plane, const Eigen::Vector3d& seed,
+EditReport Decomposition::cut_by_plane(ComponentId c, const Plane& plane, const std::optional<Eigen::Vector3d>& seed,
                                        const std::string& above_name, const std::string& below_name) {
   const Component* comp = find(c);
   if (!comp) throw Error(cat("cannot cut: there is no component with id ", c));
   const std::string old_name = comp->name;
-  if (!(plane.normal.norm() > 0) || !plane.normal.allFinite() || !plane.point.allFinite() || !seed.allFinite())
+  if (!(plane.normal.norm() > 0) || !plane.normal.allFinite() || !plane.point.allFinite() || (seed && !seed->allFinite()))
     throw Error("cannot cut: the cutting plane needs a finite point and a non-zero normal");
   if (above_name == below_name) throw Error(cat("cannot cut: both parts would be called `", above_name, "`"));
   validate_new_name(above_name, c);
@@ -429,7 +429,7 @@ EditReport Decomposition::cut_by_plane(ComponentId c, const Plane& plane, const 
     for (auto v : mesh_->fv_range(fh)) above += side(v);
     cls[f] = above == 3 ? kAbove : above == 0 ? kBelow : kCrossed;
     if (cls[f] == kCrossed) {
-      const double d = (face_centroid(*mesh_, fh) - seed).squaredNorm();
+      const double d = seed ? (face_centroid(*mesh_, fh) - *seed).squaredNorm() : static_cast<double>(f);
       if (d < best) {
         best = d;
         start = fh;
@@ -442,6 +442,13 @@ EditReport Decomposition::cut_by_plane(ComponentId c, const Plane& plane, const 
   std::vector<char> marked(labels_.size(), 0);
   std::vector<FaceHandle> stack{start}, above_list;
   marked[start.idx()] = 1;
+  if (!seed) {  // every crossing at once
+    for (size_t f = 0; f < labels_.size(); ++f)
+      if (cls[f] == kCrossed && !marked[f]) {
+        marked[f] = 1;
+        stack.push_back(mesh_->face_handle(static_cast<int>(f)));
+      }
+  }
   while (!stack.empty()) {
     auto f = stack.back();
     stack.pop_back();

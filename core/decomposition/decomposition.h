@@ -118,9 +118,11 @@ class Decomposition {
   // from the crossed triangle nearest to `seed` through crossed triangles, together with everything
   // reachable from the triangles above the plane (on the side `plane.normal` points to) without
   // crossing them, become `above_name`; the rest becomes `below_name`. Exactly two connected
-  // components must result; both get new ids.
-  EditReport cut_by_plane(ComponentId c, const Plane& plane, const Eigen::Vector3d& seed, const std::string& above_name,
-                          const std::string& below_name);
+  // components must result; both get new ids. Without a seed every crossing of the plane is cut at
+  // once — an extension of A.1 that a handle needs: cutting a handle off a mug (thesis Fig 6.5)
+  // means cutting both of its roots in one step, since one cut alone does not separate anything.
+  EditReport cut_by_plane(ComponentId c, const Plane& plane, const std::optional<Eigen::Vector3d>& seed,
+                          const std::string& above_name, const std::string& below_name);
 
   // Algorithm A.2: the loop through `picks` (vertices of `c`, in order, at least three), closed with
   // shortest edge paths inside `c`, bounds a new component `inside_name` on its left (counter-

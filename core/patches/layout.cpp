@@ -480,7 +480,16 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
     std::vector<int> ns, nt;
     for (auto [p, n] : at[0]) ns.push_back(n);
     for (auto [p, n] : at[1]) nt.push_back(n);
-    if (f.type == FeatureType::kLoop) std::rotate(nt.begin(), std::find(nt.begin(), nt.end(), ns[0]), nt.end());
+    if (f.type == FeatureType::kLoop) {
+      // The target loop path may start anywhere: walk its nodes from the partner of the source's
+      // first one, so that piece j joins the same nodes on both sides.
+      const auto first = std::find(nt.begin(), nt.end(), ns[0]);
+      if (first != nt.end()) {
+        const auto shift = first - nt.begin();
+        std::rotate(nt.begin(), first, nt.end());
+        std::rotate(at[1].begin(), at[1].begin() + shift, at[1].end());
+      }
+    }
     if (ns != nt)
       throw Error(cat(who, ": the feature vertices on ", feature_name(in, static_cast<int>(i)),
                       " come in a different order on the two sides; pair them in the same order along the feature"));

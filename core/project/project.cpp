@@ -60,8 +60,9 @@ DecompositionEdit edit_from_json(const JsonReader& r) {
   };
   if (op == "cut") {
     r.keys({"op", "component", "point", "normal", "seed", "above", "below"});
-    CutEdit e{name("component"), r.at("point").vector3(), r.at("normal").vector3(), r.at("seed").vector3(),
-              name("above"), name("below")};
+    const auto seed = r.optional("seed");
+    CutEdit e{name("component"), r.at("point").vector3(), r.at("normal").vector3(),
+              seed ? std::optional<Eigen::Vector3d>(seed->vector3()) : std::nullopt, name("above"), name("below")};
     if (e.normal.norm() == 0) r.at("normal").fail("the normal of a cutting plane must not be zero");
     return e;
   }
@@ -141,8 +142,11 @@ nlohmann::json edit_to_json(const DecompositionEdit& edit) {
       [](const auto& e) -> json {
         using T = std::decay_t<decltype(e)>;
         if constexpr (std::is_same_v<T, CutEdit>) {
-          return {{"op", "cut"},           {"component", e.component}, {"point", vec3(e.point)}, {"normal", vec3(e.normal)},
-                  {"seed", vec3(e.seed)}, {"above", e.above},          {"below", e.below}};
+          json j = {{"op", "cut"}, {"component", e.component}, {"point", vec3(e.point)}, {"normal", vec3(e.normal)}};
+          if (e.seed) j["seed"] = vec3(*e.seed);
+          j["above"] = e.above;
+          j["below"] = e.below;
+          return j;
         } else if constexpr (std::is_same_v<T, AssignEdit>) {
           return {{"op", "assign"}, {"component", e.component}, {"vertices", e.vertices}, {"inside", e.inside},
                   {"outside", e.outside}};

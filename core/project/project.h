@@ -34,12 +34,13 @@ namespace mm {
 
 
 // Algorithm A.1: cut `component` by a plane. `above` names the part on the normal's side (with the
-// crossed triangles), `below` the rest. `seed` picks which crossing of the plane to cut along.
+// crossed triangles), `below` the rest. `seed` picks which crossing of the plane to cut along; without
+// one (JSON: no "seed" key) every crossing is cut, as cutting a handle off needs.
 struct CutEdit {
   std::string component;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d seed = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> seed = Eigen::Vector3d::Zero();
   std::string above, below;
   bool operator==(const CutEdit&) const = default;
 };

@@ -52,7 +52,7 @@ TEST(CutByPlane, CutsTheTopOfAnArmOfTheU) {
   auto m = model_of(u_shape_obj(), "U.obj");
   auto& d = m.decomposition;
   const ComponentId left = d.require("left").id;
-  const auto report = d.cut_by_plane(left, Plane{{0, 2.5, 0}, {0, 1, 0}}, {-1, 2.5, 0}, "left-tip", "left");
+  const auto report = d.cut_by_plane(left, Plane{{0, 2.5, 0}, {0, 1, 0}}, Eigen::Vector3d(-1, 2.5, 0), "left-tip", "left");
   EXPECT_EQ(report.removed, std::vector<ComponentId>{left});
   ASSERT_EQ(report.added.size(), 2u);
   EXPECT_EQ(d.find(report.added[0])->name, "left-tip");
@@ -77,7 +77,7 @@ TEST(CutByPlane, SeedChoosesWhichCrossingIsCut) {
   auto m = MeshModel::load(test::asset("cow.obj"));
   auto& d = m.decomposition;
   // One horizontal plane crosses all four legs; the seed picks the front left one.
-  d.cut_by_plane(d.require("cow").id, Plane{{0, -1.9, 0}, {0, -1, 0}}, {1.8, -1.9, -0.8}, "leg", "cow");
+  d.cut_by_plane(d.require("cow").id, Plane{{0, -1.9, 0}, {0, -1, 0}}, Eigen::Vector3d(1.8, -1.9, -0.8), "leg", "cow");
   const auto leg = d.stats(d.require("leg").id);
   EXPECT_GT(leg.centroid.x(), 1.0);
   EXPECT_LT(leg.centroid.z(), 0);
@@ -89,16 +89,16 @@ TEST(CutByPlane, RefusalsLeaveTheDecompositionUnchanged) {
   auto m = MeshModel::load(test::asset("T.obj"));
   auto& d = m.decomposition;
   const auto central = d.require("central").id;
-  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 10, 0}, {0, 1, 0}}, {0, 10, 0}, "a", "b"); },
+  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 10, 0}, {0, 1, 0}}, Eigen::Vector3d(0, 10, 0), "a", "b"); },
                  "the plane does not cross it");
-  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, 0, 0}}, {0, 1, 0}, "a", "b"); },
+  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, 0, 0}}, Eigen::Vector3d(0, 1, 0), "a", "b"); },
                  "non-zero normal");
-  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, {0, 1, 0}, "left", "b"); },
+  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, Eigen::Vector3d(0, 1, 0), "left", "b"); },
                  "a component called `left` already exists");
-  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, {0, 1, 0}, "same", "same"); },
+  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, Eigen::Vector3d(0, 1, 0), "same", "same"); },
                  "both parts would be called `same`");
   // The T's stem is one triangle strip high: the cut would make the stem touch left and right.
-  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, {0, 1, 0}, "stem", "central"); },
+  expect_refused(d, [&] { d.cut_by_plane(central, Plane{{0, 1, 0}, {0, -1, 0}}, Eigen::Vector3d(0, 1, 0), "stem", "central"); },
                  "vertices shared by three components");
 }
 
@@ -214,5 +214,21 @@ TEST(Require, ListsTheKnownNames) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("there is no component `tail`; the components are: left, central, right"));
+  }
+}
+
+TEST(CutByPlane, WithoutASeedEveryCrossingIsCut) {
+  // A torus crossed twice by a plane through its axis: one crossing alone would not separate it.
+  auto m = model_of(torus_obj(24, 12), "torus.obj");
+  auto& d = m.decomposition;
+  expect_refused(d, [&] { d.cut_by_plane(d.require("torus").id, Plane{{0, 0.01, 0}, {0, 1, 0}}, Eigen::Vector3d(3, 0, 0), "a", "b"); },
+                 "would leave");
+  d.cut_by_plane(d.require("torus").id, Plane{{0, 0.01, 0}, {0, 1, 0}}, std::nullopt, "north", "south");
+  ASSERT_EQ(d.connections().size(), 2u) << "two loops between the halves";
+  for (const char* name : {"north", "south"}) {
+    const auto s = d.stats(d.require(name).id);
+    EXPECT_EQ(s.genus, 0) << name;
+    EXPECT_EQ(s.boundaries, 2) << name;
+    EXPECT_EQ(s.pieces, 1) << name;
   }
 }

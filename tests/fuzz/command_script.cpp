@@ -147,11 +147,14 @@ class Decoder {
       const int off = (normal_axis + 1) % 3;
       e.seed = e.point + st.axes.col(off) * st.spread[off] * in_.in_range(-1.0, 1.0);
     } else {
+      Eigen::Vector3d seed;
       for (int k = 0; k < 3; ++k) {
         e.point[k] = in_.in_range(-4, 4);
         e.normal[k] = in_.in_range(-1, 1);
-        e.seed[k] = in_.in_range(-4, 4);
+        seed[k] = in_.in_range(-4, 4);
       }
+      // Mode 4: no seed, every crossing of the plane is cut.
+      e.seed = mode == 4 ? std::optional<Eigen::Vector3d>() : std::optional<Eigen::Vector3d>(seed);
       if (mode == 0) e.normal.setZero();
       if (mode == 8) e.point.x() = std::numeric_limits<double>::quiet_NaN();
     }

@@ -74,3 +74,23 @@ TEST(MorphPipeline, ResampleKeepsTheSourceConnectivity) {
   EXPECT_GT(check.target_coverage_error, 0.0);
   EXPECT_LT(check.target_coverage_error, 0.2);
 }
+
+TEST(MorphPipeline, MugDonutIsGenusOne) {
+  // The thesis's mug-donut (Fig 6.5, 6.14) on the shared assets: the handle is cut off the mug at both
+  // roots with one plane, the donut cut in two halves; two connections between each pair's
+  // neighbours.
+  const auto project = test::data("mug-donut.mmproj");
+  if (!std::filesystem::exists(test::shared_asset("mug.obj"))) GTEST_SKIP() << "shared assets not present";
+  const auto doc = Document::open(project);
+  const auto stage = compute_morph(doc);
+  const auto check = check_meta_mesh(stage.result.meta, doc.model(Side::kSource).decomposition.mesh(),
+                                     doc.model(Side::kTarget).decomposition.mesh());
+  EXPECT_TRUE(check.closed);
+  EXPECT_TRUE(check.manifold);
+  EXPECT_EQ(check.genus, 1);
+  EXPECT_LE(check.source_max_distance, 1e-9);
+  EXPECT_LE(check.target_max_distance, 1e-9);
+  EXPECT_EQ(stage.result.stats.flipped_triangles, 0);
+  EXPECT_EQ(check.degenerate_source, 0);
+  EXPECT_EQ(check.degenerate_target, 0);
+}

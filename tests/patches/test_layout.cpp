@@ -92,3 +92,42 @@ TEST(PatchLayout, RandomVertexPairsOnSpheresAndCylinders) {
   }
   RecordProperty("refusal_rate", cat(refused, "/", attempts));
 }
+
+TEST(PatchLayout, LoopPathsMayStartAnywhere) {
+  // The T's left arm against the U's: the boundary loops are given starting at unrelated vertices
+  // (the target's rotated by two), with their four vertices paired; the sides must still join the
+  // same nodes on both sides.
+  const auto t = load_mesh(test::asset("T.obj"));
+  const auto u = load_mesh(test::asset("U.obj"));
+  auto faces_of = [](const LoadedMesh& m, int group) {
+    std::vector<FaceHandle> f;
+    for (auto fh : m.mesh->faces())
+      if (m.face_group[fh.idx()] == group) f.push_back(fh);
+    return f;
+  };
+  auto nearest = [](const TriMesh& m, Eigen::Vector3d p) {
+    VertexHandle best;
+    double d = 1e300;
+    for (auto v : m.vertices())
+      if ((to_eigen(m.point(v)) - p).norm() < d) d = (to_eigen(m.point(v)) - p).norm(), best = v;
+    return best;
+  };
+  // T loop at x = -0.5 (left/central), U loop at x = 0 (left/right), both in boundary order.
+  std::vector<VertexHandle> tl = {nearest(*t.mesh, {-0.5, 2, 0.5}), nearest(*t.mesh, {-0.5, 3, 0.5}), nearest(*t.mesh, {-0.5, 3, -0.5}),
+                                  nearest(*t.mesh, {-0.5, 2, -0.5})};
+  std::vector<VertexHandle> ul = {nearest(*u.mesh, {0, 0, 0.5}), nearest(*u.mesh, {0, 1, 0.5}), nearest(*u.mesh, {0, 1, -0.5}),
+                                  nearest(*u.mesh, {0, 0, -0.5})};
+  LayoutInput in{t.mesh.get(), faces_of(t, 0), u.mesh.get(), faces_of(u, 0), {}, "left"};
+  auto rotated = ul;
+  std::rotate(rotated.begin(), rotated.begin() + 2, rotated.end());
+  in.pairs.push_back({{FeatureType::kLoop, tl}, {FeatureType::kLoop, rotated}, "loop"});
+  for (int k = 0; k < 4; ++k) in.pairs.push_back(vertex_pair(tl[k], ul[k]));
+  in.pairs.push_back(vertex_pair(nearest(*t.mesh, {-1.5, 3, 0.5}), nearest(*u.mesh, {-0.5, 3, 0.5})));
+  const auto l = build_compatible_layouts(in);
+  expect_valid(l);
+  for (size_t s = 0; s < l.source.sides.size(); ++s) {
+    EXPECT_EQ(l.source.sides[s].path.front(), l.source.nodes[l.source.sides[s].from]);
+    EXPECT_EQ(l.target.sides[s].path.front(), l.target.nodes[l.target.sides[s].from]);
+    EXPECT_EQ(l.target.sides[s].path.back(), l.target.nodes[l.target.sides[s].to]);
+  }
+}

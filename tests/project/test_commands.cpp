@@ -38,7 +38,7 @@ TEST(Commands, EveryKindUndoesAndRedoes) {
   expect_undoable(doc, std::make_unique<RemoveFeaturePairCommand>(0));
   expect_undoable(doc, std::make_unique<EditDecompositionCommand>(Side::kTarget, RenameEdit{"left", "arm"}));
   expect_undoable(doc, std::make_unique<EditDecompositionCommand>(
-                           Side::kTarget, CutEdit{"right", {0, 2.5, 0}, {0, 1, 0}, {1, 2.5, 0}, "tip", "right"}));
+                           Side::kTarget, CutEdit{"right", {0, 2.5, 0}, {0, 1, 0}, Eigen::Vector3d(1, 2.5, 0), "tip", "right"}));
   expect_undoable(doc, std::make_unique<EditDecompositionCommand>(Side::kSource, MergeEdit{"left", "central", "lc"}));
   // Undo everything: back to the file as loaded.
   while (doc.can_undo()) doc.undo();
@@ -64,7 +64,7 @@ TEST(Commands, MergeRemovesExactlyTheSeparatingConstraints) {
 TEST(Commands, SplitReplacesTheComponentByItsPartsInConstraints) {
   auto doc = tu();
   doc.execute(std::make_unique<EditDecompositionCommand>(
-      Side::kTarget, CutEdit{"left", {0, 2.5, 0}, {0, 1, 0}, {-1, 2.5, 0}, "left-tip", "left-arm"}));
+      Side::kTarget, CutEdit{"left", {0, 2.5, 0}, {0, 1, 0}, Eigen::Vector3d(-1, 2.5, 0), "left-tip", "left-arm"}));
   EXPECT_EQ(doc.project().constraints[0], (Constraint{{"left"}, {"left-tip", "left-arm"}}));
   // The project still reproduces: save and reopen.
   const auto dir = test::scratch_dir("split-constraints");

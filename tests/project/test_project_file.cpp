@@ -169,3 +169,11 @@ TEST(Document, SaveWithoutAFileAsksForSaveAs) {
     EXPECT_THAT(e.what(), HasSubstr("Save As"));
   }
 }
+
+TEST(ProjectFile, ACutWithoutSeedRoundTrips) {
+  Project p = read_project_file(test::asset("T-U.mmproj"));
+  p.source.decomposition.push_back(CutEdit{"central", {0, 1, 0}, {0, 1, 0}, std::nullopt, "a", "b"});
+  const auto j = project_to_json(p);
+  EXPECT_FALSE(j["source"]["decomposition"][0].contains("seed"));
+  EXPECT_TRUE(project_from_json(j, "x.mmproj") == p);
+}
