@@ -108,7 +108,42 @@ void propagate(const MetaMesh& mm, const Incidence& inc, const std::vector<Eigen
 
 }  // namespace
 
-BlendWeights blend_weights(const MetaMesh& mm, BlendMode blend, int blend_hops, double blend_distance) {
+BlendWeights blend_weights_of(const MetaMesh& mm, BlendMode blend, int blend_hops, double blend_distance);
+
+BlendWeights blend_weights(const MetaMesh& mm, BlendMode blend, int blend_hops, double blend_distance,
+                           const std::vector<char>& null_component) {
+  BlendWeights w = blend_weights_of(mm, blend, blend_hops, blend_distance);
+  if (null_component.empty() || blend == BlendMode::kNone) return w;
+  auto is_null = [&](int c) { return c >= 0 && static_cast<size_t>(c) < null_component.size() && null_component[c]; };
+  const auto& mesh = mm.mesh;
+  for (size_t v = 0; v < w.home.size(); ++v) {
+    if (w.partner[v] < 0) continue;
+    if (is_null(w.home[v]) && is_null(w.partner[v])) {
+      w.partner[v] = -1;
+      w.u0[v] = w.u1[v] = 1.0;
+    } else if (is_null(w.partner[v])) {
+      // A non-null vertex next to a null component: its own bone only. On the boundary itself the
+      // vertex becomes the non-null component's.
+      w.partner[v] = -1;
+      w.u0[v] = w.u1[v] = 1.0;
+    } else if (is_null(w.home[v])) {
+      bool on_boundary = false;
+      for (auto f : mesh.vf_range(mesh.vertex_handle(static_cast<int>(v)))) on_boundary |= mm.face_component[f.idx()] != w.home[v];
+      if (on_boundary) {
+        w.home[v] = w.partner[v];
+        w.partner[v] = -1;
+        w.u0[v] = w.u1[v] = 1.0;
+      } else {
+        // w_b = u: stored as 2u - 1 in the formula w_b = 0.5 + 0.5 u.
+        w.u0[v] = 2 * w.u0[v] - 1;
+        w.u1[v] = 2 * w.u1[v] - 1;
+      }
+    }
+  }
+  return w;
+}
+
+BlendWeights blend_weights_of(const MetaMesh& mm, BlendMode blend, int blend_hops, double blend_distance) {
   const size_t n = mm.n_vertices();
   MM_ASSERT(mm.face_component.size() == mm.n_faces(), "face_component has ", mm.face_component.size(), " entries for ",
             mm.n_faces(), " faces");

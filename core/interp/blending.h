@@ -34,7 +34,12 @@ struct BlendWeights {
   double weight(size_t v, double f) const { return 0.5 + 0.5 * ((1.0 - f) * u0[v] + f * u1[v]); }
 };
 
-// `blend` kNone gives every vertex its home with no partner.
-BlendWeights blend_weights(const MetaMesh& mesh, BlendMode blend, int blend_hops, double blend_distance);
+// `blend` kNone gives every vertex its home with no partner. `null_component` (empty, or one flag per
+// meta-component) marks meta-components that are the null component on one side: such a component
+// never drives a neighbour (its bone shrinks to a point, where its frames are borrowed, not seen), a
+// vertex on its boundary belongs wholly to the neighbour, and its own vertices blend from the
+// neighbour's bone alone on the boundary (w_b = u instead of 0.5 + 0.5 u) to their own bone.
+BlendWeights blend_weights(const MetaMesh& mesh, BlendMode blend, int blend_hops, double blend_distance,
+                           const std::vector<char>& null_component = {});
 
 }  // namespace mm

@@ -103,13 +103,17 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
     }
   }
   const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
-  blend_ = blend_weights(mesh, skeleton ? settings_.blend : BlendMode::kNone, settings_.blend_hops, settings_.blend_distance);
+  std::vector<char> null_component(bones, 0);
+  for (int b = 0; b < bones; ++b) null_component[b] = morph_.skeleton().bones[b].null[0] || morph_.skeleton().bones[b].null[1];
+  blend_ = blend_weights(mesh, skeleton ? settings_.blend : BlendMode::kNone, settings_.blend_hops, settings_.blend_distance,
+                         null_component);
   home_bone_ = blend_.home;
   for (size_t v = 0; v < n; ++v)
     if (home_bone_[v] < 0) throw Error(cat("meta-mesh vertex ", v, " belongs to no triangle"));
   partition_.resize(bones);
   for (int b = 0; b < bones; ++b) partition_[b] = morph_.skeleton().bones[b].ratios;
   frames_.assign(bones, 0.0);
+  if (skeleton && settings_.fit_twist) fit_twist(mesh);
   if (skeleton) precompute_skeleton(mesh, keyframes);
   precompute_keyed(mesh, keyframes);
   for (const auto& w : morph_.warnings()) warnings_.push_back(w);
@@ -139,6 +143,39 @@ void FrameEvaluator::set_pose_rows() {
     bones_[b] = BoneRows{rows_.data() + offset, static_cast<int>(m), pose.length(), partition_[b].data()};
     offset += m;
   }
+}
+
+void FrameEvaluator::fit_twist(const MetaMesh& mesh) {
+  const size_t n = n_vertices(), bones = morph_.bone_count();
+  SkeletonPose pose0, pose1;
+  morph_.pose(0.0, pose0);
+  morph_.pose(1.0, pose1);
+  std::vector<std::vector<SegmentRow>> store0(bones), store1(bones);
+  std::vector<BoneRows> bones0, bones1;
+  for (size_t b = 0; b < bones; ++b) {
+    bones0.push_back(bone_rows(pose0.bones[b], partition_[b], store0[b]));
+    bones1.push_back(bone_rows(pose1.bones[b], partition_[b], store1[b]));
+  }
+  // Per bone: sums of a . c and a x c over its vertices, a and c the local coordinates across the bone
+  // (Y, Z) at frames 0 and 1; the least-squares rotation taking the a's onto the c's has the angle
+  // atan2(sum a x c, sum a . c).
+  std::vector<double> dot(bones, 0.0), cross(bones, 0.0);
+  for (size_t v = 0; v < n; ++v) {
+    const int b = home_bone_[v];
+    if (!(bones0[b].length > 0) || !(bones1[b].length > 0)) continue;
+    const auto [p0, p1] = bind_ends(bones0[b], bones1[b], source_[v], target_[v], BindingKind::kSingle);
+    const Eigen::Vector2d a = p0.primary.local.tail<2>(), c = p1.primary.local.tail<2>();
+    dot[b] += a.dot(c);
+    cross[b] += a.x() * c.y() - a.y() * c.x();
+  }
+  std::vector<double> rolls(bones, 0.0);
+  bool any = false;
+  for (size_t b = 0; b < bones; ++b) {
+    if (std::hypot(dot[b], cross[b]) <= 0) continue;
+    rolls[b] = std::atan2(cross[b], dot[b]);
+    any = any || rolls[b] != 0;
+  }
+  if (any) morph_ = morph_.with_end_rolls(std::move(rolls));
 }
 
 void FrameEvaluator::precompute_skeleton(const MetaMesh& mesh, const KeyframeSpec& keyframes) {

@@ -13,6 +13,11 @@
 //   skeleton  single or double binding of every vertex to its home meta-bone (binding.h), blended
 //             near component boundaries with the partner meta-bone (blending.h); vertex keyframes
 //             add binding keys at their frames, converted with the skeleton pose there (5.5).
+//             With `fit_twist`, each meta-bone's frames at frame 1 are first rolled about the bone
+//             by the angle that best turns its vertices' local coordinates at frame 0 onto those at
+//             frame 1 (a least-squares rotation in the plane across the bone), so that a component
+//             the correspondence twists about its bone turns rigidly instead of passing through its
+//             bone; morph() is then that rolled skeleton morph.
 // Per-vertex data is kept in vertex order, each vertex's binding parameters contiguous, so a frame
 // streams through memory once; the loop runs on `threads` threads (std::thread, started once).
 #pragma once
@@ -70,6 +75,7 @@ class FrameEvaluator {
 
  private:
   struct KeyedVertex;
+  void fit_twist(const MetaMesh& mesh);
   void precompute_skeleton(const MetaMesh& mesh, const KeyframeSpec& keyframes);
   void precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& keyframes);
   void set_pose_rows();

@@ -112,7 +112,7 @@ InterpolationSettings interpolation_settings_from_json(const json& section, cons
   InterpolationSettings s;
   if (section.is_null()) return s;
   JsonReader r(section, file, "interpolation");
-  r.keys({"method", "binding", "blend", "blend_hops", "blend_distance", "translation", "rotation", "time_warp",
+  r.keys({"method", "binding", "blend", "blend_hops", "blend_distance", "translation", "rotation", "fit_twist", "time_warp",
           "component_time_warps"});
   if (auto v = r.optional("method"))
     s.method = choose<InterpolationMethod>(*v, {{"skeleton", InterpolationMethod::kSkeleton}, {"linear", InterpolationMethod::kLinear}});
@@ -132,6 +132,7 @@ InterpolationSettings interpolation_settings_from_json(const json& section, cons
     s.translation = choose<CurveKind>(*v, {{"linear", CurveKind::kLinear}, {"spline", CurveKind::kSpline}});
   if (auto v = r.optional("rotation"))
     s.rotation = choose<CurveKind>(*v, {{"slerp", CurveKind::kLinear}, {"spline", CurveKind::kSpline}});
+  if (auto v = r.optional("fit_twist")) s.fit_twist = v->boolean();
   if (auto v = r.optional("time_warp")) s.time_warp = read_warp(*v);
   if (auto list = r.optional("component_time_warps")) {
     list->expect_array();
@@ -162,6 +163,7 @@ json interpolation_settings_to_json(const InterpolationSettings& s) {
             {"blend_distance", s.blend_distance},
             {"translation", s.translation == CurveKind::kLinear ? "linear" : "spline"},
             {"rotation", s.rotation == CurveKind::kLinear ? "slerp" : "spline"},
+            {"fit_twist", s.fit_twist},
             {"time_warp", warp_json(s.time_warp)}};
   json list = json::array();
   for (const auto& cw : s.component_time_warps)

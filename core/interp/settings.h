@@ -4,11 +4,13 @@
 //   "interpolation": {
 //     "method": "skeleton",            // or "linear" (the baseline)
 //     "binding": "double",             // or "single" (5.4.2, 5.4.3)
-//     "blend": "topology",             // or "distance" or "none" (5.4.4)
+//     "blend": "distance",             // or "topology" or "none" (5.4.4)
 //     "blend_hops": 3,                 // topology: edges from the boundary to full weight
 //     "blend_distance": 0.25,          // distance: fraction of sqrt(component area) to full weight
 //     "translation": "linear",         // or "spline": translations and lengths through keyframes
 //     "rotation": "slerp",             // or "spline": rotations through keyframes
+//     "fit_twist": true,               // roll each meta-bone's frames at frame 1 to fit the vertex
+//                                      // correspondence (docs/interpolation.md)
 //     "time_warp": {"ease_in": 0.5, "ease_out": 0.5},     // or {"curve": [[t, f], ...]}
 //     "component_time_warps": [{"bone": {"source": ["left"], "target": ["left"]},
 //                               "warp": {"ease_in": 1, "ease_out": 0}}]}
@@ -55,11 +57,12 @@ struct ComponentTimeWarp {
 struct InterpolationSettings {
   InterpolationMethod method = InterpolationMethod::kSkeleton;
   BindingKind binding = BindingKind::kDouble;
-  BlendMode blend = BlendMode::kTopology;
+  BlendMode blend = BlendMode::kDistance;
   int blend_hops = 3;
   double blend_distance = 0.25;
   CurveKind translation = CurveKind::kLinear;
   CurveKind rotation = CurveKind::kLinear;
+  bool fit_twist = true;
   TimeWarp time_warp;
   std::vector<ComponentTimeWarp> component_time_warps;
   bool operator==(const InterpolationSettings&) const = default;

@@ -13,49 +13,6 @@ namespace {
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX();
 const Eigen::Vector3d kZ = Eigen::Vector3d::UnitZ();
 
-// The frame with X along `x` and Y as near `y` as possible (y must not be parallel to x).
-Eigen::Quaterniond frame_from(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
-  const Eigen::Vector3d yy = (y - y.dot(x) * x).normalized();
-  Eigen::Matrix3d m;
-  m.col(0) = x;
-  m.col(1) = yy;
-  m.col(2) = x.cross(yy);
-  return Eigen::Quaterniond(m).normalized();
-}
-
-struct AnchorY {
-  bool ok = false;
-  Eigen::Vector3d y = Eigen::Vector3d::Zero();
-};
-
-// The Y rule for the anchor at one end: toward the other bones' mean skeletal vertices, usable when
-// their offsets across the anchor's axis agree (coherence >= 1/2) and are not negligible (>= 5 % of
-// their mean distance).
-AnchorY anchor_y(const MetaSkeleton& ms, int end, const Eigen::Vector3d& x) {
-  const int a = ms.traversal.anchor;
-  const Eigen::Vector3d origin = ms.bones[a].bones[end].points.front();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double across = 0, distance = 0;
-  int count = 0;
-  for (size_t b = 0; b < ms.bones.size(); ++b) {
-    if (static_cast<int>(b) == a) continue;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : ms.bones[b].bones[end].points) mean += p;
-    mean /= static_cast<double>(ms.bones[b].bones[end].points.size());
-    const Eigen::Vector3d d = mean - origin;
-    const Eigen::Vector3d perp = d - d.dot(x) * x;
-    sum += perp;
-    across += perp.norm();
-    distance += d.norm();
-    ++count;
-  }
-  AnchorY r;
-  if (count == 0 || !(distance > 0) || !(across > 0)) return r;
-  r.ok = sum.norm() >= 0.5 * across && sum.norm() >= 0.05 * distance / count;
-  r.y = sum;
-  return r;
-}
-
 // The first segment direction of a bone with length, if any.
 std::optional<Eigen::Vector3d> first_direction(const Bone& bone, double eps) {
   for (size_t j = 0; j < bone.segments(); ++j) {
@@ -65,32 +22,23 @@ std::optional<Eigen::Vector3d> first_direction(const Bone& bone, double eps) {
   return std::nullopt;
 }
 
-// The anchor's first frame at both ends (see the header).
+// The anchor's first frame at both ends (see the header): the minimum rotation from the world X axis
+// at frame 0, that frame turned by the minimum rotation between the two first segments at frame 1.
 std::array<Eigen::Quaterniond, 2> anchor_frames(const MetaSkeleton& ms, double eps) {
   const auto& mb = ms.bones[ms.traversal.anchor];
   std::array<std::optional<Eigen::Vector3d>, 2> x = {first_direction(mb.bones[0], eps), first_direction(mb.bones[1], eps)};
   if (!x[0] && !x[1]) return {Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity()};
   if (!x[0]) x[0] = x[1];
   if (!x[1]) x[1] = x[0];
-  const AnchorY y0 = anchor_y(ms, 0, *x[0]), y1 = anchor_y(ms, 1, *x[1]);
-  const Eigen::Quaterniond f0 = y0.ok ? frame_from(*x[0], y0.y) : minimum_rotation(kX, *x[0], kZ);
-  const Eigen::Quaterniond transported = (minimum_rotation(*x[0], *x[1], f0 * kZ) * f0).normalized();
-  if (y0.ok && y1.ok) {
-    const Eigen::Quaterniond f1 = frame_from(*x[1], y1.y);
-    // A roll of more than a quarter turn between the Y rule and the transported frame means the
-    // two skeletons' sides disagree (e.g. the other bones hang below the anchor in one and stand above
-    // it in the other): keep the transported frame then.
-    const Eigen::Matrix3d rel = f1.toRotationMatrix().transpose() * transported.toRotationMatrix();
-    const double roll = std::atan2(rel(2, 1), rel(1, 1));
-    if (std::abs(roll) <= M_PI / 2) return {f0, f1};
-  }
-  return {f0, transported};
+  const Eigen::Quaterniond f0 = minimum_rotation(kX, *x[0], kZ);
+  return {f0, (minimum_rotation(*x[0], *x[1], f0 * kZ) * f0).normalized()};
 }
 
 }  // namespace
 
-std::array<SkeletonParameters, 2> parameterize(const MetaSkeleton& ms) {
+std::array<SkeletonParameters, 2> parameterize(const MetaSkeleton& ms, std::span<const double> end_rolls) {
   const size_t n = ms.bones.size();
+  MM_ASSERT(end_rolls.empty() || end_rolls.size() == n, end_rolls.size(), " rolls for ", n, " bones");
   std::array<SkeletonParameters, 2> params;
   if (n == 0) return params;
   params[0].resize(n);
@@ -171,6 +119,31 @@ std::array<SkeletonParameters, 2> parameterize(const MetaSkeleton& ms) {
       last_point[e][b] = point[e];
     }
   }
+  if (end_rolls.empty() || std::all_of(end_rolls.begin(), end_rolls.end(), [](double r) { return r == 0.0; })) return params;
+  // Rolls at frame 1: every segment frame of bone b turned about its own X axis by end_rolls[b]
+  // (absolute: a bone's roll does not depend on its reference's), then the parameters measured anew
+  // between the turned frames. Skeletal vertices do not move.
+  SkeletonPose pose;
+  build_pose(ms.traversal, params[1], pose);
+  std::vector<std::vector<Eigen::Quaterniond>> frames(n);
+  for (size_t b = 0; b < n; ++b) {
+    const auto& bp = params[1][b];
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(end_rolls[b], kX));
+    frames[b].resize(bp.lengths.size());
+    for (size_t j = 0; j < bp.lengths.size(); ++j) frames[b][j] = (Eigen::Quaterniond(pose.bones[b].frames[j]) * turn).normalized();
+  }
+  for (int b : ms.traversal.order) {
+    auto& bp = params[1][b];
+    if (b == ms.traversal.anchor) {
+      bp.rotation = frames[b][0];
+    } else {
+      const int r = ms.traversal.reference[b];
+      const Eigen::Quaterniond ref = frames[r].back();
+      bp.rotation = (ref.conjugate() * frames[b][0]).normalized();
+      bp.translation = ref.toRotationMatrix().transpose() * (pose.bones[b].points.front() - pose.bones[r].points.back());
+    }
+    for (size_t j = 1; j < bp.lengths.size(); ++j) bp.segment_rotations[j] = (frames[b][j - 1].conjugate() * frames[b][j]).normalized();
+  }
   return params;
 }
 
@@ -205,9 +178,14 @@ void build_pose(const Traversal& traversal, const SkeletonParameters& params, Sk
   }
 }
 
-SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options)
-    : skeleton_(std::move(skeleton)) {
-  const auto ends = parameterize(skeleton_);
+SkeletonMorph SkeletonMorph::with_end_rolls(std::vector<double> end_rolls) const {
+  return SkeletonMorph(skeleton_, keyframes_, options_, std::move(end_rolls));
+}
+
+SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options,
+                             std::vector<double> end_rolls)
+    : skeleton_(std::move(skeleton)), keyframes_(keyframes), options_(options), end_rolls_(std::move(end_rolls)) {
+  const auto ends = parameterize(skeleton_, end_rolls_);
   const size_t n = skeleton_.bones.size();
   std::vector<std::vector<const BoneKeyframe*>> keys(n);
   for (const auto& k : keyframes.bones) {

@@ -18,12 +18,10 @@
 // rotation is taken from the other end frame where the segment has length there, else the identity, so
 // that a growing bone grows in place along the direction it will have.
 //
-// The anchor's first frame (docs/interpolation.md): X along its first segment; Y toward the other
-// bones (their mean skeletal vertex, orthogonalised), which makes the parameters follow a rigid
-// rotation of the whole skeleton exactly (the orientation experiment of Fig 5.11). Where the other
-// bones lie nearly on the anchor's line at either end, frame 0 is the minimum rotation from the
-// world X axis (or the Y rule if usable at frame 0) and frame 1 is frame 0 turned by the minimum
-// rotation between the two first segments.
+// The anchor's first frame: X along its first segment; at frame 0 the minimum rotation from the
+// world X axis, at frame 1 that frame turned by the minimum rotation between the anchor's first
+// segments at the two ends (so the anchor does not roll about itself unless the frame evaluator
+// fits a roll to the vertex correspondence, see parameterize's `end_rolls`).
 #pragma once
 
 #include <Eigen/Core>
@@ -60,8 +58,12 @@ struct SkeletonPose {
 };
 
 // Parameters of the meta-skeleton at frame 0 (index 0) and frame 1 (index 1), computed for both ends in
-// lockstep so that zero-length segments can borrow their rotation from the other end.
-std::array<SkeletonParameters, 2> parameterize(const MetaSkeleton& skeleton);
+// lockstep so that zero-length segments can borrow their rotation from the other end. `end_rolls`
+// (empty, or one angle per bone, radians) turns each bone's frames at frame 1 about the bone's own
+// first segment (its X axis) before its segments and the bones measured from it are parameterised:
+// the roll that minimum-rotation frames leave undetermined, fitted to the vertex correspondence by the
+// frame evaluator (docs/interpolation.md).
+std::array<SkeletonParameters, 2> parameterize(const MetaSkeleton& skeleton, std::span<const double> end_rolls = {});
 
 // The moving-frame traversal: rebuilds the pose of every bone from parameters. `out` is reused
 // (no allocation once sized).
@@ -78,7 +80,11 @@ struct SkeletonMorphOptions {
 // exactly, and at frames 0 and 1 the source and target skeletons (up to rounding).
 class SkeletonMorph {
  public:
-  SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options = {});
+  SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options = {},
+                std::vector<double> end_rolls = {});
+  // The same morph with other rolls at frame 1 (see parameterize).
+  SkeletonMorph with_end_rolls(std::vector<double> end_rolls) const;
+  const std::vector<double>& end_rolls() const { return end_rolls_; }
 
   const MetaSkeleton& skeleton() const { return skeleton_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -108,6 +114,9 @@ class SkeletonMorph {
   void evaluate_bone(int b, double f, BoneParameters& out) const;
 
   MetaSkeleton skeleton_;
+  KeyframeSpec keyframes_;
+  SkeletonMorphOptions options_;
+  std::vector<double> end_rolls_;
   std::vector<Track> tracks_;
   std::vector<std::string> warnings_;
 };

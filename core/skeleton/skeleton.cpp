@@ -213,56 +213,60 @@ Bone automatic_bone(const Decomposition& decomposition, std::span<const Componen
       auto f0 = mesh.face_handle(mesh.halfedge_handle(e, 0)), f1 = mesh.face_handle(mesh.halfedge_handle(e, 1));
       return (f0.is_valid() && in_face[f0.idx()]) || (f1.is_valid() && in_face[f1.idx()]);
     };
-    const auto distance = distance_field(mesh, {}, boundaries[0]->vertices, allowed);
-    double far = 0;
-    if (boundaries.size() == 1) {
-      for (int v : vertices)
-        if (std::isfinite(distance[v])) far = std::max(far, distance[v]);
+    // u = D_a / (D_a + D_b): D_a the distance from the (first) boundary, D_b from the far end (the
+    // other boundary, or the vertex farthest from the first). Its level curves stay close to cross
+    // sections where the limb bends, where those of D_a alone lean toward the inner side.
+    const auto from_start = distance_field(mesh, {}, boundaries[0]->vertices, allowed);
+    std::vector<int> far_end;
+    if (boundaries.size() == 2) {
+      far_end = boundaries[1]->vertices;
     } else {
-      double sum = 0;
-      int count = 0;
-      for (int v : boundaries[1]->vertices)
-        if (std::isfinite(distance[v])) {
-          sum += distance[v];
-          ++count;
-        }
-      far = count ? sum / count : 0.0;
+      int tip = -1;
+      for (int v : vertices)
+        if (std::isfinite(from_start[v]) && (tip < 0 || from_start[v] > from_start[tip])) tip = v;
+      if (tip >= 0 && from_start[tip] > 0) far_end.push_back(tip);
     }
-    if (far > 0) {
+    if (!far_end.empty()) {
+      const auto from_end = distance_field(mesh, {}, far_end, allowed);
+      std::vector<double> u(mesh.n_vertices(), std::numeric_limits<double>::infinity());
+      for (int v : vertices) {
+        const double sum = from_start[v] + from_end[v];
+        if (std::isfinite(sum) && sum > 0) u[v] = from_start[v] / sum;
+      }
       Bone bone;
       bone.points.push_back(boundary_centroid(mesh, *boundaries[0]));
       for (int i = 1; i < n; ++i)
-        if (auto c = level_centroid(mesh, faces, distance, far * i / n)) bone.points.push_back(*c);
+        if (auto c = level_centroid(mesh, faces, u, static_cast<double>(i) / n)) bone.points.push_back(*c);
       if (boundaries.size() == 2) {
         bone.points.push_back(boundary_centroid(mesh, *boundaries[1]));
-      } else {
-        // The tip: the area centroid of the end region, the faces within one limb radius (in
-        // distance) of the farthest vertex. (Level curves that close in on the farthest vertex circle
-        // it, off the limb's axis when the limb bends.)
-        const double level = far * (n - 1.0) / n;
-        double radius = 0;
-        if (auto c = level_centroid(mesh, faces, distance, level > 0 ? level : far / 2)) {
-          double sum = 0;
-          int count = 0;
-          for (int v : vertices)
-            if (std::isfinite(distance[v]) && std::abs(distance[v] - (level > 0 ? level : far / 2)) <= far / (4.0 * n)) {
-              sum += (point(mesh, v) - *c).norm();
-              ++count;
-            }
-          radius = count ? sum / count : 0.0;
-        }
-        radius = std::clamp(radius, far / (4.0 * n), far / n);
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        double weight = 0;
+      } else if (bone.points.size() >= 2) {
+        // The tip: where the last skeletal line, continued, leaves the surface (the centre of a
+        // limb's end cap); failing that, the centroid of the last level curve near the end.
+        const Eigen::Vector3d c = bone.points.back();
+        const Eigen::Vector3d d = (c - bone.points[bone.points.size() - 2]).normalized();
+        double best = std::numeric_limits<double>::infinity();
         for (auto f : faces) {
-          bool end = true;
-          for (auto v : mesh.fv_range(f)) end = end && std::isfinite(distance[v.idx()]) && distance[v.idx()] >= far - radius;
-          if (!end) continue;
-          const double a = face_area(mesh, f);
-          sum += a * face_centroid(mesh, f);
-          weight += a;
+          Eigen::Vector3d p[3];
+          int k = 0;
+          for (auto v : mesh.fv_range(f)) p[k++] = to_eigen(mesh.point(v));
+          // Moller-Trumbore.
+          const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0], h = d.cross(e2);
+          const double det = e1.dot(h);
+          if (std::abs(det) < 1e-300) continue;
+          const Eigen::Vector3d q = c - p[0];
+          const double a = q.dot(h) / det;
+          if (a < -1e-12 || a > 1 + 1e-12) continue;
+          const Eigen::Vector3d r = q.cross(e1);
+          const double b = d.dot(r) / det;
+          if (b < -1e-12 || a + b > 1 + 1e-12) continue;
+          const double t = e2.dot(r) / det;
+          if (t > 0 && t < best) best = t;
         }
-        if (weight > 0) bone.points.push_back(sum / weight);
+        if (std::isfinite(best)) {
+          bone.points.push_back(c + best * d);
+        } else if (auto e = level_centroid(mesh, faces, u, 1.0 - 0.25 / n)) {
+          bone.points.push_back(*e);
+        }
       }
       if (bone.points.size() >= 2 && bone.length() > 0) return bone;
     }

@@ -24,14 +24,15 @@ struct AutoBoneOptions {
 // The automatic initial bone of a region: one component, or the union of the components of a
 // merged null node (thesis 4.1.6 Heuristic 2). With B boundaries (loops of edges shared with other
 // components; holes of the mesh do not count):
-//   B = 1 (a limb, a head, a tail): from the boundary's centroid to the tip. With D the shortest-
-//     path distance over the region's edges from the boundary, the inner skeletal vertices are the
-//     centroids of the level curves D = i/n * max D (i = 1..n-1), the last the tip: the area
-//     centroid of the end region, the faces with D >= max D - rho, rho the mean radius of the last
-//     inner level curve (clamped to [1/4n, 1/n] of max D);
+//   B = 1 (a limb, a head, a tail): from the boundary's centroid to the tip. With D_a the shortest-
+//     path distance over the region's edges from the boundary and D_b that from the vertex farthest
+//     from it, the inner skeletal vertices are the centroids of the level curves of
+//     u = D_a / (D_a + D_b) at u = i/n (i = 1..n-1; level curves of u stay near cross sections where
+//     the limb bends), and the tip is where the line through the last two continues out of the
+//     surface (the centre of an end cap);
 //   B = 2 (a segment between two parts): from the centroid of the boundary holding the smaller
-//     vertex index to the centroid of the other, through the level-curve centroids of the distance
-//     from the first, at i/n of the other boundary's mean distance;
+//     vertex index to the centroid of the other, through the level-curve centroids of
+//     u = D_a / (D_a + D_b), D_a and D_b the distances from the two boundaries;
 //   B = 0 or B >= 3 (a body): a straight bone along the principal axis of largest spread through
 //     the area-weighted centroid, spanning the vertices' extent along that axis.
 // The direction is provisional: compute_skeleton and the meta-skeleton orient automatic bones by

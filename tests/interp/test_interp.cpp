@@ -242,36 +242,37 @@ int inverted_at(FrameEvaluator& ev, const MetaMesh& mesh, double f, int steps) {
   return std::accumulate(parity.begin(), parity.end(), 0);
 }
 
-// Fig 5.9 on a tube bent by a quarter turn (the T-U version waits for the meta-mesh): single binding
-// folds triangles over at the bends of the meta-bone at f = 0.5, double binding does not.
+// Fig 5.9 on a tube bent by a quarter turn whose top's vertices also slide along the bone (Fig 5.8),
+// as right-T's do into right-U (the T-U version is below): single binding folds triangles over at the
+// bends of the meta-bone at f = 0.5, double binding does not, and over the whole morph it flips far
+// fewer triangles.
 TEST(FrameEvaluator, DoubleBindingRemovesTheFoldOverOfSingleBinding) {
-  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const auto m = test::bent_tube(0.15, M_PI / 2, 0.5, 1.0, 1.5);
   ASSERT_GE(m.skeleton.bones[m.bone("top")].segments(), 3u);
-  InterpolationSettings single, twice;
+  InterpolationSettings single, twice;  // binding alone: no blending
   single.binding = BindingKind::kSingle;
   twice.binding = BindingKind::kDouble;
+  single.blend = twice.blend = BlendMode::kNone;
   auto s = m.evaluator(single), d = m.evaluator(twice);
-  const int folded_single = inverted_at(s, m.mesh, 0.5, 50);
-  const int folded_double = inverted_at(d, m.mesh, 0.5, 50);
-  EXPECT_GT(folded_single, 0);
-  EXPECT_EQ(folded_double, 0);
-  // With the top's vertices also sliding along the bone (Fig 5.8), as right-T's do into right-U:
-  // again no fold at f = 0.5 with double binding, and far fewer flips over the whole morph.
-  const auto sliding = test::bent_tube(0.15, M_PI / 2, 0.5, 1.0, 1.5);
-  auto ss = sliding.evaluator(single), sd = sliding.evaluator(twice);
-  EXPECT_GT(inverted_at(ss, sliding.mesh, 0.5, 50), 0);
-  EXPECT_EQ(inverted_at(sd, sliding.mesh, 0.5, 50), 0);
-  QualityMeter meter(sliding.mesh.mesh, sliding.mesh.source_position, sliding.mesh.target_position);
+  EXPECT_GT(inverted_at(s, m.mesh, 0.5, 50), 0);
+  EXPECT_EQ(inverted_at(d, m.mesh, 0.5, 50), 0);
+  QualityMeter meter(m.mesh.mesh, m.mesh.source_position, m.mesh.target_position);
   int flips_single = 0, flips_double = 0;
-  Positions ps = sliding.mesh.source_position, pd = ps;
+  Positions ps = m.mesh.source_position, pd = ps;
   for (int i = 1; i <= 100; ++i) {
-    const auto a = evaluate(ss, i / 100.0), b = evaluate(sd, i / 100.0);
+    const auto a = evaluate(s, i / 100.0), b = evaluate(d, i / 100.0);
     flips_single += meter.measure(a, i / 100.0, ps).normal_flips;
     flips_double += meter.measure(b, i / 100.0, pd).normal_flips;
     ps = a;
     pd = b;
   }
-  EXPECT_LT(2 * flips_double, flips_single);
+  EXPECT_LT(4 * flips_double, flips_single);
+  // Without sliding, the bone follows the bend closely enough that no vertex crosses a joint: no
+  // fold with either binding.
+  const auto plain = test::bent_tube(0.2, M_PI / 2);
+  auto ps1 = plain.evaluator(single), pd1 = plain.evaluator(twice);
+  EXPECT_EQ(inverted_at(ps1, plain.mesh, 0.5, 50), 0);
+  EXPECT_EQ(inverted_at(pd1, plain.mesh, 0.5, 50), 0);
 }
 
 double bend_angle(const TriMesh& mesh, const Positions& p, EdgeHandle e) {
