@@ -5,7 +5,9 @@
 #include "app/cli/command.h"
 #include "core/base/error.h"
 #include "core/global/report.h"
+#include "core/local/layout_input.h"
 #include "core/local/report.h"
+#include "core/patches/report.h"
 #include "core/project/pipeline.h"
 
 namespace {
@@ -13,7 +15,7 @@ namespace {
 void add_correspond_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("correspond", "Print the correspondence a project deduces: the constraints, the\n"
                                                "constraint tree's leaves, the complete correspondence (G_st) and the\n"
-                                               "local feature pairs of every component pair.");
+                                               "local feature pairs and the compatible patch layouts of every component pair.");
   auto project = std::make_shared<std::string>();
   cmd->add_option("project", *project, "The project (.mmproj)")->required();
   cmd->callback([project] {
@@ -23,7 +25,24 @@ void add_correspond_command(CLI::App& app) {
     out["constraints"] = mm::global::constraints_json(stage.tree);
     out["leaves"] = mm::global::leaves_json(stage.tree);
     out["correspondence"] = mm::global::correspondence_json(stage.tree, stage.common);
-    out["local"] = mm::local::local_json(doc, mm::local::compute_local(doc, stage));
+    const auto local = mm::local::compute_local(doc, stage);
+    out["local"] = mm::local::local_json(doc, local);
+    // Compatible patch layouts of every non-null component pair (4.2.4), or why there is none.
+    nlohmann::ordered_json layouts = nlohmann::ordered_json::array();
+    for (const auto& pair : local.pairs) {
+      nlohmann::ordered_json entry;
+      try {
+        entry = mm::layout_json(mm::build_compatible_layouts(mm::local::to_layout_input(doc, pair)));
+      } catch (const mm::Error& e) {
+        entry["status"] = "refused";
+        entry["reason"] = e.what();
+      }
+      nlohmann::ordered_json named;
+      named["pair"] = pair.name;
+      named.update(entry);
+      layouts.push_back(named);
+    }
+    out["layouts"] = layouts;
     mm::cli::emit(out.dump(2) + "\n");
   });
 }

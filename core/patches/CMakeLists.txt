@@ -1,1 +1,1 @@
-target_sources(metamorph_core PRIVATE region_mesh.cpp layout.cpp)
+target_sources(metamorph_core PRIVATE region_mesh.cpp layout.cpp report.cpp)

@@ -147,3 +147,20 @@ TEST(CliMorph, FailureWritesNothing) {
   EXPECT_THAT(bad.err, HasSubstr("unknown --method `warp`"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
+
+TEST(CliCorrespond, LayoutsOfEveryPair) {
+  const auto r = test::run(test::cli() + " correspond " + quoted(test::asset("cow-triceratops.mmproj")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = json::parse(r.out);
+  ASSERT_EQ(j["layouts"].size(), 9u);
+  for (const auto& l : j["layouts"]) {
+    EXPECT_EQ(l["status"], "compatible") << l["pair"];
+    ASSERT_FALSE(l["patches"].empty());
+    for (const auto& p : l["patches"]) EXPECT_FALSE(p["corners"].empty());
+    for (const auto& s : l["sides"]) {
+      EXPECT_GE(s["source"].size(), 2u);
+      EXPECT_GE(s["target"].size(), 2u);
+    }
+    EXPECT_TRUE(l["refinement_vertices"].contains("source"));
+  }
+}
