@@ -1,9 +1,11 @@
 #include "core/project/commands.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "core/base/error.h"
+#include "core/interp/stage.h"
 #include "core/local/correspondence.h"
 
 namespace mm {
@@ -91,6 +93,55 @@ void EditDecompositionCommand::apply(Document& doc) {
   project.constraints = std::move(constraints);
   project.mesh(side_).decomposition.push_back(edit_);
   before_ = std::move(before);
+  follow_in_sections(doc, names_before);
+}
+
+void EditDecompositionCommand::follow_in_sections(Document& doc, const std::map<ComponentId, std::string>& names_before) {
+  Project& project = doc.mutable_project();
+  skeleton_before_ = project.skeleton;
+  keyframes_before_ = project.keyframes;
+  interpolation_before_ = project.interpolation;
+  const int s = side_index(side_);
+  const auto* rename = std::get_if<RenameEdit>(&edit_);
+  auto renamed = [&](std::vector<std::string>& names) {
+    if (!rename) return;
+    std::replace(names.begin(), names.end(), rename->component, rename->name);
+    std::sort(names.begin(), names.end());
+  };
+  // Sections this build cannot read are left as they are (they are reported when interpreted).
+  try {
+    auto spec = skeleton_spec_from_json(project.skeleton, "project");
+    auto& bones = spec.bones[s];
+    if (rename) {
+      if (auto it = bones.find(rename->component); it != bones.end()) {
+        Bone b = it->second;
+        bones.erase(it);
+        bones[rename->name] = b;
+      }
+    }
+    for (ComponentId id : report_.removed) {
+      const auto it = names_before.find(id);
+      if (it != names_before.end() && bones.erase(it->second))
+        notes_.push_back(cat("The bone drawn for `", it->second, "` was dropped with the component; `",
+                             describe(edit_), "` made new components with automatic bones"));
+    }
+    if (spec.anchor) renamed(s == 0 ? spec.anchor->source : spec.anchor->target);
+    project.skeleton = skeleton_spec_to_json(spec);
+  } catch (const Error&) {
+  }
+  if (!rename) return;
+  try {
+    auto keys = keyframe_spec_from_json(project.keyframes, "project");
+    for (auto& k : keys.bones) renamed(s == 0 ? k.bone.source : k.bone.target);
+    project.keyframes = keyframe_spec_to_json(keys);
+  } catch (const Error&) {
+  }
+  try {
+    auto settings = interpolation_settings_from_json(project.interpolation, "project");
+    for (auto& cw : settings.component_time_warps) renamed(s == 0 ? cw.bone.source : cw.bone.target);
+    project.interpolation = interpolation_settings_to_json(settings);
+  } catch (const Error&) {
+  }
 }
 
 void EditDecompositionCommand::revert(Document& doc) {
@@ -101,6 +152,9 @@ void EditDecompositionCommand::revert(Document& doc) {
   project.constraints = constraints_before_;
   project.mesh(side_).colours = colours_before_;
   project.mesh(side_).decomposition.pop_back();
+  project.skeleton = skeleton_before_;
+  project.keyframes = keyframes_before_;
+  project.interpolation = interpolation_before_;
 }
 
 namespace {
@@ -194,5 +248,168 @@ void RemoveFeaturePairCommand::revert(Document& doc) {
   auto& list = doc.mutable_project().features;
   list.insert(list.begin() + static_cast<long>(index_), removed_);
 }
+
+// ---- Skeletons, keyframes, interpolation settings.
+
+namespace {
+
+std::string file_of(const Document& doc) { return doc.file().empty() ? std::string("project") : doc.file().filename().string(); }
+
+void check_bone_ref(const Document& doc, const BoneRef& ref) {
+  if (ref.source.empty() && ref.target.empty()) throw Error("a meta-bone names at least one source or target component");
+  for (Side side : {Side::kSource, Side::kTarget})
+    for (const auto& name : side == Side::kSource ? ref.source : ref.target) doc.model(side).decomposition.require(name);
+}
+
+std::string frame_text(double f) { return cat("f = ", f); }
+
+}  // namespace
+
+std::string EditBoneCommand::name() const {
+  std::string d = describe(edit_);
+  if (!d.empty()) d[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(d[0])));
+  return cat(d, " of `", component_, "` (", side_name(side_), ")");
+}
+
+void EditBoneCommand::apply(Document& doc) {
+  const Bone edited = apply_bone_edit(current_bone(doc, side_, component_), edit_);  // throws
+  auto spec = skeleton_spec(doc.project(), file_of(doc));
+  spec.bones[side_index(side_)][component_] = edited;
+  before_ = doc.project().skeleton;
+  doc.mutable_project().skeleton = skeleton_spec_to_json(spec);
+}
+
+void EditBoneCommand::revert(Document& doc) { doc.mutable_project().skeleton = before_; }
+
+std::string ResetBoneCommand::name() const { return cat("Reset the bone of `", component_, "` (", side_name(side_), ")"); }
+
+void ResetBoneCommand::apply(Document& doc) {
+  doc.model(side_).decomposition.require(component_);
+  auto spec = skeleton_spec(doc.project(), file_of(doc));
+  if (spec.bones[side_index(side_)].erase(component_) == 0)
+    throw Error(cat("the bone of `", component_, "` is already the automatic one"));
+  before_ = doc.project().skeleton;
+  doc.mutable_project().skeleton = skeleton_spec_to_json(spec);
+}
+
+void ResetBoneCommand::revert(Document& doc) { doc.mutable_project().skeleton = before_; }
+
+std::string SetSkeletonTraversalCommand::name() const {
+  return anchor_ ? cat("Anchor the skeleton at ", describe(*anchor_)) : std::string("Anchor the skeleton automatically");
+}
+
+void SetSkeletonTraversalCommand::apply(Document& doc) {
+  if (anchor_) check_bone_ref(doc, *anchor_);
+  auto spec = skeleton_spec(doc.project(), file_of(doc));
+  spec.anchor = anchor_;
+  spec.traversal = order_;
+  before_ = doc.project().skeleton;
+  doc.mutable_project().skeleton = skeleton_spec_to_json(spec);
+}
+
+void SetSkeletonTraversalCommand::revert(Document& doc) { doc.mutable_project().skeleton = before_; }
+
+std::string SetBoneKeyframeCommand::name() const { return cat("Keyframe ", describe(key_.bone), " at ", frame_text(key_.frame)); }
+
+void SetBoneKeyframeCommand::apply(Document& doc) {
+  if (!(key_.frame > 0 && key_.frame < 1))
+    throw Error(cat("a keyframe lies strictly between frames 0 and 1 (the source and the target); found ", key_.frame));
+  if (!key_.translation && !key_.rotation && !key_.segments)
+    throw Error("a bone keyframe sets at least one of translation, rotation and segments");
+  if (key_.translation && !key_.translation->allFinite()) throw Error("a keyframe's translation must be finite");
+  if (key_.rotation && !(key_.rotation->norm() > 1e-12 && key_.rotation->coeffs().allFinite()))
+    throw Error("a keyframe's rotation must be a non-zero quaternion");
+  if (key_.segments)
+    for (const auto& seg : *key_.segments)
+      if (!(seg.length >= 0) || !std::isfinite(seg.length)) throw Error("a keyframe's segment lengths are finite and not negative");
+  BoneKeyframe key = key_;
+  std::sort(key.bone.source.begin(), key.bone.source.end());
+  std::sort(key.bone.target.begin(), key.bone.target.end());
+  check_bone_ref(doc, key.bone);
+  if (key.rotation) key.rotation->normalize();
+  auto spec = keyframe_spec(doc.project(), file_of(doc));
+  if (auto i = find_bone_keyframe(spec, key.bone, key.frame))
+    spec.bones[*i] = key;
+  else
+    spec.bones.push_back(key);
+  before_ = doc.project().keyframes;
+  doc.mutable_project().keyframes = keyframe_spec_to_json(spec);
+}
+
+void SetBoneKeyframeCommand::revert(Document& doc) { doc.mutable_project().keyframes = before_; }
+
+std::string RemoveBoneKeyframeCommand::name() const { return cat("Remove the keyframe of ", describe(bone_), " at ", frame_text(frame_)); }
+
+void RemoveBoneKeyframeCommand::apply(Document& doc) {
+  auto spec = keyframe_spec(doc.project(), file_of(doc));
+  BoneRef ref = bone_;
+  std::sort(ref.source.begin(), ref.source.end());
+  std::sort(ref.target.begin(), ref.target.end());
+  auto i = find_bone_keyframe(spec, ref, frame_);
+  if (!i) throw Error(cat("meta-bone ", describe(ref), " has no keyframe at ", frame_text(frame_)));
+  spec.bones.erase(spec.bones.begin() + static_cast<long>(*i));
+  before_ = doc.project().keyframes;
+  doc.mutable_project().keyframes = keyframe_spec_to_json(spec);
+}
+
+void RemoveBoneKeyframeCommand::revert(Document& doc) { doc.mutable_project().keyframes = before_; }
+
+std::string SetVertexKeyframeCommand::name() const {
+  return cat("Keyframe ", side_name(key_.side), " vertex ", key_.vertex, " at ", frame_text(key_.frame));
+}
+
+void SetVertexKeyframeCommand::apply(Document& doc) {
+  if (!(key_.frame > 0 && key_.frame < 1))
+    throw Error(cat("a keyframe lies strictly between frames 0 and 1 (the source and the target); found ", key_.frame));
+  if (!key_.position.allFinite()) throw Error("a vertex keyframe's position must be finite");
+  doc.model(key_.side).vertex(key_.vertex);  // throws naming the valid range
+  auto spec = keyframe_spec(doc.project(), file_of(doc));
+  if (auto i = find_vertex_keyframe(spec, key_.side, key_.vertex, key_.frame))
+    spec.vertices[*i] = key_;
+  else
+    spec.vertices.push_back(key_);
+  before_ = doc.project().keyframes;
+  doc.mutable_project().keyframes = keyframe_spec_to_json(spec);
+}
+
+void SetVertexKeyframeCommand::revert(Document& doc) { doc.mutable_project().keyframes = before_; }
+
+std::string RemoveVertexKeyframeCommand::name() const {
+  return cat("Remove the keyframe of ", side_name(side_), " vertex ", vertex_, " at ", frame_text(frame_));
+}
+
+void RemoveVertexKeyframeCommand::apply(Document& doc) {
+  auto spec = keyframe_spec(doc.project(), file_of(doc));
+  auto i = find_vertex_keyframe(spec, side_, vertex_, frame_);
+  if (!i) throw Error(cat(side_name(side_), " vertex ", vertex_, " has no keyframe at ", frame_text(frame_)));
+  spec.vertices.erase(spec.vertices.begin() + static_cast<long>(*i));
+  before_ = doc.project().keyframes;
+  doc.mutable_project().keyframes = keyframe_spec_to_json(spec);
+}
+
+void RemoveVertexKeyframeCommand::revert(Document& doc) { doc.mutable_project().keyframes = before_; }
+
+std::string SetInterpolationSettingsCommand::name() const { return "Change the interpolation settings"; }
+
+void SetInterpolationSettingsCommand::apply(Document& doc) {
+  check_time_warp(settings_.time_warp);
+  if (settings_.blend_hops < 1) throw Error("blend_hops is a number of edges, at least 1");
+  if (!(settings_.blend_distance > 0)) throw Error("blend_distance must be positive");
+  auto s = settings_;
+  for (auto& cw : s.component_time_warps) {
+    std::sort(cw.bone.source.begin(), cw.bone.source.end());
+    std::sort(cw.bone.target.begin(), cw.bone.target.end());
+    check_bone_ref(doc, cw.bone);
+    check_time_warp(cw.warp);
+  }
+  for (size_t i = 0; i < s.component_time_warps.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (s.component_time_warps[i].bone == s.component_time_warps[j].bone)
+        throw Error(cat("two time warps for meta-bone ", describe(s.component_time_warps[i].bone)));
+  before_ = doc.project().interpolation;
+  doc.mutable_project().interpolation = interpolation_settings_to_json(s);
+}
+
+void SetInterpolationSettingsCommand::revert(Document& doc) { doc.mutable_project().interpolation = before_; }
 
 }  // namespace mm
