@@ -22,6 +22,7 @@ add_library(metamorph_gui STATIC
   colours.cpp
   correspondence.cpp
   file_dialog.cpp
+  frame_view.cpp
   gl.cpp
   image.cpp
   object_view.cpp

@@ -14,6 +14,7 @@
 #include "core/base/error.h"
 #include "core/project/commands.h"
 #include "gui/file_dialog.h"
+#include "gui/frame_view.h"
 #include "gui/object_view.h"
 #include "gui/renderer.h"
 #include "gui/settings.h"
@@ -90,6 +91,7 @@ App::App(AppOptions options) : options_(std::move(options)) {
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw Error("cannot initialise Dear ImGui's OpenGL 3 renderer");
   renderer_ = std::make_unique<Renderer>();
   object_view_ = std::make_unique<ObjectView>();
+  frame_view_ = std::make_unique<FrameView>();
   file_dialog_ = std::make_unique<FileDialog>();
   recent_ = std::make_unique<RecentProjects>(options_.config_dir);
   worker_ = std::make_unique<Worker>([] { Window::post_empty_event(); });
@@ -126,6 +128,7 @@ App::~App() {
   worker_.reset();  // joins the thread; results not delivered are dropped
   doc_.reset();
   object_view_.reset();
+  frame_view_.reset();
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext(imgui_);
@@ -293,6 +296,7 @@ void App::install(std::unique_ptr<Document> doc, std::string text) {
   recovered_ = false;
   recovered_for_.clear();
   object_view_->document_replaced(doc_.get());
+  frame_view_->document_replaced(doc_.get());
   notes_.clear();
   undone_notes_.clear();
   command_log_.clear();
@@ -415,7 +419,8 @@ int App::run() {
   while (!quit_) {
     const ImGuiIO& io = ImGui::GetIO();
     const bool animate = busy() || io.WantTextInput || !object_view_->side(0).candidates.empty() ||
-                         !object_view_->side(1).candidates.empty() || ImGui::IsAnyMouseDown();
+                         !object_view_->side(1).candidates.empty() || ImGui::IsAnyMouseDown() ||
+                         (view_ == ViewKind::kFrame && frame_view_->animating());
     window_->poll_events(pending_input_, animate ? 0.0 : 0.25);
     step();
   }
@@ -511,6 +516,7 @@ void App::step() {
 
   renderer_->begin_frame(fb, glm::vec3(0.09f, 0.10f, 0.11f));
   if (view_ == ViewKind::kObject) object_view_->render(*renderer_, pixel_scale_);
+  if (view_ == ViewKind::kFrame) frame_view_->render(*renderer_, pixel_scale_);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   renderer_->present_frame();
   window_->swap_buffers();
@@ -593,7 +599,7 @@ void App::draw_ui() {
   const float menu_height = ImGui::GetFrameHeight();
   const float status_height = ImGui::GetFrameHeight() + 6 * ui_scale_;
   const Rect area{{0, menu_height}, {io.DisplaySize.x, io.DisplaySize.y - status_height}};
-  if (view_ == ViewKind::kObject) {
+  if (view_ == ViewKind::kObject || view_ == ViewKind::kFrame) {
     FrameContext ctx;
     ctx.doc = doc_.get();
     ctx.actions = &actions_;
@@ -606,7 +612,10 @@ void App::draw_ui() {
     ctx.message = [this](const std::string& t) { message(t); };
     ctx.error = [this](const std::string& t) { error(t); };
     ctx.probes = &probes_;
-    object_view_->draw(ctx, area);
+    if (view_ == ViewKind::kObject)
+      object_view_->draw(ctx, area);
+    else
+      frame_view_->draw(ctx, area, object_view_->colours());
   } else {
     draw_placeholder_view(area);
   }
@@ -663,6 +672,12 @@ void App::draw_menu_bar() {
                          doc_->file().empty() ? doc_->base_dir() : doc_->file());
     }
     ImGui::Separator();
+    // The export itself is in the frame view's panel (format, folder, progress, cancel).
+    if (ImGui::MenuItem("Export morph...", nullptr, false, doc_ != nullptr)) {
+      view_ = ViewKind::kFrame;
+      message("Export: choose the format and folder in the frame view's Export section");
+    }
+    ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
   }
@@ -678,7 +693,7 @@ void App::draw_menu_bar() {
     if (ImGui::MenuItem("Object view", nullptr, view_ == ViewKind::kObject)) view_ = ViewKind::kObject;
     if (ImGui::MenuItem("Component view (placeholder)", nullptr, view_ == ViewKind::kComponent))
       view_ = ViewKind::kComponent;
-    if (ImGui::MenuItem("Frame view (placeholder)", nullptr, view_ == ViewKind::kFrame)) view_ = ViewKind::kFrame;
+    if (ImGui::MenuItem("Frame view", nullptr, view_ == ViewKind::kFrame)) view_ = ViewKind::kFrame;
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -694,18 +709,14 @@ void App::draw_placeholder_view(const Rect& area) {
   ImGui::Begin("##placeholder", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
-  const bool component = view_ == ViewKind::kComponent;
   ImGui::SetCursorPos(ImVec2(area.size().x * 0.25f, area.size().y * 0.4f));
   ImGui::BeginGroup();
   ImGui::PushTextWrapPos(area.size().x * 0.75f);
-  ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1.0f), "%s",
-                     component ? "Component view: placeholder" : "Frame view: placeholder");
-  ImGui::TextWrapped("%s", component
-                               ? "The component view (thesis 6.1, Fig 6.2) shows two corresponding components side by "
-                                 "side for local feature pairs and patch layouts. It arrives with the local-level "
-                                 "correspondence issue; nothing here works yet."
-                               : "The frame view (thesis 6.1, Fig 6.3) plays the morph and edits keyframes. It arrives "
-                                 "with the interpolation issues; nothing here works yet.");
+  ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1.0f), "%s", "Component view: placeholder");
+  ImGui::TextWrapped("%s",
+                     "The component view (thesis 6.1, Fig 6.2) shows two corresponding components side by side for "
+                     "local feature pairs and patch layouts. It arrives with the local-level correspondence issue; "
+                     "nothing here works yet.");
   ImGui::PopTextWrapPos();
   if (ImGui::Button("Back to the object view")) view_ = ViewKind::kObject;
   probes_["placeholder/back"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},

@@ -28,6 +28,7 @@ struct ImGuiContext;
 namespace mm::gui {
 
 class ObjectView;
+class FrameView;
 class Renderer;
 class Worker;
 class FileDialog;
@@ -46,7 +47,7 @@ struct AppOptions {
   bool load_system_font = true;  // DejaVu Sans when installed; else Dear ImGui's built-in font
 };
 
-// Which view the main area shows (View menu). Component and Frame are placeholders for now.
+// Which view the main area shows (View menu). The component view is a placeholder for now.
 enum class ViewKind { kObject, kComponent, kFrame };
 
 // What the App has done with commands, for tests: each successful execute with the project text
@@ -99,6 +100,7 @@ class App {
   // ---- State, for tests and documentation ----
   const Document* document() const { return doc_.get(); }
   ObjectView& object_view() { return *object_view_; }
+  FrameView& frame_view() { return *frame_view_; }
   ViewKind view() const { return view_; }
   void set_view(ViewKind v) { view_ = v; }
   const std::string& status() const { return status_; }
@@ -149,6 +151,7 @@ class App {
   ImGuiContext* imgui_ = nullptr;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<ObjectView> object_view_;
+  std::unique_ptr<FrameView> frame_view_;
   std::unique_ptr<FileDialog> file_dialog_;
   std::unique_ptr<RecentProjects> recent_;
   std::unique_ptr<Document> doc_;

@@ -4,8 +4,10 @@
 //   MM_DOCS_IMAGES=$PWD/docs/images xvfb-run -a build-gui/tests/gui/test_gui_editor --gtest_filter='Docs.*'
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 
+#include "gui/frame_view.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -102,6 +104,25 @@ TEST(Docs, ObjectViewScreenshots) {
   rest(e);
   e.frames(2);
   publish(e, "merge-note.png");
+}
+
+// The frame view (docs/user-guide.md, "The frame view"): the T-U morph halfway, mesh and meta-skeleton.
+TEST(Docs, FrameViewScreenshot) {
+  Driver d("docs-frame");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  const auto start = std::chrono::steady_clock::now();
+  while (!(v.shown_time() && *v.shown_time() == 0.5 && !d.app().busy())) {
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(240)) << d.app().status();
+    ASSERT_TRUE(v.error().empty()) << v.error();
+    d.frames(1);
+  }
+  const Rect view = v.viewport_rect();
+  d.move({view.max.x - 8, view.min.y + 40});
+  d.frames(2);
+  publish(d, "frame-view.png");
 }
 
 }  // namespace

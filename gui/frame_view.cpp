@@ -1,0 +1,879 @@
+#include "gui/frame_view.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+
+#include "core/base/error.h"
+#include "core/interp/evaluator.h"
+#include "core/interp/quality.h"
+#include "core/interp/stage.h"
+#include "core/mesh/load.h"
+#include "core/project/commands.h"
+#include "core/project/frame_image.h"
+#include "core/project/gltf_export.h"
+#include "core/project/morph.h"
+#include "gui/renderer.h"
+#include "gui/worker.h"
+
+namespace mm::gui {
+
+namespace fs = std::filesystem;
+
+const char* export_format_name(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::kObj:
+      return "OBJ sequence";
+    case ExportFormat::kGlb:
+      return "glTF binary (.glb)";
+    case ExportFormat::kPng:
+      return "PNG frames";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kQualitySamples = 32;
+const glm::vec4 kBoneColour{1.0f, 0.62f, 0.12f, 1.0f};
+const glm::vec4 kJointColour{1.0f, 0.95f, 0.8f, 1.0f};
+
+glm::dvec3 to_glm(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+void probe(const FrameContext& ctx, const std::string& name) {
+  if (!ctx.probes) return;
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  (*ctx.probes)[name] = Rect{{a.x, a.y}, {b.x, b.y}};
+}
+
+void section(const char* title) {
+  ImGui::Spacing();
+  ImGui::TextColored(ImVec4(0.65f, 0.78f, 0.95f, 1.0f), "%s", title);
+  ImGui::Separator();
+}
+
+// What the meta-mesh depends on: the project without the interpolation sections and the colours.
+std::string meta_key(const Document& doc) {
+  Project p = doc.project();
+  p.skeleton = nullptr;
+  p.keyframes = nullptr;
+  p.interpolation = nullptr;
+  p.source.colours.clear();
+  p.target.colours.clear();
+  return cat(doc.base_dir().string(), "\n", project_text(p));
+}
+
+std::string project_name(const Document& doc) {
+  return doc.file().empty() ? std::string("project") : doc.file().filename().string();
+}
+
+}  // namespace
+
+// One meta-mesh and the snapshot of the document it was computed from. The snapshot is used (and its
+// interpolation sections replaced) only by worker jobs, which run one at a time.
+struct FrameView::MetaData {
+  std::unique_ptr<Document> doc;
+  MorphStage stage;
+  TriMesh display;  // the meta-mesh's connectivity; its points are set to each frame shown
+};
+
+// The frame evaluator for one state of the interpolation sections, and its quality samples. The
+// evaluator is used only on the worker.
+struct FrameView::EvalData {
+  std::shared_ptr<MetaData> meta;
+  std::unique_ptr<FrameEvaluator> evaluator;
+  InterpolationSettings settings;
+  QualityCurves quality;
+};
+
+struct FrameView::FrameResult {
+  double t = 0;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<glm::vec3> bones, joints;  // bone segments (pairs of ends) and skeletal vertices
+};
+
+struct FrameView::Gpu {
+  MeshGpu mesh;
+  PointBuffer bones, joints;
+  const FrameResult* uploaded = nullptr;
+  const MetaData* slots_for = nullptr;
+};
+
+FrameView::FrameView() : gpu_(std::make_unique<Gpu>()) {}
+
+FrameView::~FrameView() = default;
+
+void FrameView::document_replaced(const Document* doc) {
+  doc_ = doc;
+  ++generation_;
+  revision_ = ~std::uint64_t{0};
+  meta_key_.clear();
+  meta_computing_ = eval_computing_ = false;
+  eval_revision_ = ~std::uint64_t{0};
+  meta_.reset();
+  eval_.reset();
+  shown_.reset();
+  requested_t_.reset();
+  error_.clear();
+  marks_.clear();
+  settings_valid_ = false;
+  playback_ = Playback{};
+  camera_ = ArcballCamera{};
+  *gpu_ = Gpu();
+  exporting_ = false;
+  export_result_.clear();
+  export_folder_.clear();
+  // As `metamorph-cli morph --out out/NAME` from where the editor was started.
+  std::error_code ec;
+  if (doc)
+    export_folder_ =
+        (fs::current_path(ec) / "out" / (doc->file().empty() ? "morph" : doc->file().stem().string())).string();
+}
+
+bool FrameView::meta_ready() const {
+  return meta_ && !meta_computing_ && error_.empty();
+}
+
+const MetaMesh* FrameView::meta() const {
+  return meta_ ? &meta_->stage.result.meta : nullptr;
+}
+
+const std::vector<std::string>& FrameView::node_names() const {
+  static const std::vector<std::string> none;
+  return meta_ ? meta_->stage.node_names : none;
+}
+
+std::optional<double> FrameView::shown_time() const {
+  if (!shown_) return std::nullopt;
+  return shown_->t;
+}
+
+const std::vector<Eigen::Vector3d>& FrameView::shown_positions() const {
+  static const std::vector<Eigen::Vector3d> none;
+  return shown_ ? shown_->positions : none;
+}
+
+std::optional<InterpolationSettings> FrameView::evaluated_settings() const {
+  if (!eval_) return std::nullopt;
+  return eval_->settings;
+}
+
+const QualityCurves& FrameView::quality() const {
+  static const QualityCurves none;
+  return eval_ ? eval_->quality : none;
+}
+
+void FrameView::set_time(double t) {
+  playback_.t = std::clamp(t, 0.0, 1.0);
+}
+
+void FrameView::go_to_frame(int frame) {
+  const int n = std::max(2, playback_.frames);
+  set_time(static_cast<double>(std::clamp(frame, 0, n - 1)) / (n - 1));
+}
+
+int FrameView::frame() const {
+  const int n = std::max(2, playback_.frames);
+  return static_cast<int>(std::lround(playback_.t * (n - 1)));
+}
+
+void FrameView::set_playing(bool on) {
+  if (on && !playback_.playing) {
+    // Playing from the end starts again (or turns round).
+    if (playback_.direction > 0 && playback_.t >= 1) {
+      if (playback_.ping_pong)
+        playback_.direction = -1;
+      else
+        playback_.t = 0;
+    } else if (playback_.direction < 0 && playback_.t <= 0) {
+      playback_.direction = 1;
+    }
+  }
+  playback_.playing = on;
+}
+
+void FrameView::advance(double dt) {
+  Playback& p = playback_;
+  if (!p.playing) return;
+  if (!p.ping_pong) p.direction = 1;
+  const int n = std::max(2, p.frames);
+  double t = p.t + dt * p.speed * p.fps / (n - 1) * p.direction;
+  if (t > 1 || t < 0) {
+    if (!p.loop) {
+      t = std::clamp(t, 0.0, 1.0);
+      p.playing = false;
+    } else if (p.ping_pong) {
+      t = t > 1 ? 2 - t : -t;
+      p.direction = -p.direction;
+    } else {
+      t = t - std::floor(t);
+    }
+  }
+  p.t = std::clamp(t, 0.0, 1.0);
+}
+
+// ---- Derived data on the worker ----
+
+void FrameView::sync(FrameContext& ctx) {
+  if (!ctx.doc) return;
+  const Document& doc = *ctx.doc;
+  if (doc.revision() != revision_) {
+    revision_ = doc.revision();
+    marks_.clear();
+    settings_valid_ = false;
+    try {
+      const InterpolationSpec spec = interpolation_spec(doc);
+      for (const auto& k : spec.keyframes.bones) marks_.push_back(k.frame);
+      for (const auto& k : spec.keyframes.vertices) marks_.push_back(k.frame);
+      std::sort(marks_.begin(), marks_.end());
+      marks_.erase(std::unique(marks_.begin(), marks_.end()), marks_.end());
+      project_settings_ = spec.settings;
+      settings_valid_ = true;
+    } catch (const Error& e) {
+      error_ = e.what();
+      ctx.error(cat("Frame view: ", e.what()));
+    }
+    const std::string key = meta_key(doc);
+    if (key != meta_key_) {
+      request_meta(ctx, key);
+    } else if (meta_ && !meta_computing_ && settings_valid_) {
+      request_evaluator(ctx);
+    }
+  }
+  if (eval_ && !eval_computing_ && (!requested_t_ || *requested_t_ != playback_.t)) request_frame(ctx);
+}
+
+void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
+  meta_key_ = key;
+  meta_computing_ = true;
+  error_.clear();
+  const Project project = ctx.doc->project();
+  const fs::path base = ctx.doc->base_dir();
+  const std::string name = project_name(*ctx.doc);
+  ctx.worker->submit(
+      "frame-meta", "Computing the meta-mesh",
+      [this, project, base, name, generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+        auto data = std::make_shared<MetaData>();
+        data->doc = std::make_unique<Document>(Document::from_project(project, base, name));
+        data->stage = compute_morph(*data->doc, [&progress](const std::string&, int done, int total) {
+          progress.fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : -1.0f;
+        });
+        data->display = data->stage.result.meta.mesh;
+        return [this, data, generation] {
+          if (generation != generation_) return;  // computed for a document no longer shown
+          meta_ = data;
+          meta_computing_ = false;
+          eval_.reset();
+          shown_.reset();
+          requested_t_.reset();
+          frame_pending_ = true;
+          eval_revision_ = ~std::uint64_t{0};
+          revision_ = ~std::uint64_t{0};  // the next frame requests the evaluator for the current sections
+        };
+      },
+      [this, generation = generation_, error = ctx.error](const std::string& message) {
+        if (generation != generation_) return;
+        meta_computing_ = false;
+        error_ = message;
+        error(cat("Frame view: the meta-mesh failed: ", message));
+      });
+}
+
+void FrameView::request_evaluator(FrameContext& ctx) {
+  if (eval_revision_ == ctx.doc->revision()) return;
+  eval_revision_ = ctx.doc->revision();
+  eval_computing_ = true;
+  const Project& p = ctx.doc->project();
+  ctx.worker->submit(
+      "frame-evaluator", "Preparing the frames",
+      [this, meta = meta_, skeleton = p.skeleton, keyframes = p.keyframes, interpolation = p.interpolation,
+       generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+        Project& snapshot = meta->doc->mutable_project();
+        snapshot.skeleton = skeleton;
+        snapshot.keyframes = keyframes;
+        snapshot.interpolation = interpolation;
+        const InterpolationSpec spec = interpolation_spec(*meta->doc);
+        const MetaMesh& m = meta->stage.result.meta;
+        const SkeletonMorph morph(meta_skeleton(*meta->doc, meta->stage.global, spec.skeleton), spec.keyframes,
+                                  {spec.settings.translation, spec.settings.rotation});
+        auto data = std::make_shared<EvalData>();
+        data->meta = meta;
+        data->settings = spec.settings;
+        data->evaluator = std::make_unique<FrameEvaluator>(m, morph, spec.settings, spec.keyframes);
+        // Quality over t, each sample's flips against the previous sample.
+        const QualityMeter meter(m.mesh, m.source_position, m.target_position);
+        std::vector<Eigen::Vector3d> current(m.n_vertices()), previous;
+        QualityCurves& q = data->quality;
+        for (int i = 0; i < kQualitySamples; ++i) {
+          if (progress.superseded) return {};
+          const double t = static_cast<double>(i) / (kQualitySamples - 1);
+          data->evaluator->evaluate(t, current);
+          const FrameQuality f = meter.measure(current, data->evaluator->frame(t), previous);
+          q.t.push_back(static_cast<float>(t));
+          q.volume.push_back(static_cast<float>(f.volume));
+          q.area.push_back(static_cast<float>(f.area));
+          q.mean_edge_deviation.push_back(static_cast<float>(f.mean_edge_deviation));
+          q.max_edge_deviation.push_back(static_cast<float>(f.max_edge_deviation));
+          q.normal_flips.push_back(static_cast<float>(f.normal_flips));
+          previous = current;
+          progress.fraction = static_cast<float>(i + 1) / kQualitySamples;
+        }
+        return [this, data, generation] {
+          if (generation != generation_ || data->meta != meta_) return;
+          eval_ = data;
+          eval_computing_ = false;
+          requested_t_.reset();  // the frame shown is re-evaluated with the new settings
+        };
+      },
+      [this, generation = generation_, error = ctx.error](const std::string& message) {
+        if (generation != generation_) return;
+        eval_computing_ = false;
+        error_ = message;
+        error(cat("Frame view: ", message));
+      });
+}
+
+void FrameView::request_frame(FrameContext& ctx) {
+  const double t = playback_.t;
+  requested_t_ = t;
+  ctx.worker->submit(
+      "frame-evaluate", "Evaluating the frame",
+      [this, eval = eval_, t, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        auto r = std::make_shared<FrameResult>();
+        r->t = t;
+        r->positions.resize(eval->evaluator->n_vertices());
+        eval->evaluator->evaluate(t, r->positions);
+        SkeletonPose pose;
+        eval->evaluator->skeleton_pose(t, pose);
+        for (const auto& bone : pose.bones) {
+          for (size_t i = 0; i + 1 < bone.points.size(); ++i) {
+            r->bones.emplace_back(to_glm(bone.points[i]));
+            r->bones.emplace_back(to_glm(bone.points[i + 1]));
+          }
+          for (const auto& p : bone.points) r->joints.emplace_back(to_glm(p));
+        }
+        return [this, r, eval, generation] {
+          if (generation != generation_ || eval != eval_) return;
+          shown_ = r;
+        };
+      },
+      [this, generation = generation_, error = ctx.error](const std::string& message) {
+        if (generation != generation_) return;
+        error(cat("Frame view: evaluating the frame failed: ", message));
+      });
+}
+
+void FrameView::set_method(FrameContext& ctx, const InterpolationSettings& settings) {
+  if (!settings_valid_ || settings == project_settings_) return;
+  ctx.push(Action::execute(std::make_unique<SetInterpolationSettingsCommand>(settings)));
+}
+
+// ---- Export ----
+
+void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::path& folder) {
+  if (!eval_) {
+    ctx.error("Export: the morph is not ready yet");
+    return;
+  }
+  if (folder.empty()) {
+    ctx.error("Export: choose a folder first");
+    return;
+  }
+  const int frames = std::max(2, playback_.frames);
+  const double duration = (frames - 1) / playback_.fps;
+  // Per meta-component colours, as the view draws them.
+  std::vector<Colour> group_colours;
+  const auto& nodes = eval_->meta->stage.global.common.nodes;
+  for (size_t g = 0; g < nodes.size(); ++g) {
+    glm::vec3 c = palette_colour(static_cast<int>(g));
+    if (!nodes[g].source.empty()) {
+      if (auto it = colours_.colour[0].find(nodes[g].source[0]); it != colours_.colour[0].end()) c = it->second;
+    } else if (!nodes[g].target.empty()) {
+      if (auto it = colours_.colour[1].find(nodes[g].target[0]); it != colours_.colour[1].end()) c = it->second;
+    }
+    group_colours.push_back({c.r, c.g, c.b});
+  }
+  exporting_ = true;
+  export_result_.clear();
+  ctx.worker->submit(
+      "frame-export", cat("Exporting ", export_format_name(format)),
+      [this, eval = eval_, format, folder, frames, duration, group_colours,
+       generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+        const MetaMesh& meta = eval->meta->stage.result.meta;
+        const auto& names = eval->meta->stage.node_names;
+        std::error_code ec;
+        fs::create_directories(folder, ec);
+        if (ec) throw Error(cat(folder.string(), ": cannot create the folder (", ec.message(), ")"));
+        static std::atomic<int> counter{0};
+        const fs::path temp = folder / cat(".partial-", ::getpid(), "-", counter++);
+        fs::create_directories(temp, ec);
+        if (ec) throw Error(cat(folder.string(), ": cannot write into the folder (", ec.message(), ")"));
+        std::vector<std::string> written;
+        auto check_cancelled = [&] {
+          if (progress.superseded) throw Error("Export cancelled");
+        };
+        try {
+          std::vector<std::vector<Eigen::Vector3d>> positions;
+          for (int i = 0; i < frames; ++i) {
+            check_cancelled();
+            std::vector<Eigen::Vector3d> p(eval->evaluator->n_vertices());
+            eval->evaluator->evaluate(static_cast<double>(i) / (frames - 1), p);
+            positions.push_back(std::move(p));
+            progress.fraction = 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
+          }
+          std::vector<std::array<int, 3>> triangles;
+          for (auto f : meta.mesh.faces()) {
+            std::array<int, 3> t{};
+            int k = 0;
+            for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
+            triangles.push_back(t);
+          }
+          char name[32];
+          if (format == ExportFormat::kObj) {
+            TriMesh mesh = meta.mesh;
+            for (int i = 0; i < frames; ++i) {
+              check_cancelled();
+              for (auto v : mesh.vertices()) {
+                const Eigen::Vector3d& p = positions[i][v.idx()];
+                mesh.set_point(v, OpenMesh::Vec3d(p.x(), p.y(), p.z()));
+              }
+              std::snprintf(name, sizeof name, "frame_%04d.obj", i);
+              write_obj(temp / name, mesh, names, meta.face_component,
+                        cat("Metamorph frame ", i, " of ", frames, " (t = ", static_cast<double>(i) / (frames - 1),
+                            ", method ", method_name(eval->settings.method), ")"));
+              written.push_back(name);
+              progress.fraction = 0.5f + 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
+            }
+          } else {
+            MorphAnimation animation;
+            animation.triangles = triangles;
+            animation.face_group = meta.face_component;
+            animation.group_names = names;
+            animation.group_colours = group_colours;
+            animation.frames = positions;
+            for (int i = 0; i < frames; ++i) animation.times.push_back(duration * i / (frames - 1));
+            if (format == ExportFormat::kGlb) {
+              write_glb(temp / "morph.glb", animation);
+              written.push_back("morph.glb");
+            } else {
+              const RasterView view = fit_view(animation.frames);
+              std::vector<Colour> face_colour;
+              for (int g : animation.face_group) face_colour.push_back(group_colours.at(g));
+              for (int i = 0; i < frames; ++i) {
+                check_cancelled();
+                std::snprintf(name, sizeof name, "frame_%04d.png", i);
+                write_png_atomically(temp / name, rasterize(triangles, positions[i], face_colour, 960, 720, view));
+                written.push_back(name);
+                progress.fraction = 0.5f + 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
+              }
+            }
+          }
+          check_cancelled();
+          for (const auto& n : written) fs::rename(temp / n, folder / n);
+          fs::remove_all(temp, ec);
+        } catch (...) {
+          fs::remove_all(temp, ec);
+          for (const auto& n : written) fs::remove(folder / n, ec);
+          throw;
+        }
+        const std::string result = cat("Exported ", written.size(), written.size() == 1 ? " file" : " files", " (",
+                                       export_format_name(format), ") to ", folder.string());
+        return [this, result, generation] {
+          if (generation != generation_) return;
+          exporting_ = false;
+          export_result_ = result;
+        };
+      },
+      [this, generation = generation_, error = ctx.error](const std::string& message) {
+        if (generation != generation_) return;
+        exporting_ = false;
+        export_result_ = message;
+        error(cat("Export failed: ", message));
+      });
+}
+
+void FrameView::cancel_export(FrameContext& ctx) {
+  if (!exporting_) return;
+  // A newer job of the export channel supersedes the running one, which stops at its next frame.
+  ctx.worker->submit(
+      "frame-export", "Cancelling the export",
+      [this, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        return [this, generation] {
+          if (generation != generation_) return;
+          exporting_ = false;
+          export_result_ = "Export cancelled; no files were written";
+        };
+      },
+      [](const std::string&) {});
+}
+
+// ---- UI ----
+
+void FrameView::frame_camera() {
+  if (!meta_) return;
+  const MetaMesh& m = meta_->stage.result.meta;
+  std::vector<glm::dvec3> points;
+  points.reserve(m.n_vertices() * 2);
+  for (const auto& p : m.source_position) points.push_back(to_glm(p));
+  for (const auto& p : m.target_position) points.push_back(to_glm(p));
+  const glm::vec2 size = viewport_.size();
+  camera_.reset_orientation();
+  camera_.frame(points, std::max(size.x, 1.0f) / std::max(size.y, 1.0f));
+}
+
+void FrameView::draw(FrameContext& ctx, const Rect& area, const ComponentColours& colours) {
+  doc_ = ctx.doc;
+  colours_ = colours;
+  const double dt = last_time_ < 0 ? 0.0 : std::clamp(ctx.time - last_time_, 0.0, 0.25);
+  last_time_ = ctx.time;
+  advance(dt);
+  sync(ctx);
+
+  const float scale = ctx.ui_scale;
+  const float panel_width = std::round(std::min(320 * scale, area.size().x * 0.4f));
+  const float timeline_height = std::round(ImGui::GetFrameHeightWithSpacing() * 2 + 16 * scale);
+  const Rect panel{area.min, {area.min.x + panel_width, area.max.y}};
+  const Rect timeline{{panel.max.x, area.max.y - timeline_height}, area.max};
+  viewport_ = Rect{{panel.max.x, area.min.y}, {area.max.x, timeline.min.y}};
+  draw_viewport(ctx);
+  draw_panel(ctx, panel);
+  draw_timeline(ctx, timeline);
+
+  const ImGuiIO& io = ImGui::GetIO();
+  if (ctx.doc && !io.WantTextInput && !ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId) && !io.KeyCtrl) {
+    if (ImGui::IsKeyPressed(' ', false)) set_playing(!playback_.playing);
+    if (ImGui::IsKeyPressed(key::kLeft)) go_to_frame(frame() - 1);
+    if (ImGui::IsKeyPressed(key::kRight)) go_to_frame(frame() + 1);
+    if (ImGui::IsKeyPressed(key::kHome, false)) set_time(0);
+    if (ImGui::IsKeyPressed(key::kEnd, false)) set_time(1);
+    if (ImGui::IsKeyPressed('F', false)) frame_camera();
+  }
+}
+
+void FrameView::draw_viewport(FrameContext& ctx) {
+  const glm::vec2 size = viewport_.size();
+  if (size.x < 4 || size.y < 4) return;
+  if (frame_pending_) {
+    frame_camera();
+    frame_pending_ = false;
+  }
+  ImGui::SetNextWindowPos(ImVec2(viewport_.min.x, viewport_.min.y));
+  ImGui::SetNextWindowSize(ImVec2(size.x, size.y));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0);
+  ImGui::Begin("##frame-viewport", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoFocusOnAppearing);
+  ImGui::PopStyleVar(2);
+  ImGui::InvisibleButton("##canvas", ImVec2(size.x, size.y),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  probe(ctx, "frame/viewport");
+  const ImGuiIO& io = ImGui::GetIO();
+  const glm::dvec2 local = glm::dvec2(io.MousePos.x, io.MousePos.y) - glm::dvec2(viewport_.min);
+  const glm::dvec2 vp(std::max(size.x, 1.0f), std::max(size.y, 1.0f));
+  if (ImGui::IsItemActivated()) {
+    button_ = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
+    last_ = local;
+  }
+  if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
+    if (button_ == 2 || (button_ == 1 && io.KeyShift))
+      camera_.pan(local - last_, vp);
+    else
+      camera_.rotate(last_, local, vp);
+    last_ = local;
+  }
+  if (ImGui::IsItemDeactivated()) button_ = -1;
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
+
+  // Header and state of the computation.
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float scale = ctx.ui_scale;
+  std::string header = "Frame view";
+  if (eval_)
+    header += cat("  |  ", method_name(eval_->settings.method),
+                  eval_->settings.method == InterpolationMethod::kSkeleton
+                      ? cat(", ", binding_name(eval_->settings.binding), " binding, blend ",
+                            blend_name(eval_->settings.blend))
+                      : std::string(),
+                  cat("  |  t = ", std::round(playback_.t * 1000) / 1000, ", frame ", frame(), " of ",
+                      std::max(2, playback_.frames) - 1));
+  const ImVec2 origin(viewport_.min.x, viewport_.min.y);
+  const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
+  const ImVec2 pad(8 * scale, 5 * scale);
+  draw->AddRectFilled(ImVec2(origin.x + pad.x * 0.5f, origin.y + pad.y * 0.5f),
+                      ImVec2(origin.x + pad.x * 1.5f + text_size.x, origin.y + pad.y * 1.5f + text_size.y),
+                      IM_COL32(20, 22, 26, 170), 4 * scale);
+  draw->AddText(ImVec2(origin.x + pad.x, origin.y + pad.y), IM_COL32(230, 232, 236, 255), header.c_str());
+  std::string centre;
+  if (!ctx.doc)
+    centre = "Open a project to see its morph";
+  else if (meta_computing_)
+    centre = "Computing the meta-mesh...";
+  else if (!error_.empty())
+    centre = "The morph cannot be shown (see the status bar)";
+  else if (!shown_)
+    centre = "Preparing the frames...";
+  if (!centre.empty()) {
+    const ImVec2 sz = ImGui::CalcTextSize(centre.c_str());
+    draw->AddText(ImVec2(origin.x + (size.x - sz.x) / 2, origin.y + (size.y - sz.y) / 2), IM_COL32(200, 204, 210, 255),
+                  centre.c_str());
+  }
+  ImGui::End();
+}
+
+void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
+  ImGui::SetNextWindowPos(ImVec2(rect.min.x, rect.min.y));
+  ImGui::SetNextWindowSize(ImVec2(rect.size().x, rect.size().y));
+  ImGui::Begin("Frame##panel", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const bool ready = ctx.doc && settings_valid_;
+  ImGui::BeginDisabled(!ready);
+
+  section("Method");
+  InterpolationSettings s = project_settings_;
+  const bool linear = s.method == InterpolationMethod::kLinear;
+  if (ImGui::RadioButton("Linear", ready && linear)) {
+    s.method = InterpolationMethod::kLinear;
+    set_method(ctx, s);
+  }
+  probe(ctx, "frame/method/linear");
+  if (ImGui::RadioButton("Skeleton, single binding", ready && !linear && s.binding == BindingKind::kSingle)) {
+    s.method = InterpolationMethod::kSkeleton;
+    s.binding = BindingKind::kSingle;
+    set_method(ctx, s);
+  }
+  probe(ctx, "frame/method/single");
+  if (ImGui::RadioButton("Skeleton, double binding", ready && !linear && s.binding == BindingKind::kDouble)) {
+    s.method = InterpolationMethod::kSkeleton;
+    s.binding = BindingKind::kDouble;
+    set_method(ctx, s);
+  }
+  probe(ctx, "frame/method/double");
+  ImGui::BeginDisabled(linear);
+  bool blend = s.blend != BlendMode::kNone;
+  if (ImGui::Checkbox("Blend at component boundaries", &blend)) {
+    s = project_settings_;
+    s.blend = blend ? BlendMode::kDistance : BlendMode::kNone;
+    set_method(ctx, s);
+  }
+  probe(ctx, "frame/blend");
+  if (blend && ImGui::RadioButton("by distance", s.blend == BlendMode::kDistance)) {
+    s = project_settings_;
+    s.blend = BlendMode::kDistance;
+    set_method(ctx, s);
+  }
+  if (blend) ImGui::SameLine();
+  if (blend && ImGui::RadioButton("by edges (topology)", s.blend == BlendMode::kTopology)) {
+    s = project_settings_;
+    s.blend = BlendMode::kTopology;
+    set_method(ctx, s);
+  }
+  ImGui::EndDisabled();
+
+  section("Show");
+  if (ImGui::RadioButton("Mesh", show_ == FrameShow::kMesh)) show_ = FrameShow::kMesh;
+  probe(ctx, "frame/show/mesh");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Skeleton", show_ == FrameShow::kSkeleton)) show_ = FrameShow::kSkeleton;
+  probe(ctx, "frame/show/skeleton");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Both", show_ == FrameShow::kBoth)) show_ = FrameShow::kBoth;
+  probe(ctx, "frame/show/both");
+
+  section("Quality over t");
+  const QualityCurves& q = quality();
+  if (q.empty()) {
+    ImGui::TextDisabled(eval_computing_ || meta_computing_ ? "Sampling..." : "No samples yet");
+  } else {
+    const float width = ImGui::GetContentRegionAvail().x;
+    const float height = 42 * ctx.ui_scale;
+    const int at = std::clamp(static_cast<int>(std::lround(playback_.t * (kQualitySamples - 1))), 0,
+                              static_cast<int>(q.t.size()) - 1);
+    auto plot = [&](const char* id, const char* label, const std::vector<float>& values, const char* format) {
+      const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+      const float pad = std::max((*hi - *lo) * 0.08f, std::abs(*hi) * 1e-4f + 1e-9f);
+      char overlay[96];
+      std::snprintf(overlay, sizeof overlay, format, values[at]);
+      ImGui::TextUnformatted(label);
+      ImGui::PlotLines(id, values.data(), static_cast<int>(values.size()), 0, overlay, *lo - pad, *hi + pad,
+                       ImVec2(width, height));
+      probe(ctx, cat("frame/plot/", id + 2));
+      // The current time as a vertical line.
+      const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+      const float x = a.x + static_cast<float>(playback_.t) * (b.x - a.x);
+      ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 200, 80, 200), 1.5f);
+      if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::Text("%s from %.4g to %.4g", label, *lo, *hi);
+        ImGui::EndTooltip();
+      }
+    };
+    plot("##volume", "Volume", q.volume, "%.4g");
+    plot("##area", "Area", q.area, "%.4g");
+    plot("##edges", "Edge-length deviation (mean)", q.mean_edge_deviation, "%.3g");
+    plot("##flips", "Normal flips between samples", q.normal_flips, "%.0f");
+  }
+  ImGui::EndDisabled();
+
+  section("Export");
+  ImGui::BeginDisabled(!eval_ || exporting_);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::BeginCombo("##format", export_format_name(export_format_))) {
+    for (ExportFormat f : {ExportFormat::kObj, ExportFormat::kGlb, ExportFormat::kPng})
+      if (ImGui::Selectable(export_format_name(f), f == export_format_)) export_format_ = f;
+    ImGui::EndCombo();
+  }
+  ImGui::TextUnformatted("Folder");
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputText("##folder", &export_folder_);
+  probe(ctx, "frame/export/folder");
+  ImGui::TextDisabled("%d frames (the frame count below the view)", std::max(2, playback_.frames));
+  if (ImGui::Button("Export")) start_export(ctx, export_format_, export_folder_);
+  probe(ctx, "frame/export");
+  ImGui::EndDisabled();
+  if (exporting_) {
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) cancel_export(ctx);
+    probe(ctx, "frame/export/cancel");
+  }
+  if (!export_result_.empty()) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("%s", export_result_.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  if (eval_ && !eval_->evaluator->warnings().empty()) {
+    section("Warnings");
+    ImGui::PushTextWrapPos(0);
+    for (const auto& w : eval_->evaluator->warnings()) ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::End();
+}
+
+void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
+  ImGui::SetNextWindowPos(ImVec2(rect.min.x, rect.min.y));
+  ImGui::SetNextWindowSize(ImVec2(rect.size().x, rect.size().y));
+  ImGui::Begin("##timeline", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const float scale = ctx.ui_scale;
+  Playback& p = playback_;
+  const int n = std::max(2, p.frames);
+  ImGui::BeginDisabled(!eval_);
+  if (ImGui::Button(p.playing ? "Pause" : "Play", ImVec2(64 * scale, 0))) set_playing(!p.playing);
+  probe(ctx, "frame/play");
+  ImGui::SameLine();
+  // The timeline: t in [0, 1], keyframes marked below the slider.
+  const float room = ImGui::GetContentRegionAvail().x;
+  ImGui::SetNextItemWidth(room);
+  float t = static_cast<float>(p.t);
+  char label[64];
+  std::snprintf(label, sizeof label, "t = %.3f   frame %d / %d", p.t, frame(), n - 1);
+  if (ImGui::SliderFloat("##t", &t, 0.0f, 1.0f, label, ImGuiSliderFlags_AlwaysClamp)) {
+    p.playing = false;
+    set_time(t);
+  }
+  probe(ctx, "frame/timeline");
+  {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    const float grab = ImGui::GetStyle().GrabMinSize * 0.5f + ImGui::GetStyle().FramePadding.y;
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    for (double f : marks_) {
+      const float x = a.x + grab + static_cast<float>(f) * (b.x - a.x - 2 * grab);
+      draw->AddTriangleFilled(ImVec2(x, b.y - 6 * scale), ImVec2(x - 5 * scale, b.y + 3 * scale),
+                              ImVec2(x + 5 * scale, b.y + 3 * scale), IM_COL32(255, 190, 60, 255));
+      if (ImGui::IsMouseHoveringRect(ImVec2(x - 5 * scale, a.y), ImVec2(x + 5 * scale, b.y + 3 * scale))) {
+        ImGui::BeginTooltip();
+        ImGui::Text("Keyframe at frame %.3f", f);
+        ImGui::EndTooltip();
+      }
+    }
+  }
+  // Second row: go to frame, frame count, speed, loop / ping-pong.
+  // "Go to frame" (the thesis's pop-up): shows the current frame unless it is being typed into.
+  ImGui::SetNextItemWidth(90 * scale);
+  if (!goto_editing_) goto_field_ = frame();
+  if (ImGui::InputInt("Go to frame", &goto_field_, 0, 0, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    p.playing = false;
+    go_to_frame(goto_field_);
+  }
+  goto_editing_ = ImGui::IsItemActive();
+  probe(ctx, "frame/goto");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90 * scale);
+  int frames = n;
+  if (ImGui::InputInt("Frames", &frames, 1, 10)) p.frames = std::clamp(frames, 2, 10000);
+  probe(ctx, "frame/count");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110 * scale);
+  ImGui::SliderFloat("Speed", &p.speed, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic);
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &p.loop);
+  probe(ctx, "frame/loop");
+  ImGui::SameLine();
+  ImGui::Checkbox("Ping-pong", &p.ping_pong);
+  probe(ctx, "frame/pingpong");
+  ImGui::EndDisabled();
+  ImGui::End();
+}
+
+void FrameView::render(Renderer& renderer, float pixel_scale) {
+  const glm::vec2 size = viewport_.size();
+  const PixelRect rect{static_cast<int>(std::lround(viewport_.min.x * pixel_scale)),
+                       static_cast<int>(std::lround(viewport_.min.y * pixel_scale)),
+                       static_cast<int>(std::lround(size.x * pixel_scale)),
+                       static_cast<int>(std::lround(size.y * pixel_scale))};
+  if (rect.empty()) return;
+  Gpu& g = *gpu_;
+  std::vector<Overlay> overlays;
+  const MeshGpu* mesh = nullptr;
+  if (meta_ && shown_ && eval_ && shown_->positions.size() == meta_->display.n_vertices()) {
+    if (g.uploaded != shown_.get()) {
+      TriMesh& display = meta_->display;
+      for (auto v : display.vertices()) {
+        const Eigen::Vector3d& p = shown_->positions[v.idx()];
+        display.set_point(v, OpenMesh::Vec3d(p.x(), p.y(), p.z()));
+      }
+      g.mesh.upload_geometry(display);
+      g.bones.upload(shown_->bones);
+      g.joints.upload(shown_->joints);
+      g.uploaded = shown_.get();
+    }
+    const auto& nodes = meta_->stage.global.common.nodes;
+    if (g.slots_for != meta_.get()) {
+      g.mesh.upload_face_slots(meta_->stage.result.meta.face_component);
+      g.slots_for = meta_.get();
+    }
+    std::vector<glm::vec4> styles;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      glm::vec3 c = palette_colour(static_cast<int>(i));
+      if (!nodes[i].source.empty()) {
+        if (auto it = colours_.colour[0].find(nodes[i].source[0]); it != colours_.colour[0].end()) c = it->second;
+      } else if (!nodes[i].target.empty()) {
+        if (auto it = colours_.colour[1].find(nodes[i].target[0]); it != colours_.colour[1].end()) c = it->second;
+      }
+      const int flags = nodes[i].null() ? MeshGpu::kNull : 0;
+      styles.emplace_back(c, static_cast<float>(flags));
+    }
+    g.mesh.upload_styles(styles);
+    if (show_ != FrameShow::kSkeleton) mesh = &g.mesh;
+    if (show_ != FrameShow::kMesh) {
+      overlays.push_back({&g.bones, false, kBoneColour, 4.0f * pixel_scale, 1.0f});
+      overlays.push_back({&g.joints, true, kJointColour, 8.0f * pixel_scale, 1.0f});
+    }
+  }
+  renderer.draw_viewport(rect, camera_, mesh, SurfaceStyle{}, pixel_scale, overlays);
+}
+
+}  // namespace mm::gui

@@ -1,0 +1,160 @@
+// The frame view (thesis 6.1, Fig 6.3): the morph at time t, played or scrubbed on a timeline with
+// the keyframes marked, by the project's interpolation method (linear, or skeleton-guided with single
+// or double binding, with or without blending), the meta-skeleton's bones over or instead of the
+// mesh, quality plots over t, and the export of the morph (OBJ sequence, glb, PNG frames).
+//
+// Everything heavy runs on the worker: the meta-mesh (compute_morph) of a snapshot of the document,
+// once per change of what it depends on; the frame evaluator and the quality samples, once per
+// change of the interpolation sections (bones, keyframes, settings); and each frame shown. The view
+// shows the last finished frame meanwhile. Changes to the method go through
+// SetInterpolationSettingsCommand, so they are undone and saved like every other change.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/interp/settings.h"
+#include "core/param/meta_mesh.h"
+#include "core/project/document.h"
+#include "gui/camera.h"
+#include "gui/colours.h"
+#include "gui/frame.h"
+
+namespace mm::gui {
+
+enum class FrameShow { kMesh, kSkeleton, kBoth };
+enum class ExportFormat { kObj, kGlb, kPng };
+const char* export_format_name(ExportFormat f);
+
+struct Playback {
+  double t = 0;          // time of the animation in [0, 1]
+  bool playing = false;
+  bool loop = true;       // at the end: start again (or turn round with ping-pong); else stop
+  bool ping_pong = false;
+  int direction = 1;      // +1 forwards, -1 backwards (ping-pong)
+  float speed = 1;        // x the nominal rate
+  int frames = 61;        // frame count: frame i is at t = i / (frames - 1)
+  double fps = 30;        // nominal rate: frames per second at speed 1
+};
+
+// Quality of the current method sampled over t (issue 10, "Quality read-outs").
+struct QualityCurves {
+  std::vector<float> t, volume, area, mean_edge_deviation, max_edge_deviation, normal_flips;
+  bool empty() const { return t.empty(); }
+};
+
+class FrameView {
+ public:
+  FrameView();
+  ~FrameView();
+  FrameView(const FrameView&) = delete;
+  FrameView& operator=(const FrameView&) = delete;
+
+  // A new document is shown (or none): drops the meta-mesh, the frames and the GPU data.
+  void document_replaced(const Document* doc);
+
+  // Builds the view's UI inside `area` (logical pixels), handles its input and advances playback.
+  // `colours` are the object view's component colours (meta-components take their source's).
+  void draw(FrameContext& ctx, const Rect& area, const ComponentColours& colours);
+  // Draws the viewport's 3D content into the renderer's frame (after draw, before the UI).
+  void render(Renderer& renderer, float pixel_scale);
+
+  // ---- State, for the App, tests and documentation ----
+  Playback& playback() { return playback_; }
+  const Playback& playback() const { return playback_; }
+  void set_time(double t);
+  void go_to_frame(int frame);
+  int frame() const;  // the frame nearest to t
+  void set_playing(bool on);
+  // Playing: the App keeps stepping frames.
+  bool animating() const { return playback_.playing; }
+  FrameShow show() const { return show_; }
+  void set_show(FrameShow s) { show_ = s; }
+
+  // The meta-mesh of the current document is known (not being computed, no error).
+  bool meta_ready() const;
+  const MetaMesh* meta() const;
+  const std::vector<std::string>& node_names() const;
+  // The message of the last failed stage ("" if none).
+  const std::string& error() const { return error_; }
+  // The frame shown: the time it was evaluated at (nothing before the first) and the positions of the
+  // meta-vertices then.
+  std::optional<double> shown_time() const;
+  const std::vector<Eigen::Vector3d>& shown_positions() const;
+  // The interpolation settings the frames are evaluated with (those of the project when ready).
+  std::optional<InterpolationSettings> evaluated_settings() const;
+  const QualityCurves& quality() const;
+  // Keyframe frames of the project (bone and vertex keyframes), for the timeline.
+  const std::vector<double>& keyframe_marks() const { return marks_; }
+
+  ArcballCamera& camera() { return camera_; }
+  const Rect& viewport_rect() const { return viewport_; }
+
+  // Export (on the worker): `frames` frames of the current method into `folder` as an OBJ sequence
+  // (frame_0000.obj ...), one morph.glb, or PNG frames (frame_0000.png ...). The files appear
+  // together at the end; a failed or cancelled export leaves none.
+  void start_export(FrameContext& ctx, ExportFormat format, const std::filesystem::path& folder);
+  void cancel_export(FrameContext& ctx);
+  bool exporting() const { return exporting_; }
+  const std::string& export_result() const { return export_result_; }
+  ExportFormat& export_format() { return export_format_; }
+  std::string& export_folder() { return export_folder_; }
+
+ private:
+  struct MetaData;
+  struct EvalData;
+  struct FrameResult;
+  struct Gpu;
+  void sync(FrameContext& ctx);
+  void request_meta(FrameContext& ctx, const std::string& key);
+  void request_evaluator(FrameContext& ctx);
+  void request_frame(FrameContext& ctx);
+  void advance(double dt);
+  void set_method(FrameContext& ctx, const InterpolationSettings& settings);
+  void draw_viewport(FrameContext& ctx);
+  void draw_panel(FrameContext& ctx, const Rect& rect);
+  void draw_timeline(FrameContext& ctx, const Rect& rect);
+  void frame_camera();
+
+  const Document* doc_ = nullptr;
+  std::uint64_t generation_ = 0;  // bumped by document_replaced: results for older documents are dropped
+  std::uint64_t revision_ = ~std::uint64_t{0};
+  std::string meta_key_;          // what the meta-mesh requested last depends on
+  bool meta_computing_ = false, eval_computing_ = false;
+  std::uint64_t eval_revision_ = ~std::uint64_t{0};  // document revision the evaluator was requested for
+  std::shared_ptr<MetaData> meta_;
+  std::shared_ptr<EvalData> eval_;
+  std::shared_ptr<const FrameResult> shown_;
+  std::optional<double> requested_t_;
+  std::string error_;
+  std::vector<double> marks_;
+  InterpolationSettings project_settings_;
+  bool settings_valid_ = false;
+
+  Playback playback_;
+  FrameShow show_ = FrameShow::kBoth;
+  ComponentColours colours_;
+  double last_time_ = -1;
+  int goto_field_ = 0;
+  bool goto_editing_ = false;
+
+  ArcballCamera camera_;
+  Rect viewport_;
+  bool frame_pending_ = false;
+  std::unique_ptr<Gpu> gpu_;
+  // Viewport gesture.
+  int button_ = -1;
+  glm::dvec2 last_{0};
+
+  ExportFormat export_format_ = ExportFormat::kObj;
+  std::string export_folder_;
+  bool exporting_ = false;
+  std::string export_result_;
+};
+
+}  // namespace mm::gui

@@ -1,0 +1,226 @@
+// The frame view (thesis 6.1, Fig 6.3; issue 10) on the T-U demo, driven as a user would: enter the
+// view, wait for the meta-mesh, scrub, play, switch the method (a command, undone), export.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "core/interp/frames.h"
+#include "core/interp/stage.h"
+#include "core/project/gltf_export.h"
+#include "core/project/morph.h"
+#include "gui/frame_view.h"
+#include "tests/gui/gui_driver.h"
+
+namespace mm::gui::test {
+namespace {
+
+// Steps until the frame view shows the frame at its current time, evaluated with `method` if given
+// (the meta-mesh, the evaluator and each frame are computed on the worker).
+void wait_for_frame(Driver& d, std::optional<InterpolationMethod> method = std::nullopt) {
+  FrameView& v = d.app().frame_view();
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(240)) {
+    d.frames(1);
+    ASSERT_TRUE(v.error().empty()) << v.error();
+    const bool settled = v.shown_time() && *v.shown_time() == v.playback().t &&
+                         (!method || (v.evaluated_settings() && v.evaluated_settings()->method == *method));
+    if (settled && !d.app().busy()) {
+      d.frames(2);
+      return;
+    }
+  }
+  FAIL() << "the frame view did not show a frame: " << d.app().status();
+}
+
+// Pixels of the frame view's viewport that differ between two screenshots.
+int changed_pixels(const Image& a, const Image& b, const Rect& r, float scale) {
+  int changed = 0;
+  for (int y = static_cast<int>(r.min.y * scale); y < static_cast<int>(r.max.y * scale) && y < a.height; y += 2)
+    for (int x = static_cast<int>(r.min.x * scale); x < static_cast<int>(r.max.x * scale) && x < a.width; x += 2) {
+      const size_t i = (static_cast<size_t>(y) * a.width + x) * 4;
+      int diff = 0;
+      for (int c = 0; c < 3; ++c) diff += std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c]));
+      if (diff > 30) ++changed;
+    }
+  return changed;
+}
+
+double max_distance(const std::vector<Eigen::Vector3d>& a, std::span<const Eigen::Vector3d> b) {
+  double m = 0;
+  for (size_t i = 0; i < a.size(); ++i) m = std::max(m, (a[i] - b[i]).norm());
+  return m;
+}
+
+TEST(FrameView, TUShowsTheMorphAtTheScrubbedTime) {
+  Driver d("frame-view-tu");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  wait_for_frame(d);
+  FrameView& v = d.app().frame_view();
+  ASSERT_TRUE(v.meta_ready());
+  const MetaMesh& meta = *v.meta();
+  ASSERT_EQ(v.shown_positions().size(), meta.n_vertices());
+  // t = 0 is the source surface exactly.
+  EXPECT_EQ(max_distance(v.shown_positions(), meta.source_position), 0.0);
+  EXPECT_TRUE(d.has_widget("frame/timeline"));
+  EXPECT_TRUE(d.frame_has_content());
+  const Image at0 = d.app().screenshot();
+
+  v.set_time(0.5);
+  wait_for_frame(d);
+  ASSERT_EQ(*v.shown_time(), 0.5);
+  // The same positions as the CLI's frames at 0.5 (the project's method: skeleton-guided).
+  Document doc = Document::open(asset("T-U.mmproj"));
+  const MorphStage stage = compute_morph(doc);
+  ASSERT_EQ(stage.result.meta.n_vertices(), meta.n_vertices());
+  MorphFrames frames = MorphFrames::of(doc, stage.global, stage.result.meta, interpolation_settings(doc.project()));
+  EXPECT_LT(max_distance(v.shown_positions(), frames.positions(0.5)), 1e-9);
+  EXPECT_GT(max_distance(v.shown_positions(), meta.source_position), 0.1);
+  // And the frame drawn is another one.
+  const Image at05 = d.app().screenshot();
+  EXPECT_GT(changed_pixels(at0, at05, v.viewport_rect(), d.app().pixel_scale()), 500);
+
+  // Quality samples over t for the current method.
+  const QualityCurves& q = v.quality();
+  ASSERT_EQ(q.t.size(), 32u);
+  EXPECT_GT(q.area.front(), 0);
+  EXPECT_GT(q.volume.front(), 0);
+  EXPECT_TRUE(d.has_widget("frame/plot/volume"));
+
+  // "Go to frame": 61 frames by default, frame 15 is t = 0.25.
+  d.click_widget("frame/goto");
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("15");
+  d.key(key::kEnter);
+  d.frames(2);
+  EXPECT_DOUBLE_EQ(v.playback().t, 0.25);
+  EXPECT_EQ(v.frame(), 15);
+}
+
+TEST(FrameView, PlayAdvancesTimeLoopsAndPingPongs) {
+  Driver d("frame-view-play");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  wait_for_frame(d);
+  FrameView& v = d.app().frame_view();
+  d.click_widget("frame/play");
+  EXPECT_TRUE(v.playback().playing);
+  d.frames(30);  // half a second of the fixed clock: 15 frames at 30 fps over 60 frames = t 0.25
+  EXPECT_GT(v.playback().t, 0.2);
+  EXPECT_LT(v.playback().t, 0.3);
+  d.click_widget("frame/play");  // pause
+  EXPECT_FALSE(v.playback().playing);
+  const double paused = v.playback().t;
+  d.frames(10);
+  EXPECT_EQ(v.playback().t, paused);
+  wait_for_frame(d);
+  EXPECT_EQ(*v.shown_time(), paused);
+
+  // Loop: past the end it starts again; ping-pong: it turns round.
+  v.set_time(0.98);
+  v.set_playing(true);
+  d.frames(10);
+  EXPECT_LT(v.playback().t, 0.5);
+  v.playback().ping_pong = true;
+  v.set_time(0.98);
+  d.frames(10);
+  EXPECT_EQ(v.playback().direction, -1);
+  EXPECT_LT(v.playback().t, 0.98);
+  EXPECT_GT(v.playback().t, 0.9);
+  // Without loop it stops at the end.
+  v.playback().loop = false;
+  v.playback().ping_pong = false;
+  v.set_time(0.98);
+  d.frames(10);
+  EXPECT_FALSE(v.playback().playing);
+  EXPECT_EQ(v.playback().t, 1.0);
+}
+
+TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
+  Driver d("frame-view-method");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  const std::vector<Eigen::Vector3d> skeleton = v.shown_positions();
+  const InterpolationSettings before = interpolation_settings(d.doc().project());
+  ASSERT_EQ(before.binding, BindingKind::kDouble);
+  ASSERT_NE(before.blend, BlendMode::kNone);
+  const size_t commands = d.app().command_log().size();
+
+  d.click_widget("frame/method/linear");
+  ASSERT_EQ(d.app().command_log().size(), commands + 1);
+  EXPECT_EQ(d.app().command_log().back().name, "Change the interpolation settings");
+  EXPECT_EQ(interpolation_settings(d.doc().project()).method, InterpolationMethod::kLinear);
+  wait_for_frame(d, InterpolationMethod::kLinear);
+  // Linear: halfway between the source and target positions of every meta-vertex.
+  const MetaMesh& meta = *v.meta();
+  double worst = 0;
+  for (size_t i = 0; i < meta.n_vertices(); ++i)
+    worst = std::max(worst, (v.shown_positions()[i] - 0.5 * (meta.source_position[i] + meta.target_position[i])).norm());
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(max_distance(v.shown_positions(), skeleton), 1e-3);
+
+  // Single binding, then blending off, each a command.
+  d.click_widget("frame/method/single");
+  EXPECT_EQ(interpolation_settings(d.doc().project()).binding, BindingKind::kSingle);
+  EXPECT_EQ(interpolation_settings(d.doc().project()).method, InterpolationMethod::kSkeleton);
+  d.click_widget("frame/blend");
+  EXPECT_EQ(interpolation_settings(d.doc().project()).blend, BlendMode::kNone);
+  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  EXPECT_EQ(v.evaluated_settings()->blend, BlendMode::kNone);
+
+  // Undo three times: the project's settings as they were, and the frame with them.
+  for (int i = 0; i < 3; ++i) d.key('Z', Modifiers{.ctrl = true});
+  d.frames(2);
+  const InterpolationSettings s = interpolation_settings(d.doc().project());
+  EXPECT_EQ(s, before);
+  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  EXPECT_EQ(*v.evaluated_settings(), s);
+  EXPECT_LT(max_distance(v.shown_positions(), skeleton), 1e-9);
+}
+
+TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
+  Driver d("frame-view-export");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  wait_for_frame(d);
+  const Image both = d.app().screenshot();
+  d.click_widget("frame/show/skeleton");
+  EXPECT_EQ(v.show(), FrameShow::kSkeleton);
+  d.frames(2);
+  EXPECT_GT(changed_pixels(both, d.app().screenshot(), v.viewport_rect(), d.app().pixel_scale()), 500);
+  d.click_widget("frame/show/both");
+
+  v.playback().frames = 5;
+  for (ExportFormat format : {ExportFormat::kObj, ExportFormat::kGlb}) {
+    const auto out = d.dir() / (format == ExportFormat::kObj ? "obj" : "glb");
+    v.export_format() = format;
+    v.export_folder() = out.string();
+    d.click_widget("frame/export");
+    d.idle();
+    EXPECT_FALSE(v.exporting());
+    EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(out)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    if (format == ExportFormat::kObj) {
+      EXPECT_EQ(names, (std::vector<std::string>{"frame_0000.obj", "frame_0001.obj", "frame_0002.obj",
+                                                 "frame_0003.obj", "frame_0004.obj"}));
+    } else {
+      ASSERT_EQ(names, std::vector<std::string>{"morph.glb"});
+      const GlbContents glb = read_glb(out / "morph.glb");
+      EXPECT_EQ(glb.morph_targets, 4);
+      ASSERT_EQ(glb.animation.frames.size(), 5u);
+      ASSERT_EQ(glb.animation.n_vertices(), v.meta()->n_vertices());
+      // Frame 2 of 5 is t = 0.5, the frame shown (float precision).
+      EXPECT_LT(max_distance(v.shown_positions(), glb.animation.frames[2]), 1e-4);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mm::gui::test
