@@ -17,6 +17,10 @@ cmake --build --preset release -j "$jobs"
 echo "== tests (Release; GUI tests under Xvfb) =="
 xvfb-run -a -s "-screen 0 1600x1000x24" ctest --preset release -j "$jobs"
 
+# build-asan/ used to be a gcc build; the compiler of a build folder cannot change.
+if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' build-asan/CMakeCache.txt; then
+  rm -rf build-asan
+fi
 if [ "${METAMORPH_SKIP_ASAN:-0}" != 1 ]; then
   echo "== tests (AddressSanitizer + UBSan: core and CLI) =="
   cmake --preset asan >/dev/null

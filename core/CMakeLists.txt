@@ -6,6 +6,9 @@ target_include_directories(metamorph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(metamorph_core
   PUBLIC OpenMeshCore Eigen3::Eigen nlohmann_json::nlohmann_json metamorph::options Threads::Threads
   PRIVATE tinyobjloader::tinyobjloader_double)
+# glTF export (core/project/gltf_export.cpp) and PNG frames (core/project/frame_image.cpp).
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(metamorph_core PRIVATE TinyGLTF::TinyGLTF stb)
 # OpenMesh checks property names by string on every access without NDEBUG (MEASURED.md): keep it
 # defined for Release builds only, which CMake does by default.
 target_compile_definitions(metamorph_core PUBLIC _USE_MATH_DEFINES)

@@ -1,23 +1,53 @@
-// metamorph-cli morph PROJECT --frames N --out DIR: the morph as an OBJ sequence (meta-components as
-// groups) and report.json (issue 6). Nothing is written unless every stage succeeded, and a
-// failure while writing removes the frames written so far.
+// metamorph-cli morph PROJECT --frames N --out DIR [--format obj|glb|png] [--method skeleton|linear]
+// [--binding single|double] [--blend topology|distance|none]: the morph, by the project's
+// interpolation settings (skeleton-guided by default, thesis 5.4) or the options that override them,
+// as an OBJ sequence (meta-components as groups), as one glTF binary DIR/morph.glb with the frames as morph
+// targets and a weights animation (core/project/gltf_export.h, issue 10), or as PNG frames rendered
+// without a GPU (core/project/frame_image.h); and report.json (issue 6). Nothing is written unless
+// every stage succeeded, and a failure while writing removes the files written so far. report.json
+// adds, under "interpolation", the method used and each frame's volume, area, edge-length deviation
+// and normal flips (core/interp/frames.h, issue 7).
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "app/cli/command.h"
 #include "core/base/error.h"
 #include "core/mesh/load.h"
+#include "core/interp/frames.h"
+#include "core/interp/settings.h"
+#include "core/project/frame_image.h"
+#include "core/project/gltf_export.h"
 #include "core/project/morph.h"
 
 namespace {
 
 struct Options {
-  std::string project, out, method = "linear", mode = "overlay";
+  // method, binding, blend: "" keeps the project's interpolation settings.
+  std::string project, out, method, binding, blend, mode = "overlay", format = "obj", size = "960x720";
   int frames = 30;
+  double duration = 2;  // seconds (glb)
 };
+
+// Distinct colours per meta-component for glb and png (hues by the golden angle).
+mm::Colour group_colour(size_t i) {
+  const double h = std::fmod(0.08 + 0.618033988749895 * static_cast<double>(i), 1.0) * 6;
+  const double s = 0.55, v = 0.85, c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h) % 6) {
+    case 0: r = c, g = x; break;
+    case 1: r = x, g = c; break;
+    case 2: g = c, b = x; break;
+    case 3: g = x, b = c; break;
+    case 4: r = x, b = c; break;
+    default: r = c, b = x; break;
+  }
+  return {float(r + m), float(g + m), float(b + m)};
+}
 
 void progress_bar(const std::string& stage, int done, int total) {
   const int width = 30;
@@ -30,10 +60,19 @@ void progress_bar(const std::string& stage, int done, int total) {
 
 void run(const Options& o) {
   if (o.frames < 2) throw mm::Error("--frames must be at least 2 (frame 0 is the source, the last the target)");
-  if (o.method != "linear")
-    throw mm::Error(mm::cat("unknown --method `", o.method, "`; this build supports: linear"));
+  if (o.format != "obj" && o.format != "glb" && o.format != "png")
+    throw mm::Error(mm::cat("unknown --format `", o.format, "`; use obj (one file per frame), glb (glTF 2.0 binary) or png"));
+  int width = 0, height = 0;
+  if (o.format == "png" && (std::sscanf(o.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
+                            width > 8192 || height > 8192))
+    throw mm::Error(mm::cat("--size `", o.size, "`: expected WxH between 16x16 and 8192x8192, e.g. 960x720"));
+  if (o.format == "glb" && !(o.duration > 0)) throw mm::Error("--duration must be positive (seconds)");
+  // Options are checked before the project is read (the project's own settings after).
+  (void)mm::settings_with_overrides({}, o.method, o.binding, o.blend);
   const auto t0 = std::chrono::steady_clock::now();
   const auto doc = mm::Document::open(o.project);
+  const auto settings = mm::settings_with_overrides(mm::interpolation_settings(doc.project(), o.project), o.method,
+                                                    o.binding, o.blend);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (o.mode != "overlay" && o.mode != "resample")
     throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
@@ -42,6 +81,8 @@ void run(const Options& o) {
   const auto& meta = stage.result.meta;
   const auto check = mm::check_meta_mesh(meta, doc.model(mm::Side::kSource).decomposition.mesh(),
                                          doc.model(mm::Side::kTarget).decomposition.mesh());
+  auto frames = mm::MorphFrames::of(doc, stage.global, meta, settings);
+  const std::string method = mm::method_name(settings.method);
 
   // Frames into a temporary folder beside the output, moved into place at the end.
   const std::filesystem::path out(o.out);
@@ -54,25 +95,62 @@ void run(const Options& o) {
   std::vector<std::string> written;
   try {
     const auto t1 = std::chrono::steady_clock::now();
-    for (int i = 0; i < o.frames; ++i) {
+    if (o.format != "obj") {
+      mm::MorphAnimation animation;
+      for (auto f : meta.mesh.faces()) {
+        std::array<int, 3> t{};
+        int k = 0;
+        for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
+        animation.triangles.push_back(t);
+      }
+      animation.face_group = meta.face_component;
+      animation.group_names = stage.node_names;
+      for (size_t g = 0; g < stage.node_names.size(); ++g) animation.group_colours.push_back(group_colour(g));
+      for (int i = 0; i < o.frames; ++i) {
+        const double f = static_cast<double>(i) / (o.frames - 1);
+        const auto positions = frames.positions(f);
+        animation.frames.emplace_back(positions.begin(), positions.end());
+        animation.times.push_back(o.duration * f);
+      }
+      if (o.format == "glb") {
+        mm::write_glb(temp / "morph.glb", animation);
+        written.push_back("morph.glb");
+        progress_bar("glb", 1, 1);
+      } else {
+        const mm::RasterView view = mm::fit_view(animation.frames);
+        std::vector<mm::Colour> face_colour;
+        for (int g : animation.face_group) face_colour.push_back(animation.group_colours[g]);
+        for (int i = 0; i < o.frames; ++i) {
+          char name[32];
+          std::snprintf(name, sizeof name, "frame_%04d.png", i);
+          mm::write_png_atomically(temp / name, mm::rasterize(animation.triangles, animation.frames[i], face_colour,
+                                                              width, height, view));
+          written.push_back(name);
+          progress_bar("frames", i + 1, o.frames);
+        }
+      }
+    }
+    for (int i = 0; o.format == "obj" && i < o.frames; ++i) {
       const double f = static_cast<double>(i) / (o.frames - 1);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.obj", i);
-      mm::write_obj(temp / name, mm::linear_frame(meta, f), stage.node_names, meta.face_component,
-                    mm::cat("Metamorph frame ", i, " of ", o.frames, " (f = ", f, ", method ", o.method, ")"));
+      mm::write_obj(temp / name, frames.mesh(f), stage.node_names, meta.face_component,
+                    mm::cat("Metamorph frame ", i, " of ", o.frames, " (t = ", f, ", method ", method, ")"));
       written.push_back(name);
       progress_bar("frames", i + 1, o.frames);
     }
     stage.timings.frames = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
     auto report = mm::morph_report(doc, stage, check);
     report["frames"] = o.frames;
-    report["method"] = o.method;
+    report["method"] = method;
+    report["interpolation"] = frames.report();
     report["mode"] = o.mode;
+    report["format"] = o.format;
     mm::write_file_atomically(temp / "report.json", report.dump(2) + "\n");
     written.push_back("report.json");
     for (const auto& name : written) std::filesystem::rename(temp / name, out / name);
     std::filesystem::remove_all(temp);
-    mm::cli::emit(nlohmann::ordered_json({{"frames", o.frames}, {"out", out.string()}, {"report", (out / "report.json").string()}})
+    mm::cli::emit(nlohmann::ordered_json({{"frames", o.frames}, {"format", o.format}, {"out", out.string()}, {"report", (out / "report.json").string()}})
                       .dump(2) +
                   "\n");
   } catch (...) {
@@ -89,11 +167,21 @@ void add_morph_command(CLI::App& app) {
   cmd->add_option("project", o->project, "The project (.mmproj)")->required();
   cmd->add_option("--frames", o->frames, "Number of frames; frame i is at f = i / (N - 1)")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--method", o->method, "Interpolation method")->capture_default_str();
+  cmd->add_option("--method", o->method,
+                  "skeleton: skeleton-guided (thesis 5.4); linear: straight lines between source and target positions.\n"
+                  "Default: the project's interpolation settings (skeleton unless the project says otherwise)");
+  cmd->add_option("--binding", o->binding, "single or double binding of vertices to bones (5.4.2, 5.4.3); default: the project's");
+  cmd->add_option("--blend", o->blend, "topology, distance or none: blending near component boundaries (5.4.4); default: the project's");
   cmd->add_option("--mode", o->mode,
                   "overlay: the exact common refinement of both meshes; resample: the source's connectivity mapped onto the\n"
                   "target, smaller and faster, frame 1 approximating the target (report.json gives the error)")
       ->capture_default_str();
+  cmd->add_option("--format", o->format,
+                  "obj: DIR/frame_0000.obj ...; glb: DIR/morph.glb, a glTF 2.0 binary with the frames as morph targets and a\n"
+                  "weights animation (Blender, three.js); png: DIR/frame_0000.png ... rendered without a GPU")
+      ->capture_default_str();
+  cmd->add_option("--size", o->size, "Image size of png frames, WxH")->capture_default_str();
+  cmd->add_option("--duration", o->duration, "Length of the glb animation in seconds")->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
 

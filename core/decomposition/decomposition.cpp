@@ -372,7 +372,6 @@ void Decomposition::commit(std::vector<ComponentId> labels, std::vector<Componen
     return out;
   };
   const auto before = pairs(connections_);
-  std::vector<char> changed(labels.size());
   for (size_t f = 0; f < labels.size(); ++f) report.faces_moved += labels[f] != labels_[f];
   labels_ = std::move(labels);
   components_ = std::move(components);

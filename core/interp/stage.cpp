@@ -1,5 +1,7 @@
 #include "core/interp/stage.h"
 
+#include <algorithm>
+
 #include "core/base/error.h"
 
 namespace mm {
@@ -21,6 +23,19 @@ SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global) {
   const auto spec = interpolation_spec(doc);
   return SkeletonMorph(meta_skeleton(doc, global, spec.skeleton), spec.keyframes,
                        {spec.settings.translation, spec.settings.rotation});
+}
+
+void bone_frames(const SkeletonMorph& morph, const InterpolationSettings& settings, double t, std::vector<double>& out,
+                 std::vector<std::string>* warnings) {
+  const double f = settings.time_warp(std::clamp(t, 0.0, 1.0));
+  out.assign(morph.bone_count(), f);
+  for (const auto& cw : settings.component_time_warps) {
+    if (auto b = morph.skeleton().find(cw.bone)) {
+      out[*b] = cw.warp(f);
+    } else if (warnings) {
+      warnings->push_back(cat("the time warp of meta-bone ", describe(cw.bone), " is ignored: the correspondence has no such meta-bone"));
+    }
+  }
 }
 
 Skeleton mesh_skeleton(const Document& doc, Side side) {

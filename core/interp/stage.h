@@ -28,6 +28,11 @@ MetaSkeleton meta_skeleton(const Document& doc, const GlobalStage& global, const
 // The skeleton morph with the project's bones, keyframes and settings.
 SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global);
 
+// Each meta-bone's frame at time t: the whole-morph time warp, then the bone's own warp (as
+// FrameEvaluator::bone_frames). Warps naming no meta-bone are reported in `warnings` if given.
+void bone_frames(const SkeletonMorph& morph, const InterpolationSettings& settings, double t, std::vector<double>& out,
+                 std::vector<std::string>* warnings = nullptr);
+
 // The per-mesh skeleton of one side (the object view's bones).
 Skeleton mesh_skeleton(const Document& doc, Side side);
 

@@ -18,6 +18,15 @@ namespace mm::local {
 //  - the pair holds a mixed pair (Fig 4.22), whose slit (docs/local.md) is made by the meta-mesh
 //    stage, not here.
 // The returned input points into `doc`'s meshes: keep `doc` alive while it is used.
+// The project's layout links (Project::layout_links) of the pair become LayoutInput::links, optional
+// (a link made stale by a later change is skipped and reported, never blocking the pipeline).
 LayoutInput to_layout_input(const Document& doc, const PairFeatures& pair);
+
+// Throws mm::Error ("layout link N: ...") unless `link`, added after the project's links, can be
+// honoured by the layout of its component pair with the layouts staying compatible (thesis 4.2.4,
+// the user's layout adjustments): the vertices exist, the pair exists, `from` and `to` are feature
+// vertices of the pair, and the link can be traced through its via vertices on both sides between
+// the same neighbouring sides. For AddLayoutLinkCommand.
+void check_layout_link(const Document& doc, const LayoutLinkSpec& link);
 
 }  // namespace mm::local

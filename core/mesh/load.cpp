@@ -1,6 +1,6 @@
-// Readers: OBJ through tinyobjloader, PLY/STL through OpenMesh IO, ASCII OFF by a reader of our own
-// (OpenMesh's OFF reader loops over the face count of the header without checking the end of the
-// input, so a header claiming 4 billion faces hangs it), all into a polygon soup; then
+// Readers: OBJ through tinyobjloader, STL through OpenMesh IO, OFF (ASCII) and PLY by readers of our
+// own (OpenMesh's OFF and PLY readers trust their input: a header claiming 4 billion faces hangs
+// them, a malformed PLY header crashes them; found by the fuzz targets), all into a polygon soup; then
 // validate_and_build (validate.cpp). The limits of core/mesh/limits.h are checked before the
 // memory they guard is allocated.
 #include "core/mesh/load.h"
@@ -345,9 +345,8 @@ class SoupImporter : public OpenMesh::IO::BaseImporter {
   std::string name_;  // for messages
 };
 
-// OpenMesh's PLY and binary STL readers trust the element counts of the header; refuse counts
-// beyond the limits, or beyond what the file could hold (every element takes at least one byte), before
-// they run.
+// OpenMesh's binary STL reader trusts the triangle count of the header; refuse counts beyond the
+// limit, or beyond what the file holds (50 bytes a triangle), before it runs.
 void check_stl_header(std::string_view contents, const std::string& name) {
   if (contents.size() < 84) return;  // OpenMesh refuses it as unreadable
   std::uint32_t count = 0;
@@ -359,20 +358,44 @@ void check_stl_header(std::string_view contents, const std::string& name) {
                     contents.size(), " bytes; the file is truncated or not an STL file"));
 }
 
-// OpenMesh's PLY reader trusts its header: a property before any element makes it write through an
-// empty list (a crash), a missing end_header makes it read forever. So the header is checked line by
-// line against the PLY grammar first; OpenMesh only ever sees well-formed headers.
-void check_ply_header(std::string_view contents, const std::string& name) {
+// PLY (ASCII and binary, either byte order), read by Metamorph itself: OpenMesh's PLY reader trusts
+// its input (a property before any element made it write through an empty list, a missing
+// end_header made it read forever, a list count it could not parse made it append vertex handles
+// until memory ran out). The header is checked against the grammar, every count against the limits
+// and against what the file can hold, and every read against the end of the data.
+struct PlyProperty {
+  std::string name;
+  std::string type;        // scalar type, or the item type of a list
+  std::string count_type;  // empty for a scalar
+};
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+struct PlyHeader {
+  enum class Format { kAscii, kBinaryLittle, kBinaryBig } format = Format::kAscii;
+  std::vector<PlyElement> elements;
+  size_t data_offset = 0;  // first byte after the end_header line
+  int data_line = 1;       // file line of that byte
+};
+
+int ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+PlyHeader parse_ply_header(std::string_view contents, const std::string& name) {
   auto fail = [&](int line, const std::string& what) {
     throw Error(cat(name, ":", line, ": ", what, "; the file is not a valid PLY file"));
   };
-  static const char* const kTypes[] = {"char",  "uchar", "short",  "ushort", "int",    "uint",   "float",   "double",
-                                       "int8",  "uint8", "int16",  "uint16", "int32",  "uint32", "float32", "float64"};
-  auto is_type = [](const std::string& t) { return std::find(std::begin(kTypes), std::end(kTypes), t) != std::end(kTypes); };
+  PlyHeader h;
   size_t pos = 0;
   int number = 0;
-  bool format = false, element = false;
-  std::vector<std::pair<std::string, std::uint64_t>> elements;
+  bool format = false;
   while (true) {
     if (pos >= contents.size()) fail(number, "the header has no `end_header` line");
     size_t end = contents.find('\n', pos);
@@ -393,9 +416,11 @@ void check_ply_header(std::string_view contents, const std::string& name) {
       break;
     }
     if (w[0] == "format") {
-      if (format || element || w.size() != 3 ||
-          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian") || w[2] != "1.0")
-        fail(number, "expected one `format ascii|binary_little_endian|binary_big_endian 1.0` line before the elements");
+      if (format || !h.elements.empty() || w.size() != 3 || w[2] != "1.0") fail(number, "expected one `format <kind> 1.0` line before the elements");
+      if (w[1] == "ascii") h.format = PlyHeader::Format::kAscii;
+      else if (w[1] == "binary_little_endian") h.format = PlyHeader::Format::kBinaryLittle;
+      else if (w[1] == "binary_big_endian") h.format = PlyHeader::Format::kBinaryBig;
+      else fail(number, cat("unknown format `", w[1], "` (ascii, binary_little_endian or binary_big_endian)"));
       format = true;
     } else if (w[0] == "element") {
       std::uint64_t count = 0;
@@ -406,41 +431,163 @@ void check_ply_header(std::string_view contents, const std::string& name) {
         used = 0;
       }
       if (!format || w.size() != 3 || used != w[2].size()) fail(number, "expected `element <name> <count>` after the format line");
-      elements.emplace_back(w[1], count);
-      element = true;
+      h.elements.push_back({w[1], count, {}});
     } else if (w[0] == "property") {
-      const bool ok = element && ((w.size() == 3 && is_type(w[1])) || (w.size() == 5 && w[1] == "list" && is_type(w[2]) && is_type(w[3])));
-      if (!ok) fail(number, "expected `property <type> <name>` or `property list <type> <type> <name>` after an element");
+      if (h.elements.empty()) fail(number, "a property before any element");
+      if (w.size() == 3 && ply_type_size(w[1]) > 0) {
+        h.elements.back().properties.push_back({w[2], w[1], ""});
+      } else if (w.size() == 5 && w[1] == "list" && ply_type_size(w[2]) > 0 && ply_type_size(w[3]) > 0 && w[2] != "float" &&
+                 w[2] != "float32" && w[2] != "double" && w[2] != "float64") {
+        h.elements.back().properties.push_back({w[4], w[3], w[2]});
+      } else {
+        fail(number, "expected `property <type> <name>` or `property list <integer type> <type> <name>`");
+      }
     } else {
       fail(number, cat("unknown header line `", w[0], "`"));
     }
   }
-  const std::uint64_t data_bytes = contents.size() - std::min(pos, contents.size());
-  for (const auto& [element_name, count] : elements) {
-    const auto announced = static_cast<std::int64_t>(std::min<std::uint64_t>(count, std::numeric_limits<std::int64_t>::max()));
-    if (element_name == "vertex" && announced > limits::kMaxVertices) refuse_vertex_count(name + ": ", announced);
-    if (element_name == "face" && announced > limits::kMaxTriangles) refuse_face_count(name + ": ", announced);
-    if (count > data_bytes)
-      throw Error(cat(name, ": the PLY header announces ", count, " elements `", element_name, "`, but only ", data_bytes,
+  h.data_offset = std::min(pos, contents.size());
+  h.data_line = number + 1;
+  const std::uint64_t data_bytes = contents.size() - h.data_offset;
+  for (const auto& e : h.elements) {
+    const auto announced = static_cast<std::int64_t>(std::min<std::uint64_t>(e.count, std::numeric_limits<std::int64_t>::max()));
+    if (e.name == "vertex" && announced > limits::kMaxVertices) refuse_vertex_count(name + ": ", announced);
+    if (e.name == "face" && announced > limits::kMaxTriangles) refuse_face_count(name + ": ", announced);
+    if (e.count > data_bytes)
+      throw Error(cat(name, ": the PLY header announces ", e.count, " elements `", e.name, "`, but only ", data_bytes,
                       " bytes follow the header; the file is truncated or the counts are wrong"));
   }
+  return h;
 }
 
-PolygonSoup read_with_openmesh(std::string_view contents, const std::string& extension, const std::string& name,
-                               const std::string& stem) {
-  if (extension == "ply") check_ply_header(contents, name);
+// The values of a PLY body, one at a time, as doubles.
+class PlyValues {
+ public:
+  PlyValues(std::string_view contents, const PlyHeader& h, const std::string& name)
+      : data_(contents.substr(h.data_offset)), format_(h.format), name_(name), line_(h.data_line) {}
+
+  // The next value of type `type`; throws at the end of the data or on a token that is no number.
+  double next(const std::string& type) {
+    if (format_ == PlyHeader::Format::kAscii) return next_token();
+    const int size = ply_type_size(type);
+    if (pos_ + size > data_.size()) truncated();
+    unsigned char b[8];
+    for (int k = 0; k < size; ++k) b[k] = static_cast<unsigned char>(data_[pos_ + (format_ == PlyHeader::Format::kBinaryBig ? size - 1 - k : k)]);
+    pos_ += size;  // b now holds the value little-endian
+    std::uint64_t u = 0;
+    for (int k = size - 1; k >= 0; --k) u = (u << 8) | b[k];
+    if (type == "float" || type == "float32") {
+      float f;
+      const auto u32 = static_cast<std::uint32_t>(u);
+      std::memcpy(&f, &u32, 4);
+      return f;
+    }
+    if (type == "double" || type == "float64") {
+      double d;
+      std::memcpy(&d, &u, 8);
+      return d;
+    }
+    const bool is_signed = type == "char" || type == "int8" || type == "short" || type == "int16" || type == "int" || type == "int32";
+    if (!is_signed) return static_cast<double>(u);
+    const int bits = 8 * size;
+    const std::int64_t v = (u >> (bits - 1)) & 1 ? static_cast<std::int64_t>(u) - (std::int64_t{1} << bits) : static_cast<std::int64_t>(u);
+    return static_cast<double>(v);
+  }
+  int line() const { return format_ == PlyHeader::Format::kAscii ? line_ : 0; }
+  std::string where() const { return line() > 0 ? cat(name_, ":", line_, ": ") : name_ + ": "; }
+
+ private:
+  [[noreturn]] void truncated() const {
+    throw Error(cat(where(), "the data ends before the elements the header announces; the file is truncated"));
+  }
+  double next_token() {
+    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) line_ += data_[pos_++] == '\n';
+    if (pos_ >= data_.size()) truncated();
+    const size_t start = pos_;
+    while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    const std::string token(data_.substr(start, pos_ - start));
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0') throw Error(cat(where(), "expected a number, found `", token.substr(0, 40), "`"));
+    return v;
+  }
+
+  std::string_view data_;
+  PlyHeader::Format format_;
+  const std::string& name_;
+  size_t pos_ = 0;
+  int line_;
+};
+
+PolygonSoup read_ply(std::string_view contents, const std::string& name, const std::string& stem) {
+  const PlyHeader h = parse_ply_header(contents, name);
+  PlyValues values(contents, h, name);
+  PolygonSoup soup;
+  bool have_vertices = false, have_faces = false;
+  for (const auto& e : h.elements) {
+    int x = -1, y = -1, z = -1, indices = -1;
+    for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+      const auto& p = e.properties[k];
+      if (p.count_type.empty()) {
+        if (p.name == "x") x = k;
+        if (p.name == "y") y = k;
+        if (p.name == "z") z = k;
+      } else if (p.name == "vertex_indices" || p.name == "vertex_index") {
+        indices = k;
+      }
+    }
+    const bool vertices = e.name == "vertex" && !have_vertices;
+    const bool faces = e.name == "face" && !have_faces;
+    if (vertices && (x < 0 || y < 0 || z < 0))
+      throw Error(cat(name, ": the PLY vertex element has no x, y and z properties"));
+    if (faces && indices < 0) throw Error(cat(name, ": the PLY face element has no vertex_indices list"));
+    have_vertices |= vertices;
+    have_faces |= faces;
+    for (std::uint64_t i = 0; i < e.count; ++i) {
+      Eigen::Vector3d position = Eigen::Vector3d::Zero();
+      std::vector<int> polygon;
+      const int line = values.line();
+      for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
+        const auto& p = e.properties[k];
+        if (p.count_type.empty()) {
+          const double v = values.next(p.type);
+          if (vertices && (k == x || k == y || k == z)) position[k == x ? 0 : k == y ? 1 : 2] = v;
+          continue;
+        }
+        const double count = values.next(p.count_type);
+        if (!(count >= 0 && count == std::floor(count)))
+          throw Error(cat(values.where(), "a list of ", e.name, " ", i + 1, " has the count ", count));
+        if (faces && k == indices && count > static_cast<double>(limits::kMaxPolygonCorners))
+          refuse_polygon(values.where(), static_cast<std::int64_t>(count));
+        for (std::uint64_t c = 0; c < static_cast<std::uint64_t>(count); ++c) {  // each read checks the end
+          const double v = values.next(p.type);
+          if (faces && k == indices)
+            polygon.push_back(v == std::floor(v) && v >= -1 && v < std::numeric_limits<int>::max() ? static_cast<int>(v) : -1);
+        }
+      }
+      if (vertices) {
+        soup.positions.push_back(position);
+        soup.position_line.push_back(line);
+      }
+      if (faces) {
+        soup.polygons.push_back(std::move(polygon));
+        soup.polygon_line.push_back(line);
+        soup.polygon_group.push_back(0);
+      }
+    }
+  }
+  soup.group_names = {stem};
+  return soup;
+}
+
+// STL through OpenMesh (after check_stl_header for binary files). OpenMesh decides binary vs ASCII
+// from the options it is given, so we decide: ASCII if the file starts with "solid" and has facets;
+// some binary exporters also start with "solid", hence the binary retry.
+PolygonSoup read_stl(std::string_view contents, const std::string& name, const std::string& stem) {
   PolygonSoup soup;
   SoupImporter importer(soup, name);
-  // OpenMesh decides binary vs ASCII from the options it is given, so we decide: an STL is ASCII
-  // if it starts with "solid" and has facets (some binary exporters also start with "solid", hence
-  // the binary retry), a PLY is binary if its header says so.
-  const bool ascii_stl =
-      extension == "stl" && contents.substr(0, 5) == "solid" && contents.find("facet") != std::string_view::npos;
+  const bool ascii = contents.substr(0, 5) == "solid" && contents.find("facet") != std::string_view::npos;
   OpenMesh::IO::Options options;
-  if (extension == "ply" && contents.find("format binary") != std::string_view::npos) {
-    options += OpenMesh::IO::Options::Binary;
-    if (contents.find("binary_big_endian") != std::string_view::npos) options += OpenMesh::IO::Options::MSB;
-  }
   struct Quiet {  // OpenMesh's console messages are replaced by ours
     Quiet() {
       omerr().disable();
@@ -455,11 +602,11 @@ PolygonSoup read_with_openmesh(std::string_view contents, const std::string& ext
   } quiet;
   bool ok = false;
   try {
-    if (extension != "stl" || ascii_stl) {
+    if (ascii) {
       std::istringstream stream{std::string(contents)};
-      ok = OpenMesh::IO::IOManager().read(stream, extension == "stl" ? "stla" : extension, importer, options);
+      ok = OpenMesh::IO::IOManager().read(stream, "stla", importer, options);
     }
-    if (!ok && extension == "stl") {
+    if (!ok) {
       soup = PolygonSoup();
       check_stl_header(contents, name);
       options += OpenMesh::IO::Options::Binary;
@@ -471,8 +618,9 @@ PolygonSoup read_with_openmesh(std::string_view contents, const std::string& ext
   } catch (const std::exception&) {
     ok = false;
   }
-  if (!ok) throw Error(cat(name, ": not a readable ", lower(extension) == "stl" ? "STL" : extension == "off" ? "OFF" : "PLY",
-                           " file (OpenMesh could not parse it); check that the header and the element counts match the data"));
+  if (!ok)
+    throw Error(cat(name, ": not a readable STL file (OpenMesh could not parse it); check that it is an ASCII STL "
+                          "starting with `solid` or a binary STL whose triangle count matches its size"));
   soup.group_names = {stem};
   return soup;
 }
@@ -499,8 +647,8 @@ LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, c
   switch (format) {
     case MeshFormat::kObj: soup = read_obj(contents, display_name, stem); break;
     case MeshFormat::kOff: soup = read_off(contents, display_name, stem); break;
-    case MeshFormat::kPly: soup = read_with_openmesh(contents, "ply", display_name, stem); break;
-    case MeshFormat::kStl: soup = read_with_openmesh(contents, "stl", display_name, stem); break;
+    case MeshFormat::kPly: soup = read_ply(contents, display_name, stem); break;
+    case MeshFormat::kStl: soup = read_stl(contents, display_name, stem); break;
   }
   LoadedMesh mesh = validate_and_build(std::move(soup), display_name);
   mesh.path = display_name;

@@ -1,5 +1,5 @@
-// Loading meshes: OBJ through tinyobjloader (groups become the initial components), OFF, PLY and STL
-// through OpenMesh IO (one initial component), then validation and repair (thesis 3.1.1: the
+// Loading meshes: OBJ through tinyobjloader (groups become the initial components), STL through
+// OpenMesh IO, OFF and PLY by readers of our own (one initial component), then validation and repair (thesis 3.1.1: the
 // framework deals with orientable, manifold, triangulated meshes; anything else is triangulated,
 // repaired with a report, or refused with a message that says what, where and how to fix).
 #pragma once

@@ -172,7 +172,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
   };
 
   for (size_t p = 0; p < l.source.patches.size(); ++p) {
-    const auto boundary = patch_boundary(l.source.patches[p], l.source.sides, merged);
+    const auto boundary = patch_boundary(l.source.patches[p], merged);
     const auto smap = map_patch(l.source, static_cast<int>(p), boundary, merged, 0);
     const auto tmap = map_patch(l.target, static_cast<int>(p), boundary, merged, 1);
     ++stats_.patches;

@@ -45,7 +45,7 @@ MergedSide merge_parameters(const std::vector<double>& s, const std::vector<doub
   return m;
 }
 
-PatchBoundary patch_boundary(const Patch& patch, const std::vector<LayoutSide>& sides, const std::vector<MergedSide>& merged) {
+PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& merged) {
   PatchBoundary b;
   const int k = static_cast<int>(patch.darts.size());
   for (int i = 0; i < k; ++i) {
@@ -60,7 +60,6 @@ PatchBoundary patch_boundary(const Patch& patch, const std::vector<LayoutSide>& 
       b.points.push_back({d, -1, idx, a0 + u * (a1 - a0)});
     }
   }
-  (void)sides;
   return b;
 }
 

@@ -52,7 +52,7 @@ struct PatchBoundary {
   };
   std::vector<Point> points;
 };
-PatchBoundary patch_boundary(const Patch& patch, const std::vector<LayoutSide>& sides, const std::vector<MergedSide>& merged);
+PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& merged);
 
 // Maps patch `p` of `layout` (which = 0: source, 1: target of the merged sides).
 PatchMap map_patch(const SideLayout& layout, int p, const PatchBoundary& boundary, const std::vector<MergedSide>& merged,

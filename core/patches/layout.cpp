@@ -211,26 +211,124 @@ class SideBuilder {
     return path;
   }
 
+  // The cheapest path from vertex s to vertex t whose inner vertices are free (not `used`, not on the
+  // region boundary) and whose edges are not side edges; `leave(h)` filters the first halfedge out of
+  // s, `enter(h)` the halfedge from t back along the last edge. Empty if none.
+  template <class Leave, class Enter>
+  std::vector<VertexHandle> leg(VertexHandle s, VertexHandle t, const std::vector<char>& used,
+                                const std::vector<char>& on_side, Leave leave, Enter enter) const {
+    const auto& m = mesh();
+    const auto& costs = edge_costs();
+    const size_t n = m.n_vertices();
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    std::vector<int> parent(n, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    double best = std::numeric_limits<double>::infinity();
+    int best_last = -1;  // -2: the direct edge s-t
+    auto reaches = [&](VertexHandle from) {
+      auto h = m.find_halfedge(t, from);
+      return h.is_valid() && !on_side[m.edge_handle(h).idx()] && enter(h);
+    };
+    for (auto h : m.voh_range(s)) {
+      if (on_side[h.edge().idx()] || !leave(h)) continue;
+      const auto w = h.to();
+      const double c = costs[h.edge().idx()];
+      if (w == t) {
+        if (reaches(s) && c < best) best = c, best_last = -2;
+        continue;
+      }
+      if (used[w.idx()] || m.is_boundary(w)) continue;
+      if (c < dist[w.idx()]) {
+        dist[w.idx()] = c;
+        parent[w.idx()] = -1;
+        queue.push({c, w.idx()});
+      }
+    }
+    while (!queue.empty()) {
+      auto [d, vi] = queue.top();
+      queue.pop();
+      if (d > dist[vi] || d >= best) continue;
+      const auto v = m.vertex_handle(vi);
+      for (auto h : m.voh_range(v)) {
+        if (on_side[h.edge().idx()]) continue;
+        const auto w = h.to();
+        const double c = d + costs[h.edge().idx()];
+        if (w == t) {
+          if (reaches(v) && c < best) best = c, best_last = vi;
+          continue;
+        }
+        if (used[w.idx()] || m.is_boundary(w)) continue;
+        if (c < dist[w.idx()]) {
+          dist[w.idx()] = c;
+          parent[w.idx()] = vi;
+          queue.push({c, w.idx()});
+        }
+      }
+    }
+    if (best_last == -1) return {};
+    std::vector<VertexHandle> path{t};
+    for (int v = best_last; v >= 0; v = parent[v]) path.push_back(m.vertex_handle(v));
+    path.push_back(s);
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  // A link from node `from` (leaving within `from_sector`) through the free vertices `via`, in order,
+  // to node `to` (entering within `to_sector`): the cheapest simple path leg by leg. Empty if none,
+  // with the reason in `why`.
+  std::vector<VertexHandle> trace_via(int from, const Sector& from_sector, const std::vector<VertexHandle>& via, int to,
+                                      const Sector& to_sector, std::string& why) const {
+    auto used = blocked();
+    const auto on_side = side_edges();
+    for (auto v : via) {
+      if (used[v.idx()]) {
+        why = cat("vertex ", file_index(L.region.parent(), L.region.parent_vertex(v)) + 1,
+                  " lies on a feature or on another link");
+        return {};
+      }
+      if (mesh().is_boundary(v)) {
+        why = cat("vertex ", file_index(L.region.parent(), L.region.parent_vertex(v)) + 1,
+                  " lies on the boundary of the component");
+        return {};
+      }
+      used[v.idx()] = 1;  // no earlier leg may pass through a later waypoint
+    }
+    std::vector<VertexHandle> points{L.nodes[from]};
+    points.insert(points.end(), via.begin(), via.end());
+    points.push_back(L.nodes[to]);
+    std::vector<VertexHandle> path{points[0]};
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+      const bool first = i == 0, last = i + 2 == points.size();
+      auto p = leg(
+          points[i], points[i + 1], used, on_side,
+          [&](HalfedgeHandle h) { return !first || in_sector(from, from_sector, h); },
+          [&](HalfedgeHandle h) { return !last || in_sector(to, to_sector, h); });
+      if (p.empty()) {
+        why = via.empty() ? std::string("no free path joins its two feature vertices")
+                          : cat("no free path reaches ", last ? "its end" : cat("waypoint ", i + 1), " from ",
+                                first ? "its start" : cat("waypoint ", i));
+        return {};
+      }
+      for (auto v : p) used[v.idx()] = 1;
+      path.insert(path.end(), p.begin() + 1, p.end());
+    }
+    return path;
+  }
+
   // Adds free room: splits every face whose three vertices are blocked and every interior edge
   // between two blocked vertices that is not a side edge. Returns the vertices added.
   int refine() {
     auto b = blocked();
     auto on_side = side_edges();
     int added = 0;
-    const size_t nf = mesh().n_faces(), ne = mesh().n_edges();
+    const size_t ne = mesh().n_edges();
     std::vector<EdgeHandle> edges;
     for (size_t e = 0; e < ne; ++e) {
       const auto eh = mesh().edge_handle(static_cast<int>(e));
       if (on_side[e] || mesh().is_boundary(eh)) continue;
       const auto h = mesh().halfedge_handle(eh, 0);
       if (b[mesh().from_vertex_handle(h).idx()] && b[mesh().to_vertex_handle(h).idx()]) edges.push_back(eh);
-    }
-    std::vector<FaceHandle> faces;
-    for (size_t f = 0; f < nf; ++f) {
-      const auto fh = mesh().face_handle(static_cast<int>(f));
-      bool all = true;
-      for (auto v : mesh().fv_range(fh)) all &= b[v.idx()] != 0;
-      if (all) faces.push_back(fh);
     }
     for (auto e : edges) {
       L.region.split_edge(e);
@@ -247,12 +345,11 @@ class SideBuilder {
         ++added;
       }
     }
-    (void)faces;
     return added;
   }
 
-  int add_side(int from, int to, std::vector<VertexHandle> path, SideKind kind, int feature) {
-    L.sides.push_back({from, to, std::move(path), kind, feature});
+  int add_side(int from, int to, std::vector<VertexHandle> path, SideKind kind, int feature, int hint = -1) {
+    L.sides.push_back({from, to, std::move(path), kind, feature, hint});
     hole_left.push_back(0);
     hole_left.push_back(0);
     return static_cast<int>(L.sides.size()) - 1;
@@ -335,12 +432,14 @@ bool orient_loop(const TriMesh& m, std::vector<VertexHandle>& loop, bool* is_bou
 
 }  // namespace
 
-CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
+namespace {
+
+CompatibleLayouts build_layouts_once(const LayoutInput& in) {
   MM_ASSERT(in.source_mesh && in.target_mesh, "layout input without meshes");
   const std::string who = in.name.empty() ? std::string("the component pair") : in.name;
   if (in.source_faces.empty() || in.target_faces.empty()) throw Error(cat(who, ": a side has no triangles"));
   CompatibleLayouts out{SideLayout(RegionMesh(*in.source_mesh, in.source_faces)),
-                        SideLayout(RegionMesh(*in.target_mesh, in.target_faces)), {}, 0, 0, 0};
+                        SideLayout(RegionMesh(*in.target_mesh, in.target_faces)), {}, 0, 0, 0, 0, {}};
   SideLayout* layouts[2] = {&out.source, &out.target};
   const char* side_names[2] = {"source", "target"};
 
@@ -569,15 +668,96 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
     return true;
   };
 
-  // Algorithm 4.6: the first spanning tree, MST fashion, from the group with the most nodes.
+  // The user's links (4.2.4, last paragraph), in order, before the trees.
   std::vector<int> tree_degree(group_list.size(), 0);
+  Groups hinted(group_list.size());
+  for (size_t h = 0; h < in.links.size(); ++h) {
+    const LayoutLinkHint& hint = in.links[h];
+    const std::string label = hint.label.empty() ? cat("layout link ", h + 1) : hint.label;
+    auto skip = [&](const std::string& reason) {
+      if (hint.required) throw Error(cat(who, ": ", label, " cannot be made: ", reason));
+      out.skipped_links.push_back({static_cast<int>(h), cat(label, ": ", reason)});
+    };
+    auto node_at = [&](VertexHandle parent) {
+      const auto r = out.source.region.region_vertex(parent);
+      for (size_t n = 0; n < out.source.nodes.size(); ++n)
+        if (r.is_valid() && out.source.nodes[n] == r) return static_cast<int>(n);
+      return -1;
+    };
+    const int a = node_at(hint.from), b = node_at(hint.to);
+    if (a < 0 || b < 0) {
+      const VertexHandle missing = a < 0 ? hint.from : hint.to;
+      skip(cat("source vertex ", missing.is_valid() ? file_index(*in.source_mesh, missing) + 1 : 0,
+               " is not a feature vertex of this component pair"));
+      continue;
+    }
+    if (a == b) {
+      skip("its two ends are the same feature vertex");
+      continue;
+    }
+    if (linked.count({std::min(a, b), std::max(a, b)})) {
+      skip("the two feature vertices are already linked by an earlier layout link");
+      continue;
+    }
+    std::vector<VertexHandle> via[2];
+    bool ok = true;
+    for (int k = 0; k < 2 && ok; ++k)
+      for (auto p : k == 0 ? hint.source_via : hint.target_via) {
+        const auto r = layouts[k]->region.region_vertex(p);
+        if (!r.is_valid()) {
+          skip(cat(side_names[k], " vertex ", p.is_valid() ? file_index(k == 0 ? *in.source_mesh : *in.target_mesh, p) + 1 : 0,
+                   " is not on the component"));
+          ok = false;
+          break;
+        }
+        via[k].push_back(r);
+      }
+    if (!ok) continue;
+    std::string why;
+    std::vector<VertexHandle> src;
+    for (int round = 0; round <= kRefinementRounds; ++round) {
+      src = builders[0].trace_via(a, {}, via[0], b, {}, why);
+      if (!src.empty() || builders[0].refine() == 0) break;
+    }
+    if (src.empty()) {
+      skip(cat("on the source, ", why));
+      continue;
+    }
+    const Sector at_a = builders[0].sector_of(a, builders[0].mesh().find_halfedge(src[0], src[1]));
+    const Sector at_b = builders[0].sector_of(b, builders[0].mesh().find_halfedge(src.back(), src[src.size() - 2]));
+    std::vector<VertexHandle> tgt;
+    for (int round = 0; round <= kRefinementRounds; ++round) {
+      tgt = builders[1].trace_via(a, at_a, via[1], b, at_b, why);
+      if (!tgt.empty() || builders[1].refine() == 0) break;
+    }
+    if (tgt.empty()) {
+      skip(cat("on the target, ", why, " between the same neighbouring sides as on the source"));
+      continue;
+    }
+    builders[0].add_side(a, b, src, SideKind::kInterLink, -1, static_cast<int>(h));
+    builders[1].add_side(a, b, tgt, SideKind::kInterLink, -1, static_cast<int>(h));
+    linked.insert({std::min(a, b), std::max(a, b)});
+    ++out.hinted_links;
+    if (group_of[a] != group_of[b]) {
+      ++tree_degree[group_of[a]];
+      ++tree_degree[group_of[b]];
+      hinted.unite(group_of[a], group_of[b]);
+    }
+  }
+
+  // Algorithm 4.6: the first spanning tree, MST fashion, from the group with the most nodes. Groups
+  // joined by the user's links count as connected together.
   {
     std::vector<char> connected(group_list.size(), 0);
+    auto connect = [&](int g) {
+      for (size_t x = 0; x < group_list.size(); ++x)
+        if (hinted.find(static_cast<int>(x)) == hinted.find(g)) connected[x] = 1;
+    };
     int first = 0;
     for (size_t g = 1; g < group_list.size(); ++g)
       if (group_list[g].size() > group_list[first].size()) first = static_cast<int>(g);
-    connected[first] = 1;
-    for (size_t step = 1; step < group_list.size(); ++step) {
+    connect(first);
+    while (std::count(connected.begin(), connected.end(), 0) > 0) {
       // Candidate node pairs ordered by straight-line distance on the source; the first that traces
       // on both sides wins (the true shortest path is found among the nearest candidates).
       std::vector<std::tuple<double, int, int>> candidates;
@@ -602,7 +782,7 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
       bool done = false;
       for (auto [d, a, b] : costed) {
         if (try_link(a, b, {}, {}, true)) {
-          connected[group_of[b]] = 1;
+          connect(group_of[b]);
           ++tree_degree[group_of[a]];
           ++tree_degree[group_of[b]];
           ++out.first_tree_links;
@@ -751,6 +931,34 @@ CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
   if (const auto problem = layout_problem(out); !problem.empty())
     throw Error(cat(who, ": no compatible layout (", problem, ")"));
   return out;
+}
+
+}  // namespace
+
+CompatibleLayouts build_compatible_layouts(const LayoutInput& in) {
+  if (in.links.empty()) return build_layouts_once(in);
+  const bool required = std::any_of(in.links.begin(), in.links.end(), [](const LayoutLinkHint& h) { return h.required; });
+  try {
+    return build_layouts_once(in);
+  } catch (const Error& e) {
+    LayoutInput plain = in;
+    plain.links.clear();
+    if (required) {
+      // Without the hints: if that fails too, the layout fails for its own reasons.
+      try {
+        build_layouts_once(plain);
+      } catch (const Error&) {
+        throw e;
+      }
+      throw Error(cat("the layout adjustment would break the compatible layout: ", e.what()));
+    }
+    CompatibleLayouts out = build_layouts_once(plain);
+    out.skipped_links.clear();
+    for (size_t h = 0; h < in.links.size(); ++h)
+      out.skipped_links.push_back({static_cast<int>(h), cat(in.links[h].label.empty() ? cat("layout link ", h + 1) : in.links[h].label,
+                                                            ": the layout could not be built with it: ", e.what())});
+    return out;
+  }
 }
 
 std::string layout_problem(const CompatibleLayouts& layouts) {

@@ -50,7 +50,6 @@ VertexHandle RegionMesh::split_edge(EdgeHandle e, double t) {
   // The two faces beside the edge, with their third vertices: after the split, each new face around
   // the new vertex contains exactly one of the two third vertices and lies in that face's parent.
   const auto c0 = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(h));
-  const auto c1 = mesh_.to_vertex_handle(mesh_.next_halfedge_handle(mesh_.opposite_halfedge_handle(h)));
   const int p0 = mesh_.property(parent_face_, mesh_.face_handle(h));
   const int p1 = mesh_.property(parent_face_, mesh_.opposite_face_handle(h));
   auto v = mesh_.add_vertex(a + (b - a) * t);
@@ -64,7 +63,6 @@ VertexHandle RegionMesh::split_edge(EdgeHandle e, double t) {
     for (auto w : mesh_.fv_range(f)) has_c0 |= w == c0;
     mesh_.property(parent_face_, f) = has_c0 ? p0 : p1;
   }
-  (void)c1;
   ++added_;
   return v;
 }

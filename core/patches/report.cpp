@@ -47,7 +47,16 @@ nlohmann::ordered_json layout_json(const CompatibleLayouts& l) {
                      {"target", tgt}});
   }
   j["sides"] = sides;
-  j["links"] = {{"first_tree", l.first_tree_links}, {"second_tree", l.second_tree_links}, {"splitting", l.splitting_links}};
+  j["links"] = {{"first_tree", l.first_tree_links},
+                {"second_tree", l.second_tree_links},
+                {"splitting", l.splitting_links},
+                {"user", l.hinted_links}};
+  // The user's layout links that could not be honoured (a later edit made them stale), with why.
+  if (!l.skipped_links.empty()) {
+    auto skipped = nlohmann::ordered_json::array();
+    for (const auto& s : l.skipped_links) skipped.push_back(s.reason);
+    j["skipped_layout_links"] = skipped;
+  }
   j["refinement_vertices"] = {{"source", l.source.region.added_vertices()}, {"target", l.target.region.added_vertices()}};
   return j;
 }

@@ -7,6 +7,7 @@
 #include "core/base/error.h"
 #include "core/interp/stage.h"
 #include "core/local/correspondence.h"
+#include "core/local/layout_input.h"
 
 namespace mm {
 
@@ -246,6 +247,30 @@ void RemoveFeaturePairCommand::apply(Document& doc) {
 
 void RemoveFeaturePairCommand::revert(Document& doc) {
   auto& list = doc.mutable_project().features;
+  list.insert(list.begin() + static_cast<long>(index_), removed_);
+}
+
+std::string AddLayoutLinkCommand::name() const { return "Add layout link"; }
+
+void AddLayoutLinkCommand::apply(Document& doc) {
+  local::check_layout_link(doc, link_);  // throws with the reason; the project is unchanged
+  doc.mutable_project().layout_links.push_back(link_);
+}
+
+void AddLayoutLinkCommand::revert(Document& doc) { doc.mutable_project().layout_links.pop_back(); }
+
+std::string RemoveLayoutLinkCommand::name() const { return cat("Remove layout link ", index_ + 1); }
+
+void RemoveLayoutLinkCommand::apply(Document& doc) {
+  auto& list = doc.mutable_project().layout_links;
+  if (index_ >= list.size())
+    throw Error(cat("there is no layout link ", index_ + 1, "; the project has ", list.size()));
+  removed_ = list[index_];
+  list.erase(list.begin() + static_cast<long>(index_));
+}
+
+void RemoveLayoutLinkCommand::revert(Document& doc) {
+  auto& list = doc.mutable_project().layout_links;
   list.insert(list.begin() + static_cast<long>(index_), removed_);
 }
 

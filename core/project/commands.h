@@ -111,6 +111,33 @@ class RemoveFeaturePairCommand : public Command {
   FeaturePairSpec removed_;
 };
 
+// Adds a user adjustment of a component pair's patch layout (thesis 4.2.4, last paragraph): a link
+// between two feature vertices, optionally routed through picked vertices (re-routing a link, or
+// moving its non-feature vertices). Refused (mm::Error, project unchanged) unless the layouts stay
+// compatible with it (local::check_layout_link).
+class AddLayoutLinkCommand : public Command {
+ public:
+  explicit AddLayoutLinkCommand(LayoutLinkSpec link) : link_(std::move(link)) {}
+  std::string name() const override;
+  void apply(Document& doc) override;
+  void revert(Document& doc) override;
+
+ private:
+  LayoutLinkSpec link_;
+};
+
+class RemoveLayoutLinkCommand : public Command {
+ public:
+  explicit RemoveLayoutLinkCommand(size_t index) : index_(index) {}
+  std::string name() const override;
+  void apply(Document& doc) override;
+  void revert(Document& doc) override;
+
+ private:
+  size_t index_;
+  LayoutLinkSpec removed_;
+};
+
 // Text of a constraint for messages: "<{a, b}, {p}>".
 std::string describe(const Constraint& c);
 

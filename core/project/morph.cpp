@@ -27,11 +27,10 @@ MorphStage compute_morph(const Document& doc, const std::function<void(const std
   std::vector<PairJob> pairs;
   for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
   std::vector<NullJob> nulls;
-  const auto& models = doc;
   for (const auto& n : stage.local.nulls) {
     if (n.merged_into >= 0) continue;  // merged back into a neighbour: part of that pair's region
     NullJob job{n.node, n.side, {}, stage.node_names[n.node]};
-    const auto& d = models.model(n.side).decomposition;
+    const auto& d = doc.model(n.side).decomposition;
     for (auto c : n.components) {
       const auto faces = d.faces_of(c);
       job.faces.insert(job.faces.end(), faces.begin(), faces.end());

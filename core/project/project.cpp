@@ -205,6 +205,13 @@ nlohmann::json project_to_json(const Project& p) {
   for (const auto& f : p.features)
     features.push_back({{"source", feature_to_json(f.source)}, {"target", feature_to_json(f.target)}});
   j["features"] = features;
+  if (!p.layout_links.empty()) {
+    json links = json::array();
+    for (const auto& l : p.layout_links)
+      links.push_back({{"source", l.source}, {"target", l.target}, {"from", l.from}, {"to", l.to},
+                       {"source_via", l.source_via}, {"target_via", l.target_via}});
+    j["layout_links"] = links;
+  }
   if (!p.skeleton.is_null()) j["skeleton"] = p.skeleton;
   if (!p.keyframes.is_null()) j["keyframes"] = p.keyframes;
   if (!p.interpolation.is_null()) j["interpolation"] = p.interpolation;
@@ -214,7 +221,8 @@ nlohmann::json project_to_json(const Project& p) {
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
   JsonReader r(j, file_name);
   r.expect_object();
-  r.keys({"format", "version", "source", "target", "constraints", "features", "skeleton", "keyframes", "interpolation"});
+  r.keys({"format", "version", "source", "target", "constraints", "features", "layout_links", "skeleton", "keyframes",
+          "interpolation"});
   if (r.at("format").string() != "metamorph-project")
     r.at("format").fail("this is not a Metamorph project (expected \"metamorph-project\")");
   const int version = r.at("version").integer();
@@ -243,6 +251,26 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
       auto f = fs->index(i);
       f.keys({"source", "target"});
       p.features.push_back({feature_from_json(f.at("source")), feature_from_json(f.at("target"))});
+    }
+  }
+  if (auto ls = r.optional("layout_links")) {
+    for (size_t i = 0; i < ls->size(); ++i) {
+      auto l = ls->index(i);
+      l.keys({"source", "target", "from", "to", "source_via", "target_via"});
+      LayoutLinkSpec link{l.at("source").string_list(), l.at("target").string_list(), l.at("from").integer(),
+                          l.at("to").integer(), {}, {}};
+      for (const char* side : {"source", "target"})
+        if ((std::string(side) == "source" ? link.source : link.target).empty())
+          l.at(side).fail("a layout link names the components of its pair");
+      if (auto v = l.optional("source_via")) link.source_via = v->int_list();
+      if (auto v = l.optional("target_via")) link.target_via = v->int_list();
+      for (const char* key : {"from", "to"})
+        if ((std::string(key) == "from" ? link.from : link.to) < 0) l.at(key).fail("vertex indices are 0-based and not negative");
+      if (link.from == link.to) l.at("to").fail("a layout link joins two different feature vertices");
+      for (const auto* via : {&link.source_via, &link.target_via})
+        for (int v : *via)
+          if (v < 0) l.at(via == &link.source_via ? "source_via" : "target_via").fail("vertex indices are 0-based and not negative");
+      p.layout_links.push_back(std::move(link));
     }
   }
   if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);

@@ -9,6 +9,7 @@
 //    "constraints": [{"source": ["head"], "target": ["head"]}, ...],   // in the order given
 //    "features": [{"source": {"type": "vertex", "vertices": [12]},
 //                  "target": {"type": "vertex", "vertices": [40]}}, ...],
+//    "layout_links": [...],                                            // optional, see LayoutLinkSpec
 //    "skeleton": {...}, "keyframes": [...], "interpolation": {...}}     // kept for later stages
 //
 // Vertices are 0-based indices of the vertices in the mesh file. Components are named by their OBJ
@@ -104,10 +105,27 @@ struct FeaturePairSpec {
   bool operator==(const FeaturePairSpec&) const = default;
 };
 
+// A user adjustment of one component pair's patch layout (thesis 4.2.4, last paragraph; the editor's
+// layout tools): the inter-link between the two feature vertices whose source-mesh file indices are
+// `from` and `to`, routed through `source_via` on the source mesh and `target_via` on the target mesh
+// (file indices, in order from `from` to `to`; empty: the cheapest path). The pair is named by the
+// components of its G_st node on each side. The layout stage honours the links it can and reports the
+// others (LayoutLinkHint, core/patches/layout.h); SetLayoutLinkCommand refuses a link that would break
+// the compatible layout. JSON (only when there are any):
+//   "layout_links": [{"source": ["body"], "target": ["body"], "from": 12, "to": 40,
+//                     "source_via": [17], "target_via": []}, ...]
+struct LayoutLinkSpec {
+  std::vector<std::string> source, target;
+  int from = -1, to = -1;
+  std::vector<int> source_via, target_via;
+  bool operator==(const LayoutLinkSpec&) const = default;
+};
+
 struct Project {
   MeshSpec source, target;
   std::vector<Constraint> constraints;
   std::vector<FeaturePairSpec> features;
+  std::vector<LayoutLinkSpec> layout_links;
   // Sections filled by later stages (skeletons, keyframes, interpolation settings); kept verbatim so
   // that a project round-trips even when this build does not interpret them yet.
   nlohmann::json skeleton, keyframes, interpolation;

@@ -2,6 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tests/support.h"
@@ -130,10 +133,51 @@ TEST(CliMorph, WritesFramesAndReport) {
   EXPECT_EQ(report["components"]["null"], 1);
   for (const char* stage : {"load", "global", "local", "patches", "param", "merge", "frames"})
     EXPECT_TRUE(report["timings_ms"].contains(stage)) << stage;
+  // The project's settings (none: skeleton-guided, double binding), each frame measured.
+  EXPECT_EQ(report["method"], "skeleton");
+  EXPECT_EQ(report["interpolation"]["binding"], "double");
+  ASSERT_EQ(report["interpolation"]["frames"].size(), 3u);
+  for (const auto& f : report["interpolation"]["frames"]) {
+    EXPECT_GT(f["volume"].get<double>(), 0);
+    EXPECT_GT(f["area"].get<double>(), 0);
+  }
   // Frame 0 is the T: the meta-components are its groups.
   const auto info = json::parse(test::run(test::cli() + " info " + quoted(dir / "frame_0000.obj")).out);
   EXPECT_EQ(info["components"].size(), 3u);
   EXPECT_EQ(info["genus"], 0);
+}
+
+// The skeleton-guided and the linear morph agree at the ends and differ in between (the T's arms
+// swing down into the U's legs instead of sliding through the corner).
+TEST(CliMorph, MethodsAgreeAtTheEndsOnly) {
+  // Per method and frame, the centroids of the meta-components.
+  std::map<std::string, std::vector<std::vector<double>>> frames;
+  for (const char* method : {"skeleton", "linear"}) {
+    const auto dir = test::scratch_dir(std::string("cli-morph-") + method);
+    const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 3 --method " +
+                             method + " --out " + quoted(dir));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(json::parse(test::read_text(dir / "report.json"))["interpolation"]["method"], method);
+    for (const char* f : {"frame_0000.obj", "frame_0001.obj", "frame_0002.obj"}) {
+      const auto info = test::run(test::cli() + " info " + quoted(dir / f));
+      ASSERT_EQ(info.exit_code, 0) << info.err;
+      std::vector<double> centroids;
+      const auto parsed = json::parse(info.out);
+      for (const auto& c : parsed["components"])
+        for (double x : c["centroid"]) centroids.push_back(x);
+      frames[method].push_back(centroids);
+    }
+  }
+  auto distance = [&](int frame) {
+    const auto &a = frames["skeleton"][frame], &b = frames["linear"][frame];
+    EXPECT_EQ(a.size(), b.size());
+    double d = 0;
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+    return d;
+  };
+  EXPECT_LT(distance(0), 1e-9);
+  EXPECT_LT(distance(2), 1e-9);
+  EXPECT_GT(distance(1), 0.05);
 }
 
 TEST(CliMorph, FailureWritesNothing) {

@@ -1,5 +1,6 @@
 #include "tests/fuzz/command_script.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -215,6 +216,107 @@ class Decoder {
 
   size_t index(size_t size) { return in_.byte() % (size + 2); }
 
+  // A point near component `name` of `s` (its centroid moved along its axes), or anywhere.
+  Eigen::Vector3d point_near(Side s, const std::string& name) {
+    const Component* c = component_record(s, name);
+    if (!c || in_.byte() % 8 == 0) return {in_.in_range(-4, 4), in_.in_range(-4, 4), in_.in_range(-4, 4)};
+    const ComponentStats st = decomposition(s).stats(c->id);
+    Eigen::Vector3d p = st.centroid;
+    for (int k = 0; k < 3; ++k) p += st.axes.col(k) * st.spread[k] * in_.in_range(-2, 2);
+    return p;
+  }
+
+  BoneEdit bone_edit(Side s, const std::string& component) {
+    const std::uint8_t mode = in_.byte();
+    const size_t index = in_.byte() % 5;
+    switch (mode % 5) {
+      case 0: return MoveSkeletalVertex{index, point_near(s, component)};
+      case 1: return InsertSkeletalVertex{index, point_near(s, component)};
+      case 2: return DeleteSkeletalVertex{index};
+      case 3: return ReverseBone{};
+      default: {
+        SetBone b;
+        const int n = in_.byte() % 4;  // 0 or 1 point: refused
+        for (int i = 0; i < n; ++i) b.points.push_back(point_near(s, component));
+        if (mode == 255 && !b.points.empty()) b.points[0].x() = std::numeric_limits<double>::infinity();
+        return b;
+      }
+    }
+  }
+
+  // A meta-bone: a pair of component groups (usually one component each side), sorted.
+  BoneRef bone_ref() {
+    BoneRef r;
+    const std::uint8_t mode = in_.byte();
+    r.source.push_back(component(Side::kSource));
+    if (mode % 8 != 0) r.target.push_back(component(Side::kTarget));  // else: a null component
+    if (mode % 16 == 1) r.source.push_back(component(Side::kSource));
+    std::sort(r.source.begin(), r.source.end());
+    std::sort(r.target.begin(), r.target.end());
+    return r;
+  }
+
+  // A frame: inside (0, 1) most of the time, or exactly an existing one.
+  double frame(const std::vector<double>& existing) {
+    const std::uint8_t b = in_.byte();
+    if (!existing.empty() && b % 4 == 0) return existing[in_.byte() % existing.size()];
+    if (b == 1) return 0.0;
+    if (b == 2) return 1.0;
+    if (b == 3) return std::numeric_limits<double>::quiet_NaN();
+    return (1 + in_.byte() % 254) / 255.0;
+  }
+
+  Eigen::Quaterniond rotation() {
+    Eigen::Quaterniond q(in_.in_range(-1, 1), in_.in_range(-1, 1), in_.in_range(-1, 1), in_.in_range(-1, 1));
+    if (q.norm() > 1e-3 && in_.byte() % 8 != 0) q.normalize();  // else: not a unit quaternion
+    return q;
+  }
+
+  BoneKeyframe bone_keyframe(const std::vector<double>& frames) {
+    BoneKeyframe k;
+    k.frame = frame(frames);
+    k.bone = bone_ref();
+    const std::uint8_t parts = in_.byte();
+    if (parts & 1) k.translation = Eigen::Vector3d(in_.in_range(-1, 1), in_.in_range(-1, 1), in_.in_range(-1, 1));
+    if (parts & 2) k.rotation = rotation();
+    if (parts & 4) {
+      std::vector<SegmentKey> segments(in_.byte() % 3);
+      for (auto& seg : segments) seg = {rotation(), in_.in_range(-0.5, 2)};
+      k.segments = std::move(segments);
+    }
+    return k;
+  }
+
+  TimeWarp time_warp() {
+    TimeWarp w;
+    const std::uint8_t mode = in_.byte();
+    if (mode % 4 == 0) {
+      const int n = 2 + in_.byte() % 3;
+      for (int i = 0; i < n; ++i) w.curve.emplace_back(static_cast<double>(i) / (n - 1), in_.in_range(0, 1));
+      if (mode & 4) w.curve.back().y() = 1, w.curve.front().y() = 0;
+    } else {
+      w.ease_in = in_.in_range(-0.2, 1.2);
+      w.ease_out = in_.in_range(-0.2, 1.2);
+    }
+    return w;
+  }
+
+  InterpolationSettings settings() {
+    InterpolationSettings st;
+    const std::uint8_t a = in_.byte(), b = in_.byte();
+    st.method = a & 1 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton;
+    st.binding = a & 2 ? BindingKind::kSingle : BindingKind::kDouble;
+    st.blend = static_cast<BlendMode>((a >> 2) % 3);
+    st.blend_hops = static_cast<int>(b % 8) - 1;
+    st.blend_distance = in_.in_range(-0.1, 1.5);
+    st.translation = a & 32 ? CurveKind::kSpline : CurveKind::kLinear;
+    st.rotation = a & 64 ? CurveKind::kSpline : CurveKind::kLinear;
+    st.fit_twist = a & 128;
+    if (b & 8) st.time_warp = time_warp();
+    if (b & 16) st.component_time_warps.push_back({bone_ref(), time_warp()});
+    return st;
+  }
+
  private:
   const Document& doc_;
   ByteReader& in_;
@@ -307,7 +409,7 @@ ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& optio
 
   for (int step = 0; step < options.max_steps && !in.done(); ++step) {
     ++stats.steps;
-    const int op = in.byte() % 20;
+    const int op = in.byte() % 28;
     if (op <= 1) {
       if (done.size() > 1) {
         log.push_back("undo");
@@ -390,6 +492,66 @@ ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& optio
         break;
       }
       case 17: execute("split", std::make_unique<EditDecompositionCommand>(s, SplitEdit{d.component(s)})); break;
+      case 20: {
+        std::string component = d.component(s);
+        BoneEdit edit = d.bone_edit(s, component);
+        execute("edit_bone", std::make_unique<EditBoneCommand>(s, std::move(component), std::move(edit)));
+        break;
+      }
+      case 21: execute("reset_bone", std::make_unique<ResetBoneCommand>(s, d.component(s))); break;
+      case 22: {
+        std::optional<BoneRef> anchor;
+        if (in.byte() % 3 != 0) anchor = d.bone_ref();
+        const TraversalOrder order = in.byte() & 1 ? TraversalOrder::kDepthFirst : TraversalOrder::kBreadthFirst;
+        execute("set_traversal", std::make_unique<SetSkeletonTraversalCommand>(std::move(anchor), order));
+        break;
+      }
+      case 23:
+      case 24: {
+        std::vector<double> frames;
+        std::vector<BoneRef> bones;
+        try {
+          for (const auto& k : keyframe_spec(doc.project()).bones) {
+            frames.push_back(k.frame);
+            bones.push_back(k.bone);
+          }
+        } catch (const Error&) {
+        }
+        if (op == 23) {
+          execute("set_bone_keyframe", std::make_unique<SetBoneKeyframeCommand>(d.bone_keyframe(frames)));
+        } else {
+          const size_t i = d.index(bones.size());
+          BoneRef bone = i < bones.size() ? bones[i] : d.bone_ref();
+          execute("remove_bone_keyframe", std::make_unique<RemoveBoneKeyframeCommand>(std::move(bone), d.frame(frames)));
+        }
+        break;
+      }
+      case 25:
+      case 26: {
+        std::vector<double> frames;
+        std::vector<std::pair<Side, int>> keyed;
+        try {
+          for (const auto& k : keyframe_spec(doc.project()).vertices) {
+            frames.push_back(k.frame);
+            keyed.emplace_back(k.side, k.vertex);
+          }
+        } catch (const Error&) {
+        }
+        if (op == 25) {
+          VertexKeyframe k;
+          k.frame = d.frame(frames);
+          k.side = s;
+          k.vertex = d.vertex_index(s);
+          k.position = Eigen::Vector3d(in.in_range(-4, 4), in.in_range(-4, 4), in.in_range(-4, 4));
+          execute("set_vertex_keyframe", std::make_unique<SetVertexKeyframeCommand>(k));
+        } else {
+          const size_t i = d.index(keyed.size());
+          const auto [side, vertex] = i < keyed.size() ? keyed[i] : std::pair<Side, int>(s, d.vertex_index(s));
+          execute("remove_vertex_keyframe", std::make_unique<RemoveVertexKeyframeCommand>(side, vertex, d.frame(frames)));
+        }
+        break;
+      }
+      case 27: execute("set_interpolation", std::make_unique<SetInterpolationSettingsCommand>(d.settings())); break;
       default: {
         RenameEdit e;
         e.component = d.component(s);

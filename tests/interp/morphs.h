@@ -13,13 +13,20 @@
 
 namespace mm::test {
 
+// A default-constructed SkeletonSpec. (A `= {}` default argument of this type leaves std::map's
+// constructor unemitted under clang 14 with -O2 and the sanitizers: an undefined reference at link.)
+inline const SkeletonSpec& no_skeleton_spec() {
+  static const SkeletonSpec spec;
+  return spec;
+}
+
 struct SameConnectivityMorph {
   Decomposition source, target;
   global::CommonGraph graph;
   MetaMesh mesh;
   MetaSkeleton skeleton;
 
-  SameConnectivityMorph(Decomposition s, Decomposition t, const SkeletonSpec& spec = {})
+  SameConnectivityMorph(Decomposition s, Decomposition t, const SkeletonSpec& spec = no_skeleton_spec())
       : source(std::move(s)), target(std::move(t)), graph(pair_by_name(source, target)),
         mesh(same_connectivity_meta_mesh(source, target, graph)), skeleton(build_meta_skeleton(source, target, graph, spec)) {}
 

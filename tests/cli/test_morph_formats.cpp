@@ -1,0 +1,63 @@
+// `metamorph-cli morph --format obj|glb|png` (issue 10): the glb and png outputs, and that a refused
+// format writes nothing.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/project/gltf_export.h"
+#include "tests/support.h"
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+namespace test = mm::test;
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST(CliMorphFormats, GlbHasOneTargetPerFrameAfterTheFirst) {
+  const auto dir = test::scratch_dir("cli-morph-glb");
+  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
+                           " --frames 4 --format glb --duration 3 --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["format"], "glb");
+  const auto glb = mm::read_glb(dir / "morph.glb");
+  EXPECT_EQ(glb.morph_targets, 3);
+  EXPECT_EQ(glb.target_names, (std::vector<std::string>{"frame_0001", "frame_0002", "frame_0003"}));
+  ASSERT_EQ(glb.animation.times.size(), 4u);
+  EXPECT_NEAR(glb.animation.times.back(), 3.0, 1e-6);
+  EXPECT_EQ(json::parse(test::read_text(dir / "report.json"))["format"], "glb");
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_0000.obj"));
+}
+
+TEST(CliMorphFormats, PngFramesAtTheChosenSize) {
+  const auto dir = test::scratch_dir("cli-morph-png");
+  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
+                           " --frames 3 --format png --size 200x150 --out " + quoted(dir));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0002.png"}) {
+    const std::string png = test::read_text(dir / f);
+    ASSERT_GT(png.size(), 24u) << f;
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    auto be32 = [&](size_t at) {
+      return (unsigned(uint8_t(png[at])) << 24) | (unsigned(uint8_t(png[at + 1])) << 16) |
+             (unsigned(uint8_t(png[at + 2])) << 8) | unsigned(uint8_t(png[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 200u);
+    EXPECT_EQ(be32(20), 150u);
+  }
+}
+
+TEST(CliMorphFormats, RefusedFormatWritesNothing) {
+  const auto dir = test::scratch_dir("cli-morph-format-refused");
+  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --format fbx --out " + quoted(dir));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("unknown --format `fbx`"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  const auto s = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
+                           " --format png --size 10x10 --out " + quoted(dir));
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_THAT(s.err, HasSubstr("--size"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
