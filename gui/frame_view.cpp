@@ -82,7 +82,6 @@ std::string project_name(const Document& doc) {
 struct FrameView::MetaData {
   std::unique_ptr<Document> doc;
   MorphStage stage;
-  TriMesh display;  // the meta-mesh's connectivity; its points are set to each frame shown
 };
 
 // The frame evaluator for one state of the interpolation sections, and its quality samples. The
@@ -97,6 +96,7 @@ struct FrameView::EvalData {
 struct FrameView::FrameResult {
   double t = 0;
   std::vector<Eigen::Vector3d> positions;
+  MeshGpu::Corners corners;              // the mesh's vertex arrays, built on the worker
   std::vector<glm::vec3> bones, joints;  // bone segments (pairs of ends) and skeletal vertices
 };
 
@@ -116,13 +116,15 @@ void FrameView::document_replaced(const Document* doc) {
   ++generation_;
   revision_ = ~std::uint64_t{0};
   meta_key_.clear();
-  meta_computing_ = eval_computing_ = false;
+  meta_computing_ = eval_computing_ = frame_in_flight_ = false;
   eval_revision_ = ~std::uint64_t{0};
   meta_.reset();
   eval_.reset();
   shown_.reset();
   requested_t_.reset();
-  error_.clear();
+  meta_error_.clear();
+  spec_error_.clear();
+  eval_error_.clear();
   marks_.clear();
   settings_valid_ = false;
   playback_ = Playback{};
@@ -139,7 +141,11 @@ void FrameView::document_replaced(const Document* doc) {
 }
 
 bool FrameView::meta_ready() const {
-  return meta_ && !meta_computing_ && error_.empty();
+  return meta_ && !meta_computing_ && meta_error_.empty();
+}
+
+const std::string& FrameView::error() const {
+  return !meta_error_.empty() ? meta_error_ : !spec_error_.empty() ? spec_error_ : eval_error_;
 }
 
 const MetaMesh* FrameView::meta() const {
@@ -229,6 +235,7 @@ void FrameView::sync(FrameContext& ctx) {
     revision_ = doc.revision();
     marks_.clear();
     settings_valid_ = false;
+    spec_error_.clear();
     try {
       const InterpolationSpec spec = interpolation_spec(doc);
       for (const auto& k : spec.keyframes.bones) marks_.push_back(k.frame);
@@ -238,7 +245,7 @@ void FrameView::sync(FrameContext& ctx) {
       project_settings_ = spec.settings;
       settings_valid_ = true;
     } catch (const Error& e) {
-      error_ = e.what();
+      spec_error_ = e.what();
       ctx.error(cat("Frame view: ", e.what()));
     }
     const std::string key = meta_key(doc);
@@ -248,13 +255,16 @@ void FrameView::sync(FrameContext& ctx) {
       request_evaluator(ctx);
     }
   }
-  if (eval_ && !eval_computing_ && (!requested_t_ || *requested_t_ != playback_.t)) request_frame(ctx);
+  // One frame at a time: a newer request would supersede a running one, and during playback no frame
+  // would ever finish on a large mesh. The view shows the last finished frame meanwhile.
+  if (eval_ && !eval_computing_ && !frame_in_flight_ && (!requested_t_ || *requested_t_ != playback_.t))
+    request_frame(ctx);
 }
 
 void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
   meta_key_ = key;
   meta_computing_ = true;
-  error_.clear();
+  meta_error_.clear();
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();
   const std::string name = project_name(*ctx.doc);
@@ -266,7 +276,6 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
         data->stage = compute_morph(*data->doc, [&progress](const std::string&, int done, int total) {
           progress.fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : -1.0f;
         });
-        data->display = data->stage.result.meta.mesh;
         return [this, data, generation] {
           if (generation != generation_) return;  // computed for a document no longer shown
           meta_ = data;
@@ -282,7 +291,7 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
       [this, generation = generation_, error = ctx.error](const std::string& message) {
         if (generation != generation_) return;
         meta_computing_ = false;
-        error_ = message;
+        meta_error_ = message;
         error(cat("Frame view: the meta-mesh failed: ", message));
       });
 }
@@ -291,6 +300,7 @@ void FrameView::request_evaluator(FrameContext& ctx) {
   if (eval_revision_ == ctx.doc->revision()) return;
   eval_revision_ = ctx.doc->revision();
   eval_computing_ = true;
+  eval_error_.clear();
   const Project& p = ctx.doc->project();
   ctx.worker->submit(
       "frame-evaluator", "Preparing the frames",
@@ -336,7 +346,7 @@ void FrameView::request_evaluator(FrameContext& ctx) {
       [this, generation = generation_, error = ctx.error](const std::string& message) {
         if (generation != generation_) return;
         eval_computing_ = false;
-        error_ = message;
+        eval_error_ = message;
         error(cat("Frame view: ", message));
       });
 }
@@ -344,6 +354,7 @@ void FrameView::request_evaluator(FrameContext& ctx) {
 void FrameView::request_frame(FrameContext& ctx) {
   const double t = playback_.t;
   requested_t_ = t;
+  frame_in_flight_ = true;
   ctx.worker->submit(
       "frame-evaluate", "Evaluating the frame",
       [this, eval = eval_, t, generation = generation_](Worker::Progress&) -> Worker::Finish {
@@ -351,6 +362,7 @@ void FrameView::request_frame(FrameContext& ctx) {
         r->t = t;
         r->positions.resize(eval->evaluator->n_vertices());
         eval->evaluator->evaluate(t, r->positions);
+        r->corners = MeshGpu::corners(eval->meta->stage.result.meta.mesh, r->positions);
         SkeletonPose pose;
         eval->evaluator->skeleton_pose(t, pose);
         for (const auto& bone : pose.bones) {
@@ -361,12 +373,15 @@ void FrameView::request_frame(FrameContext& ctx) {
           for (const auto& p : bone.points) r->joints.emplace_back(to_glm(p));
         }
         return [this, r, eval, generation] {
-          if (generation != generation_ || eval != eval_) return;
+          if (generation != generation_) return;
+          frame_in_flight_ = false;
+          if (eval != eval_) return;  // evaluated with settings no longer current
           shown_ = r;
         };
       },
       [this, generation = generation_, error = ctx.error](const std::string& message) {
         if (generation != generation_) return;
+        frame_in_flight_ = false;
         error(cat("Frame view: evaluating the frame failed: ", message));
       });
 }
@@ -619,7 +634,7 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     centre = "Open a project to see its morph";
   else if (meta_computing_)
     centre = "Computing the meta-mesh...";
-  else if (!error_.empty())
+  else if (!error().empty())
     centre = "The morph cannot be shown (see the status bar)";
   else if (!shown_)
     centre = "Preparing the frames...";
@@ -838,14 +853,9 @@ void FrameView::render(Renderer& renderer, float pixel_scale) {
   Gpu& g = *gpu_;
   std::vector<Overlay> overlays;
   const MeshGpu* mesh = nullptr;
-  if (meta_ && shown_ && eval_ && shown_->positions.size() == meta_->display.n_vertices()) {
+  if (meta_ && shown_ && eval_ && shown_->positions.size() == meta_->stage.result.meta.n_vertices()) {
     if (g.uploaded != shown_.get()) {
-      TriMesh& display = meta_->display;
-      for (auto v : display.vertices()) {
-        const Eigen::Vector3d& p = shown_->positions[v.idx()];
-        display.set_point(v, OpenMesh::Vec3d(p.x(), p.y(), p.z()));
-      }
-      g.mesh.upload_geometry(display);
+      g.mesh.upload_corners(shown_->corners);
       g.bones.upload(shown_->bones);
       g.joints.upload(shown_->joints);
       g.uploaded = shown_.get();

@@ -80,8 +80,9 @@ class FrameView {
   bool meta_ready() const;
   const MetaMesh* meta() const;
   const std::vector<std::string>& node_names() const;
-  // The message of the last failed stage ("" if none).
-  const std::string& error() const { return error_; }
+  // The message of the failed stage ("" if none): the meta-mesh, reading the interpolation sections,
+  // or preparing the frames.
+  const std::string& error() const;
   // The frame shown: the time it was evaluated at (nothing before the first) and the positions of the
   // meta-vertices then.
   std::optional<double> shown_time() const;
@@ -126,12 +127,13 @@ class FrameView {
   std::uint64_t revision_ = ~std::uint64_t{0};
   std::string meta_key_;          // what the meta-mesh requested last depends on
   bool meta_computing_ = false, eval_computing_ = false;
+  bool frame_in_flight_ = false;  // one frame is evaluated at a time; then the latest t is requested
   std::uint64_t eval_revision_ = ~std::uint64_t{0};  // document revision the evaluator was requested for
   std::shared_ptr<MetaData> meta_;
   std::shared_ptr<EvalData> eval_;
   std::shared_ptr<const FrameResult> shown_;
   std::optional<double> requested_t_;
-  std::string error_;
+  std::string meta_error_, spec_error_, eval_error_;
   std::vector<double> marks_;
   InterpolationSettings project_settings_;
   bool settings_valid_ = false;

@@ -1,7 +1,10 @@
 #include "gui/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+
+#include <Eigen/Geometry>
 
 #include "core/base/error.h"
 
@@ -70,6 +73,59 @@ void MeshGpu::upload_geometry(const TriMesh& mesh) {
                GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   faces_ = static_cast<int>(mesh.n_faces());
+  ++geometry_version_;
+}
+
+MeshGpu::Corners MeshGpu::corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions) {
+  MM_ASSERT(positions.size() == mesh.n_vertices());
+  std::vector<Eigen::Vector3d> vertex_normal(mesh.n_vertices(), Eigen::Vector3d::Zero());
+  std::vector<std::array<int, 3>> faces;
+  faces.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    faces.push_back(t);
+    // Twice the area times the unit normal.
+    const Eigen::Vector3d n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    for (int v : t) vertex_normal[v] += n;
+  }
+  Corners out;
+  out.positions.reserve(faces.size() * 3);
+  out.normals.reserve(faces.size() * 3);
+  for (const auto& t : faces)
+    for (int v : t) {
+      const Eigen::Vector3d& p = positions[v];
+      out.positions.emplace_back(p.x(), p.y(), p.z());
+      const Eigen::Vector3d n = vertex_normal[v].normalized();
+      out.normals.emplace_back(n.x(), n.y(), n.z());
+    }
+  return out;
+}
+
+void MeshGpu::upload_corners(const Corners& corners) {
+  MM_ASSERT(corners.positions.size() == corners.normals.size() && corners.positions.size() % 3 == 0);
+  if (!vao_) {
+    vao_ = gl::make_vertex_array();
+    positions_ = gl::make_buffer();
+    normals_ = gl::make_buffer();
+    glBindVertexArray(vao_.get());
+    glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, normals_.get());
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+    glBindVertexArray(0);
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.positions.size() * sizeof(glm::vec3)),
+               corners.positions.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, normals_.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.normals.size() * sizeof(glm::vec3)),
+               corners.normals.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  faces_ = static_cast<int>(corners.positions.size() / 3);
   ++geometry_version_;
 }
 

@@ -5,8 +5,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
+#include <Eigen/Core>
 #include <glm/glm.hpp>
 
 #include "core/mesh/mesh.h"
@@ -44,6 +46,14 @@ class MeshGpu {
   static constexpr int kNull = 1, kDimmed = 2;
 
   void upload_geometry(const TriMesh& mesh);
+  // The same for `mesh`'s connectivity with other vertex positions (by vertex index), in two steps so
+  // that the arrays can be built off the UI thread (the frame view's frames): three corners per face
+  // in face order, with area-weighted vertex normals.
+  struct Corners {
+    std::vector<glm::vec3> positions, normals;
+  };
+  static Corners corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions);
+  void upload_corners(const Corners& corners);
   void upload_face_slots(const std::vector<int>& slot_of_face);
   void upload_styles(const std::vector<glm::vec4>& styles);
   int faces() const { return faces_; }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <set>
 
 #include "core/interp/frames.h"
 #include "core/interp/stage.h"
@@ -30,6 +32,17 @@ void wait_for_frame(Driver& d, std::optional<InterpolationMethod> method = std::
     }
   }
   FAIL() << "the frame view did not show a frame: " << d.app().status();
+}
+
+// Clicks a widget without waiting for the editor to be idle (Driver::click waits).
+void click_now(Driver& d, const std::string& name) {
+  const auto r = d.app().widget_rect(name);
+  ASSERT_TRUE(r) << name;
+  const glm::vec2 c = r->centre();
+  d.app().inject(InputEvent::mouse_move(c.x, c.y));
+  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, true, {}));
+  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, false, {}));
+  d.frames(4);
 }
 
 // Pixels of the frame view's viewport that differ between two screenshots.
@@ -103,12 +116,12 @@ TEST(FrameView, PlayAdvancesTimeLoopsAndPingPongs) {
   d.app().set_view(ViewKind::kFrame);
   wait_for_frame(d);
   FrameView& v = d.app().frame_view();
-  d.click_widget("frame/play");
+  click_now(d, "frame/play");
   EXPECT_TRUE(v.playback().playing);
   d.frames(30);  // half a second of the fixed clock: 15 frames at 30 fps over 60 frames = t 0.25
   EXPECT_GT(v.playback().t, 0.2);
   EXPECT_LT(v.playback().t, 0.3);
-  d.click_widget("frame/play");  // pause
+  click_now(d, "frame/play");  // pause
   EXPECT_FALSE(v.playback().playing);
   const double paused = v.playback().t;
   d.frames(10);
@@ -220,6 +233,68 @@ TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
       EXPECT_LT(max_distance(v.shown_positions(), glb.animation.frames[2]), 1e-4);
     }
   }
+}
+
+TEST(FrameView, ACancelledExportLeavesNoFiles) {
+  Driver d("frame-view-cancel");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  wait_for_frame(d);
+  v.playback().frames = 400;
+  v.export_format() = ExportFormat::kPng;
+  const auto out = d.dir() / "png";
+  v.export_folder() = out.string();
+  click_now(d, "frame/export");
+  ASSERT_TRUE(v.exporting());
+  click_now(d, "frame/export/cancel");
+  d.idle();
+  EXPECT_FALSE(v.exporting());
+  EXPECT_NE(v.export_result().find("cancelled"), std::string::npos) << v.export_result();
+  EXPECT_TRUE(std::filesystem::is_empty(out)) << "files left after a cancelled export";
+}
+
+TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {
+  Driver d("frame-view-error");
+  for (const char* f : {"T-U.mmproj", "T.obj", "U.obj"}) std::filesystem::copy_file(asset(f), d.dir() / f);
+  d.open(d.dir() / "T-U.mmproj");
+  // The meta-mesh is computed from the files: without the target mesh its stage fails.
+  std::filesystem::remove(d.dir() / "U.obj");
+  d.app().set_view(ViewKind::kFrame);
+  for (int i = 0; i < 5 && d.app().frame_view().error().empty(); ++i) d.idle();
+  EXPECT_TRUE(d.app().status_is_error());
+  EXPECT_NE(d.app().status().find("U.obj"), std::string::npos) << d.app().status();
+  EXPECT_FALSE(d.app().frame_view().meta_ready());
+  EXPECT_FALSE(d.app().frame_view().shown_time());
+}
+
+// Tried as a new user would (issue 10): the cow-triceratops morph plays, frame after frame.
+TEST(FrameView, CowTriceratopsPlays) {
+  Driver d("frame-view-cow");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  wait_for_frame(d);
+  FrameView& v = d.app().frame_view();
+  EXPECT_GT(v.meta()->n_vertices(), 10000u);
+  auto step_ms = [&](int n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    d.frames(n);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
+  };
+  std::printf("cow-triceratops: %.1f ms per step paused\n", step_ms(20));
+  v.set_playing(true);
+  std::set<double> shown;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 60; ++i) {
+    d.frames(1);
+    if (v.shown_time()) shown.insert(*v.shown_time());
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / 60;
+  std::printf("cow-triceratops: %zu distinct frames shown in 60 steps, %.1f ms per step\n", shown.size(), ms);
+  EXPECT_GT(shown.size(), 10u);
+  v.set_playing(false);
+  wait_for_frame(d);
+  EXPECT_EQ(*v.shown_time(), v.playback().t);
 }
 
 }  // namespace
