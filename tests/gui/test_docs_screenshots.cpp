@@ -123,6 +123,20 @@ TEST(Docs, FrameViewScreenshot) {
   d.move({view.max.x - 8, view.min.y + 40});
   d.frames(2);
   publish(d, "frame-view.png");
+
+  Driver e("docs-frame-cow");
+  e.open(asset("cow-triceratops.mmproj"));
+  e.app().set_view(ViewKind::kFrame);
+  FrameView& w = e.app().frame_view();
+  w.set_time(0.5);
+  while (!(w.shown_time() && *w.shown_time() == 0.5 && !e.app().busy())) {
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(400)) << e.app().status();
+    ASSERT_TRUE(w.error().empty()) << w.error();
+    e.frames(1);
+  }
+  e.move({view.max.x - 8, view.min.y + 40});
+  e.frames(2);
+  publish(e, "frame-view-cow-triceratops.png");
 }
 
 }  // namespace
