@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/base/error.h"
 #include "core/interp/evaluator.h"
@@ -91,9 +92,11 @@ struct FrameView::EvalData {
   std::unique_ptr<FrameEvaluator> evaluator;
   InterpolationSettings settings;
   QualityCurves quality;
+  glm::dvec3 lo{0}, hi{0};  // bounding box of the sampled frames (for framing the camera)
 };
 
 struct FrameView::FrameResult {
+  std::uint64_t serial = 0;  // tells the GPU data whether it holds this frame
   double t = 0;
   std::vector<Eigen::Vector3d> positions;
   MeshGpu::Corners corners;              // the mesh's vertex arrays, built on the worker
@@ -103,11 +106,14 @@ struct FrameView::FrameResult {
 struct FrameView::Gpu {
   MeshGpu mesh;
   PointBuffer bones, joints;
-  const FrameResult* uploaded = nullptr;
-  const MetaData* slots_for = nullptr;
+  std::uint64_t uploaded = 0;  // FrameResult::serial
+  bool slots = false;          // face slots of the current meta-mesh uploaded
 };
 
-FrameView::FrameView() : gpu_(std::make_unique<Gpu>()) {}
+FrameView::FrameView() {
+  for (auto& g : gpu_) g = std::make_unique<Gpu>();
+  compare_settings_.method = InterpolationMethod::kLinear;
+}
 
 FrameView::~FrameView() = default;
 
@@ -116,20 +122,16 @@ void FrameView::document_replaced(const Document* doc) {
   ++generation_;
   revision_ = ~std::uint64_t{0};
   meta_key_.clear();
-  meta_computing_ = eval_computing_ = frame_in_flight_ = false;
-  eval_revision_ = ~std::uint64_t{0};
+  meta_computing_ = false;
   meta_.reset();
-  eval_.reset();
-  shown_.reset();
-  requested_t_.reset();
+  tracks_ = {};
   meta_error_.clear();
   spec_error_.clear();
-  eval_error_.clear();
   marks_.clear();
   settings_valid_ = false;
   playback_ = Playback{};
   camera_ = ArcballCamera{};
-  *gpu_ = Gpu();
+  for (auto& g : gpu_) *g = Gpu();
   exporting_ = false;
   export_result_.clear();
   export_folder_.clear();
@@ -145,7 +147,7 @@ bool FrameView::meta_ready() const {
 }
 
 const std::string& FrameView::error() const {
-  return !meta_error_.empty() ? meta_error_ : !spec_error_.empty() ? spec_error_ : eval_error_;
+  return !meta_error_.empty() ? meta_error_ : !spec_error_.empty() ? spec_error_ : tracks_[0].error;
 }
 
 const MetaMesh* FrameView::meta() const {
@@ -158,23 +160,53 @@ const std::vector<std::string>& FrameView::node_names() const {
 }
 
 std::optional<double> FrameView::shown_time() const {
-  if (!shown_) return std::nullopt;
-  return shown_->t;
+  if (!tracks_[0].shown) return std::nullopt;
+  return tracks_[0].shown->t;
 }
 
 const std::vector<Eigen::Vector3d>& FrameView::shown_positions() const {
   static const std::vector<Eigen::Vector3d> none;
-  return shown_ ? shown_->positions : none;
+  return tracks_[0].shown ? tracks_[0].shown->positions : none;
 }
 
 std::optional<InterpolationSettings> FrameView::evaluated_settings() const {
-  if (!eval_) return std::nullopt;
-  return eval_->settings;
+  if (!tracks_[0].eval) return std::nullopt;
+  return tracks_[0].eval->settings;
+}
+
+std::optional<double> FrameView::compare_shown_time() const {
+  if (!tracks_[1].shown) return std::nullopt;
+  return tracks_[1].shown->t;
+}
+
+const std::vector<Eigen::Vector3d>& FrameView::compare_shown_positions() const {
+  static const std::vector<Eigen::Vector3d> none;
+  return tracks_[1].shown ? tracks_[1].shown->positions : none;
+}
+
+std::optional<InterpolationSettings> FrameView::compare_evaluated_settings() const {
+  if (!tracks_[1].eval) return std::nullopt;
+  return tracks_[1].eval->settings;
+}
+
+void FrameView::set_compare(bool on) {
+  if (on == compare_) return;
+  compare_ = on;
+  frame_pending_ = true;  // each half has its own aspect
+}
+
+void FrameView::set_compare_settings(InterpolationMethod method, BindingKind binding, BlendMode blend) {
+  if (compare_settings_.method == method && compare_settings_.binding == binding && compare_settings_.blend == blend)
+    return;
+  compare_settings_.method = method;
+  compare_settings_.binding = binding;
+  compare_settings_.blend = blend;
+  ++compare_version_;
 }
 
 const QualityCurves& FrameView::quality() const {
   static const QualityCurves none;
-  return eval_ ? eval_->quality : none;
+  return tracks_[0].eval ? tracks_[0].eval->quality : none;
 }
 
 void FrameView::set_time(double t) {
@@ -251,14 +283,19 @@ void FrameView::sync(FrameContext& ctx) {
     const std::string key = meta_key(doc);
     if (key != meta_key_) {
       request_meta(ctx, key);
-    } else if (meta_ && !meta_computing_ && settings_valid_) {
-      request_evaluator(ctx);
     }
   }
-  // One frame at a time: a newer request would supersede a running one, and during playback no frame
-  // would ever finish on a large mesh. The view shows the last finished frame meanwhile.
-  if (eval_ && !eval_computing_ && !frame_in_flight_ && (!requested_t_ || *requested_t_ != playback_.t))
-    request_frame(ctx);
+  if (meta_ && !meta_computing_ && settings_valid_) {
+    request_evaluator(ctx, 0);
+    if (compare_) request_evaluator(ctx, 1);
+  }
+  // One frame at a time per track: a newer request would supersede a running one, and during playback
+  // no frame would ever finish on a large mesh. The view shows the last finished frame meanwhile.
+  for (int k = 0; k < (compare_ ? kTracks : 1); ++k) {
+    Track& track = tracks_[k];
+    if (track.eval && !track.computing && !track.in_flight && (!track.requested_t || *track.requested_t != playback_.t))
+      request_frame(ctx, k);
+  }
 }
 
 void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
@@ -280,12 +317,10 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
           if (generation != generation_) return;  // computed for a document no longer shown
           meta_ = data;
           meta_computing_ = false;
-          eval_.reset();
-          shown_.reset();
-          requested_t_.reset();
+          tracks_ = {};  // the next frame requests the evaluators for the current sections
+          framed_with_samples_ = false;
+          for (auto& g : gpu_) g->slots = false;
           frame_pending_ = true;
-          eval_revision_ = ~std::uint64_t{0};
-          revision_ = ~std::uint64_t{0};  // the next frame requests the evaluator for the current sections
         };
       },
       [this, generation = generation_, error = ctx.error](const std::string& message) {
@@ -296,21 +331,32 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
       });
 }
 
-void FrameView::request_evaluator(FrameContext& ctx) {
-  if (eval_revision_ == ctx.doc->revision()) return;
-  eval_revision_ = ctx.doc->revision();
-  eval_computing_ = true;
-  eval_error_.clear();
+void FrameView::request_evaluator(FrameContext& ctx, int k) {
+  Track& track = tracks_[k];
+  const std::string key = k == 0 ? cat(ctx.doc->revision()) : cat(ctx.doc->revision(), "/", compare_version_);
+  if (track.requested_for == key) return;
+  track.requested_for = key;
+  track.computing = true;
+  track.error.clear();
   const Project& p = ctx.doc->project();
+  // The comparison: the project's settings with another method, binding and blend.
+  std::optional<InterpolationSettings> compare;
+  if (k == 1) compare = compare_settings_;
   ctx.worker->submit(
-      "frame-evaluator", "Preparing the frames",
-      [this, meta = meta_, skeleton = p.skeleton, keyframes = p.keyframes, interpolation = p.interpolation,
-       generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+      k == 0 ? "frame-evaluator" : "frame-compare-evaluator",
+      k == 0 ? "Preparing the frames" : "Preparing the frames to compare",
+      [this, k, meta = meta_, skeleton = p.skeleton, keyframes = p.keyframes, interpolation = p.interpolation,
+       compare, generation = generation_](Worker::Progress& progress) -> Worker::Finish {
         Project& snapshot = meta->doc->mutable_project();
         snapshot.skeleton = skeleton;
         snapshot.keyframes = keyframes;
         snapshot.interpolation = interpolation;
-        const InterpolationSpec spec = interpolation_spec(*meta->doc);
+        InterpolationSpec spec = interpolation_spec(*meta->doc);
+        if (compare) {
+          spec.settings.method = compare->method;
+          spec.settings.binding = compare->binding;
+          spec.settings.blend = compare->blend;
+        }
         const MetaMesh& m = meta->stage.result.meta;
         const SkeletonMorph morph(meta_skeleton(*meta->doc, meta->stage.global, spec.skeleton), spec.keyframes,
                                   {spec.settings.translation, spec.settings.rotation});
@@ -322,6 +368,8 @@ void FrameView::request_evaluator(FrameContext& ctx) {
         const QualityMeter meter(m.mesh, m.source_position, m.target_position);
         std::vector<Eigen::Vector3d> current(m.n_vertices()), previous;
         QualityCurves& q = data->quality;
+        data->lo = glm::dvec3(std::numeric_limits<double>::infinity());
+        data->hi = -data->lo;
         for (int i = 0; i < kQualitySamples; ++i) {
           if (progress.superseded) return {};
           const double t = static_cast<double>(i) / (kQualitySamples - 1);
@@ -333,32 +381,39 @@ void FrameView::request_evaluator(FrameContext& ctx) {
           q.mean_edge_deviation.push_back(static_cast<float>(f.mean_edge_deviation));
           q.max_edge_deviation.push_back(static_cast<float>(f.max_edge_deviation));
           q.normal_flips.push_back(static_cast<float>(f.normal_flips));
+          for (const auto& p : current) {
+            data->lo = glm::min(data->lo, to_glm(p));
+            data->hi = glm::max(data->hi, to_glm(p));
+          }
           previous = current;
           progress.fraction = static_cast<float>(i + 1) / kQualitySamples;
         }
-        return [this, data, generation] {
+        return [this, k, data, generation] {
           if (generation != generation_ || data->meta != meta_) return;
-          eval_ = data;
-          eval_computing_ = false;
-          requested_t_.reset();  // the frame shown is re-evaluated with the new settings
+          tracks_[k].eval = data;
+          tracks_[k].computing = false;
+          if (!framed_with_samples_) frame_pending_ = true;  // the whole morph in view, once per meta-mesh
+          tracks_[k].requested_t.reset();  // the frame shown is re-evaluated with the new settings
         };
       },
-      [this, generation = generation_, error = ctx.error](const std::string& message) {
+      [this, k, generation = generation_, error = ctx.error](const std::string& message) {
         if (generation != generation_) return;
-        eval_computing_ = false;
-        eval_error_ = message;
+        tracks_[k].computing = false;
+        tracks_[k].error = message;
         error(cat("Frame view: ", message));
       });
 }
 
-void FrameView::request_frame(FrameContext& ctx) {
+void FrameView::request_frame(FrameContext& ctx, int k) {
   const double t = playback_.t;
-  requested_t_ = t;
-  frame_in_flight_ = true;
+  tracks_[k].requested_t = t;
+  tracks_[k].in_flight = true;
   ctx.worker->submit(
-      "frame-evaluate", "Evaluating the frame",
-      [this, eval = eval_, t, generation = generation_](Worker::Progress&) -> Worker::Finish {
+      k == 0 ? "frame-evaluate" : "frame-compare-evaluate", "Evaluating the frame",
+      [this, k, eval = tracks_[k].eval, t, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        static std::atomic<std::uint64_t> serial{0};
         auto r = std::make_shared<FrameResult>();
+        r->serial = ++serial;
         r->t = t;
         r->positions.resize(eval->evaluator->n_vertices());
         eval->evaluator->evaluate(t, r->positions);
@@ -372,16 +427,16 @@ void FrameView::request_frame(FrameContext& ctx) {
           }
           for (const auto& p : bone.points) r->joints.emplace_back(to_glm(p));
         }
-        return [this, r, eval, generation] {
+        return [this, k, r, eval, generation] {
           if (generation != generation_) return;
-          frame_in_flight_ = false;
-          if (eval != eval_) return;  // evaluated with settings no longer current
-          shown_ = r;
+          tracks_[k].in_flight = false;
+          if (eval != tracks_[k].eval) return;  // evaluated with settings no longer current
+          tracks_[k].shown = r;
         };
       },
-      [this, generation = generation_, error = ctx.error](const std::string& message) {
+      [this, k, generation = generation_, error = ctx.error](const std::string& message) {
         if (generation != generation_) return;
-        frame_in_flight_ = false;
+        tracks_[k].in_flight = false;
         error(cat("Frame view: evaluating the frame failed: ", message));
       });
 }
@@ -394,7 +449,7 @@ void FrameView::set_method(FrameContext& ctx, const InterpolationSettings& setti
 // ---- Export ----
 
 void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::path& folder) {
-  if (!eval_) {
+  if (!tracks_[0].eval) {
     ctx.error("Export: the morph is not ready yet");
     return;
   }
@@ -406,7 +461,7 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
   const double duration = (frames - 1) / playback_.fps;
   // Per meta-component colours, as the view draws them.
   std::vector<Colour> group_colours;
-  const auto& nodes = eval_->meta->stage.global.common.nodes;
+  const auto& nodes = tracks_[0].eval->meta->stage.global.common.nodes;
   for (size_t g = 0; g < nodes.size(); ++g) {
     glm::vec3 c = palette_colour(static_cast<int>(g));
     if (!nodes[g].source.empty()) {
@@ -420,7 +475,7 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
   export_result_.clear();
   ctx.worker->submit(
       "frame-export", cat("Exporting ", export_format_name(format)),
-      [this, eval = eval_, format, folder, frames, duration, group_colours,
+      [this, eval = tracks_[0].eval, format, folder, frames, duration, group_colours,
        generation = generation_](Worker::Progress& progress) -> Worker::Finish {
         const MetaMesh& meta = eval->meta->stage.result.meta;
         const auto& names = eval->meta->stage.node_names;
@@ -534,12 +589,21 @@ void FrameView::cancel_export(FrameContext& ctx) {
 
 void FrameView::frame_camera() {
   if (!meta_) return;
-  const MetaMesh& m = meta_->stage.result.meta;
+  // Every sampled frame of the methods shown (a morph may leave the source's and target's bounds),
+  // else the source and target surfaces.
   std::vector<glm::dvec3> points;
-  points.reserve(m.n_vertices() * 2);
-  for (const auto& p : m.source_position) points.push_back(to_glm(p));
-  for (const auto& p : m.target_position) points.push_back(to_glm(p));
-  const glm::vec2 size = viewport_.size();
+  for (int k = 0; k < (compare_ ? kTracks : 1); ++k)
+    if (const auto& e = tracks_[k].eval) {
+      for (int i = 0; i < 8; ++i)
+        points.emplace_back((i & 1) ? e->hi.x : e->lo.x, (i & 2) ? e->hi.y : e->lo.y, (i & 4) ? e->hi.z : e->lo.z);
+      framed_with_samples_ = true;
+    }
+  if (points.empty()) {
+    const MetaMesh& m = meta_->stage.result.meta;
+    for (const auto& p : m.source_position) points.push_back(to_glm(p));
+    for (const auto& p : m.target_position) points.push_back(to_glm(p));
+  }
+  const glm::vec2 size = track_rect(0).size();
   camera_.reset_orientation();
   camera_.frame(points, std::max(size.x, 1.0f) / std::max(size.y, 1.0f));
 }
@@ -610,25 +674,37 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   if (ImGui::IsItemDeactivated()) button_ = -1;
   if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
 
-  // Header and state of the computation.
+  // Headers (the method of each half) and the state of the computation.
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const float scale = ctx.ui_scale;
-  std::string header = "Frame view";
-  if (eval_)
-    header += cat("  |  ", method_name(eval_->settings.method),
-                  eval_->settings.method == InterpolationMethod::kSkeleton
-                      ? cat(", ", binding_name(eval_->settings.binding), " binding, blend ",
-                            blend_name(eval_->settings.blend))
-                      : std::string(),
-                  cat("  |  t = ", std::round(playback_.t * 1000) / 1000, ", frame ", frame(), " of ",
-                      std::max(2, playback_.frames) - 1));
   const ImVec2 origin(viewport_.min.x, viewport_.min.y);
-  const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
-  const ImVec2 pad(8 * scale, 5 * scale);
-  draw->AddRectFilled(ImVec2(origin.x + pad.x * 0.5f, origin.y + pad.y * 0.5f),
-                      ImVec2(origin.x + pad.x * 1.5f + text_size.x, origin.y + pad.y * 1.5f + text_size.y),
-                      IM_COL32(20, 22, 26, 170), 4 * scale);
-  draw->AddText(ImVec2(origin.x + pad.x, origin.y + pad.y), IM_COL32(230, 232, 236, 255), header.c_str());
+  for (int k = 0; k < (compare_ ? kTracks : 1); ++k) {
+    const Track& track = tracks_[k];
+    std::string header = compare_ ? (k == 0 ? "Project" : "Compare") : "Frame view";
+    if (track.eval) {
+      const InterpolationSettings& es = track.eval->settings;
+      header += cat("  |  ", method_name(es.method),
+                    es.method == InterpolationMethod::kSkeleton
+                        ? cat(", ", binding_name(es.binding), " binding, blend ", blend_name(es.blend))
+                        : std::string());
+    }
+    if (!compare_)
+      header += cat("  |  t = ", std::round(playback_.t * 1000) / 1000, ", frame ", frame(), " of ",
+                    std::max(2, playback_.frames) - 1);
+    const Rect r = track_rect(k);
+    const ImVec2 at(r.min.x, r.min.y);
+    draw->PushClipRect(ImVec2(r.min.x, r.min.y), ImVec2(r.max.x, r.max.y), true);
+    const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
+    const ImVec2 pad(8 * scale, 5 * scale);
+    draw->AddRectFilled(ImVec2(at.x + pad.x * 0.5f, at.y + pad.y * 0.5f),
+                        ImVec2(at.x + pad.x * 1.5f + text_size.x, at.y + pad.y * 1.5f + text_size.y),
+                        IM_COL32(20, 22, 26, 170), 4 * scale);
+    draw->AddText(ImVec2(at.x + pad.x, at.y + pad.y), IM_COL32(230, 232, 236, 255), header.c_str());
+    draw->PopClipRect();
+  }
+  if (compare_)
+    draw->AddLine(ImVec2(track_rect(1).min.x - 1, viewport_.min.y), ImVec2(track_rect(1).min.x - 1, viewport_.max.y),
+                  IM_COL32(10, 10, 12, 255), 2);
   std::string centre;
   if (!ctx.doc)
     centre = "Open a project to see its morph";
@@ -636,7 +712,7 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     centre = "Computing the meta-mesh...";
   else if (!error().empty())
     centre = "The morph cannot be shown (see the status bar)";
-  else if (!shown_)
+  else if (!tracks_[0].shown)
     centre = "Preparing the frames...";
   if (!centre.empty()) {
     const ImVec2 sz = ImGui::CalcTextSize(centre.c_str());
@@ -706,21 +782,44 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
   if (ImGui::RadioButton("Both", show_ == FrameShow::kBoth)) show_ = FrameShow::kBoth;
   probe(ctx, "frame/show/both");
 
+  section("Compare");
+  bool compare = compare_;
+  if (ImGui::Checkbox("Side by side with", &compare)) set_compare(compare);
+  probe(ctx, "frame/compare");
+  {
+    const InterpolationSettings& c = compare_settings_;
+    const bool c_linear = c.method == InterpolationMethod::kLinear;
+    ImGui::SameLine();
+    const char* labels[] = {"linear", "single binding", "double binding"};
+    int choice = c_linear ? 0 : c.binding == BindingKind::kSingle ? 1 : 2;
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::Combo("##compare-method", &choice, labels, 3))
+      set_compare_settings(choice == 0 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton,
+                           choice == 1 ? BindingKind::kSingle : BindingKind::kDouble, c.blend);
+    bool c_blend = c.blend != BlendMode::kNone;
+    ImGui::BeginDisabled(c_linear);
+    if (ImGui::Checkbox("Blend##compare", &c_blend))
+      set_compare_settings(c.method, c.binding, c_blend ? BlendMode::kDistance : BlendMode::kNone);
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::TextDisabled("(not saved)");
+  }
+
   section("Quality over t");
   const QualityCurves& q = quality();
   if (q.empty()) {
-    ImGui::TextDisabled(eval_computing_ || meta_computing_ ? "Sampling..." : "No samples yet");
+    ImGui::TextDisabled(tracks_[0].computing || meta_computing_ ? "Sampling..." : "No samples yet");
   } else {
     const float width = ImGui::GetContentRegionAvail().x;
-    const float height = 42 * ctx.ui_scale;
+    const float height = 38 * ctx.ui_scale;
     const int at = std::clamp(static_cast<int>(std::lround(playback_.t * (kQualitySamples - 1))), 0,
                               static_cast<int>(q.t.size()) - 1);
     auto plot = [&](const char* id, const char* label, const std::vector<float>& values, const char* format) {
       const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
       const float pad = std::max((*hi - *lo) * 0.08f, std::abs(*hi) * 1e-4f + 1e-9f);
-      char overlay[96];
-      std::snprintf(overlay, sizeof overlay, format, values[at]);
-      ImGui::TextUnformatted(label);
+      char value[48], overlay[128];
+      std::snprintf(value, sizeof value, format, values[at]);
+      std::snprintf(overlay, sizeof overlay, "%s: %s", label, value);
       ImGui::PlotLines(id, values.data(), static_cast<int>(values.size()), 0, overlay, *lo - pad, *hi + pad,
                        ImVec2(width, height));
       probe(ctx, cat("frame/plot/", id + 2));
@@ -736,13 +835,13 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
     };
     plot("##volume", "Volume", q.volume, "%.4g");
     plot("##area", "Area", q.area, "%.4g");
-    plot("##edges", "Edge-length deviation (mean)", q.mean_edge_deviation, "%.3g");
-    plot("##flips", "Normal flips between samples", q.normal_flips, "%.0f");
+    plot("##edges", "Edge-length deviation", q.mean_edge_deviation, "%.3g");
+    plot("##flips", "Normal flips", q.normal_flips, "%.0f");
   }
   ImGui::EndDisabled();
 
   section("Export");
-  ImGui::BeginDisabled(!eval_ || exporting_);
+  ImGui::BeginDisabled(!tracks_[0].eval || exporting_);
   ImGui::SetNextItemWidth(-1);
   if (ImGui::BeginCombo("##format", export_format_name(export_format_))) {
     for (ExportFormat f : {ExportFormat::kObj, ExportFormat::kGlb, ExportFormat::kPng})
@@ -767,10 +866,10 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
     ImGui::TextDisabled("%s", export_result_.c_str());
     ImGui::PopTextWrapPos();
   }
-  if (eval_ && !eval_->evaluator->warnings().empty()) {
+  if (tracks_[0].eval && !tracks_[0].eval->evaluator->warnings().empty()) {
     section("Warnings");
     ImGui::PushTextWrapPos(0);
-    for (const auto& w : eval_->evaluator->warnings()) ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
+    for (const auto& w : tracks_[0].eval->evaluator->warnings()) ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
     ImGui::PopTextWrapPos();
   }
   ImGui::End();
@@ -785,7 +884,7 @@ void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
   const float scale = ctx.ui_scale;
   Playback& p = playback_;
   const int n = std::max(2, p.frames);
-  ImGui::BeginDisabled(!eval_);
+  ImGui::BeginDisabled(!tracks_[0].eval);
   if (ImGui::Button(p.playing ? "Pause" : "Play", ImVec2(64 * scale, 0))) set_playing(!p.playing);
   probe(ctx, "frame/play");
   ImGui::SameLine();
@@ -843,27 +942,38 @@ void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
   ImGui::End();
 }
 
+Rect FrameView::track_rect(int k) const {
+  if (!compare_) return viewport_;
+  const float half = std::floor((viewport_.min.x + viewport_.max.x) / 2);
+  return k == 0 ? Rect{viewport_.min, {half - 1, viewport_.max.y}} : Rect{{half + 1, viewport_.min.y}, viewport_.max};
+}
+
 void FrameView::render(Renderer& renderer, float pixel_scale) {
-  const glm::vec2 size = viewport_.size();
-  const PixelRect rect{static_cast<int>(std::lround(viewport_.min.x * pixel_scale)),
-                       static_cast<int>(std::lround(viewport_.min.y * pixel_scale)),
+  for (int k = 0; k < (compare_ ? kTracks : 1); ++k) render_track(renderer, pixel_scale, k, track_rect(k));
+}
+
+void FrameView::render_track(Renderer& renderer, float pixel_scale, int k, const Rect& r) {
+  const glm::vec2 size = r.size();
+  const PixelRect rect{static_cast<int>(std::lround(r.min.x * pixel_scale)),
+                       static_cast<int>(std::lround(r.min.y * pixel_scale)),
                        static_cast<int>(std::lround(size.x * pixel_scale)),
                        static_cast<int>(std::lround(size.y * pixel_scale))};
   if (rect.empty()) return;
-  Gpu& g = *gpu_;
+  Gpu& g = *gpu_[k];
+  const Track& track = tracks_[k];
   std::vector<Overlay> overlays;
   const MeshGpu* mesh = nullptr;
-  if (meta_ && shown_ && eval_ && shown_->positions.size() == meta_->stage.result.meta.n_vertices()) {
-    if (g.uploaded != shown_.get()) {
-      g.mesh.upload_corners(shown_->corners);
-      g.bones.upload(shown_->bones);
-      g.joints.upload(shown_->joints);
-      g.uploaded = shown_.get();
+  if (meta_ && track.shown && track.eval && track.shown->positions.size() == meta_->stage.result.meta.n_vertices()) {
+    if (g.uploaded != track.shown->serial) {
+      g.mesh.upload_corners(track.shown->corners);
+      g.bones.upload(track.shown->bones);
+      g.joints.upload(track.shown->joints);
+      g.uploaded = track.shown->serial;
     }
     const auto& nodes = meta_->stage.global.common.nodes;
-    if (g.slots_for != meta_.get()) {
+    if (!g.slots) {
       g.mesh.upload_face_slots(meta_->stage.result.meta.face_component);
-      g.slots_for = meta_.get();
+      g.slots = true;
     }
     std::vector<glm::vec4> styles;
     for (size_t i = 0; i < nodes.size(); ++i) {

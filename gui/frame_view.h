@@ -10,6 +10,7 @@
 // SetInterpolationSettingsCommand, so they are undone and saved like every other change.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -93,6 +94,17 @@ class FrameView {
   // Keyframe frames of the project (bone and vertex keyframes), for the timeline.
   const std::vector<double>& keyframe_marks() const { return marks_; }
 
+  // Side by side: the project's method (left) and another one at the same t (right), chosen here and
+  // not saved (view state).
+  void set_compare(bool on);
+  bool compare() const { return compare_; }
+  void set_compare_settings(InterpolationMethod method, BindingKind binding, BlendMode blend);
+  const InterpolationSettings& compare_settings() const { return compare_settings_; }
+  // The comparison's frame shown and its settings (as shown_time / shown_positions / evaluated_settings).
+  std::optional<double> compare_shown_time() const;
+  const std::vector<Eigen::Vector3d>& compare_shown_positions() const;
+  std::optional<InterpolationSettings> compare_evaluated_settings() const;
+
   ArcballCamera& camera() { return camera_; }
   const Rect& viewport_rect() const { return viewport_; }
 
@@ -111,10 +123,13 @@ class FrameView {
   struct EvalData;
   struct FrameResult;
   struct Gpu;
+  static constexpr int kTracks = 2;
   void sync(FrameContext& ctx);
   void request_meta(FrameContext& ctx, const std::string& key);
-  void request_evaluator(FrameContext& ctx);
-  void request_frame(FrameContext& ctx);
+  void request_evaluator(FrameContext& ctx, int track);
+  void request_frame(FrameContext& ctx, int track);
+  void render_track(Renderer& renderer, float pixel_scale, int track, const Rect& rect);
+  Rect track_rect(int track) const;  // the viewport, or its half when comparing
   void advance(double dt);
   void set_method(FrameContext& ctx, const InterpolationSettings& settings);
   void draw_viewport(FrameContext& ctx);
@@ -126,14 +141,23 @@ class FrameView {
   std::uint64_t generation_ = 0;  // bumped by document_replaced: results for older documents are dropped
   std::uint64_t revision_ = ~std::uint64_t{0};
   std::string meta_key_;          // what the meta-mesh requested last depends on
-  bool meta_computing_ = false, eval_computing_ = false;
-  bool frame_in_flight_ = false;  // one frame is evaluated at a time; then the latest t is requested
-  std::uint64_t eval_revision_ = ~std::uint64_t{0};  // document revision the evaluator was requested for
+  bool meta_computing_ = false;
   std::shared_ptr<MetaData> meta_;
-  std::shared_ptr<EvalData> eval_;
-  std::shared_ptr<const FrameResult> shown_;
-  std::optional<double> requested_t_;
-  std::string meta_error_, spec_error_, eval_error_;
+  // What one viewport shows: its evaluator and its last finished frame.
+  struct Track {
+    std::shared_ptr<EvalData> eval;
+    std::shared_ptr<const FrameResult> shown;
+    std::optional<double> requested_t;
+    bool computing = false;  // the evaluator is being prepared
+    bool in_flight = false;  // one frame is evaluated at a time; then the latest t is requested
+    std::string requested_for;  // the document revision (and comparison settings) of the last request
+    std::string error;
+  };
+  std::array<Track, 2> tracks_;  // [0] the project's method, [1] the comparison
+  std::string meta_error_, spec_error_;
+  bool compare_ = false;
+  InterpolationSettings compare_settings_;  // view state: method, binding and blend of the comparison
+  std::uint64_t compare_version_ = 0;
   std::vector<double> marks_;
   InterpolationSettings project_settings_;
   bool settings_valid_ = false;
@@ -148,7 +172,8 @@ class FrameView {
   ArcballCamera camera_;
   Rect viewport_;
   bool frame_pending_ = false;
-  std::unique_ptr<Gpu> gpu_;
+  bool framed_with_samples_ = false;  // the camera was fitted to the sampled frames of this meta-mesh
+  std::array<std::unique_ptr<Gpu>, 2> gpu_;
   // Viewport gesture.
   int button_ = -1;
   glm::dvec2 last_{0};

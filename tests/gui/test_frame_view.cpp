@@ -297,5 +297,36 @@ TEST(FrameView, CowTriceratopsPlays) {
   EXPECT_EQ(*v.shown_time(), v.playback().t);
 }
 
+TEST(FrameView, ComparesTwoMethodsSideBySide) {
+  Driver d("frame-view-compare");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  wait_for_frame(d);
+  const std::string before = d.doc().text();
+  const Image single = d.app().screenshot();
+  d.click_widget("frame/compare");  // linear by default
+  ASSERT_TRUE(v.compare());
+  const auto start = std::chrono::steady_clock::now();
+  while (!(v.compare_shown_time() && *v.compare_shown_time() == 0.5 && !d.app().busy())) {
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120)) << d.app().status();
+    d.frames(1);
+  }
+  d.frames(2);
+  ASSERT_EQ(v.compare_evaluated_settings()->method, InterpolationMethod::kLinear);
+  const MetaMesh& meta = *v.meta();
+  double worst = 0;
+  for (size_t i = 0; i < meta.n_vertices(); ++i)
+    worst = std::max(worst, (v.compare_shown_positions()[i] -
+                             0.5 * (meta.source_position[i] + meta.target_position[i])).norm());
+  EXPECT_LT(worst, 1e-9);
+  // The project's side is unchanged, and so is the project: the comparison is view state.
+  EXPECT_EQ(v.evaluated_settings()->method, InterpolationMethod::kSkeleton);
+  EXPECT_EQ(d.doc().text(), before);
+  EXPECT_GT(changed_pixels(single, d.app().screenshot(), v.viewport_rect(), d.app().pixel_scale()), 500);
+  d.screenshot("compare.png");
+}
+
 }  // namespace
 }  // namespace mm::gui::test
