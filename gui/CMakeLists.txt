@@ -20,6 +20,7 @@ add_library(metamorph_gui STATIC
   app.cpp
   camera.cpp
   colours.cpp
+  component_view.cpp
   correspondence.cpp
   file_dialog.cpp
   frame_view.cpp

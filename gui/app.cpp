@@ -13,6 +13,7 @@
 
 #include "core/base/error.h"
 #include "core/project/commands.h"
+#include "gui/component_view.h"
 #include "gui/file_dialog.h"
 #include "gui/frame_view.h"
 #include "gui/object_view.h"
@@ -91,6 +92,7 @@ App::App(AppOptions options) : options_(std::move(options)) {
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw Error("cannot initialise Dear ImGui's OpenGL 3 renderer");
   renderer_ = std::make_unique<Renderer>();
   object_view_ = std::make_unique<ObjectView>();
+  component_view_ = std::make_unique<ComponentView>();
   frame_view_ = std::make_unique<FrameView>();
   file_dialog_ = std::make_unique<FileDialog>();
   recent_ = std::make_unique<RecentProjects>(options_.config_dir);
@@ -128,6 +130,7 @@ App::~App() {
   worker_.reset();  // joins the thread; results not delivered are dropped
   doc_.reset();
   object_view_.reset();
+  component_view_.reset();
   frame_view_.reset();
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
@@ -296,6 +299,7 @@ void App::install(std::unique_ptr<Document> doc, std::string text) {
   recovered_ = false;
   recovered_for_.clear();
   object_view_->document_replaced(doc_.get());
+  component_view_->document_replaced(doc_.get());
   frame_view_->document_replaced(doc_.get());
   notes_.clear();
   undone_notes_.clear();
@@ -516,6 +520,7 @@ void App::step() {
 
   renderer_->begin_frame(fb, glm::vec3(0.09f, 0.10f, 0.11f));
   if (view_ == ViewKind::kObject) object_view_->render(*renderer_, pixel_scale_);
+  if (view_ == ViewKind::kComponent) component_view_->render(*renderer_, pixel_scale_);
   if (view_ == ViewKind::kFrame) frame_view_->render(*renderer_, pixel_scale_);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   renderer_->present_frame();
@@ -599,7 +604,7 @@ void App::draw_ui() {
   const float menu_height = ImGui::GetFrameHeight();
   const float status_height = ImGui::GetFrameHeight() + 6 * ui_scale_;
   const Rect area{{0, menu_height}, {io.DisplaySize.x, io.DisplaySize.y - status_height}};
-  if (view_ == ViewKind::kObject || view_ == ViewKind::kFrame) {
+  {
     FrameContext ctx;
     ctx.doc = doc_.get();
     ctx.actions = &actions_;
@@ -612,12 +617,14 @@ void App::draw_ui() {
     ctx.message = [this](const std::string& t) { message(t); };
     ctx.error = [this](const std::string& t) { error(t); };
     ctx.probes = &probes_;
-    if (view_ == ViewKind::kObject)
+    if (view_ == ViewKind::kObject) {
       object_view_->draw(ctx, area);
-    else
+    } else if (view_ == ViewKind::kComponent) {
+      component_view_->draw(ctx, area, object_view_->colours());
+      if (component_view_->take_back_request()) view_ = ViewKind::kObject;
+    } else {
       frame_view_->draw(ctx, area, object_view_->colours());
-  } else {
-    draw_placeholder_view(area);
+    }
   }
   draw_status_bar(Rect{{0, io.DisplaySize.y - status_height}, {io.DisplaySize.x, io.DisplaySize.y}});
   draw_dialogs();
@@ -691,7 +698,7 @@ void App::draw_menu_bar() {
   }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Object view", nullptr, view_ == ViewKind::kObject)) view_ = ViewKind::kObject;
-    if (ImGui::MenuItem("Component view (placeholder)", nullptr, view_ == ViewKind::kComponent))
+    if (ImGui::MenuItem("Component view", nullptr, view_ == ViewKind::kComponent))
       view_ = ViewKind::kComponent;
     if (ImGui::MenuItem("Frame view", nullptr, view_ == ViewKind::kFrame)) view_ = ViewKind::kFrame;
     ImGui::EndMenu();
@@ -701,28 +708,6 @@ void App::draw_menu_bar() {
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
-}
-
-void App::draw_placeholder_view(const Rect& area) {
-  ImGui::SetNextWindowPos(ImVec2(area.min.x, area.min.y));
-  ImGui::SetNextWindowSize(ImVec2(area.size().x, area.size().y));
-  ImGui::Begin("##placeholder", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus);
-  ImGui::SetCursorPos(ImVec2(area.size().x * 0.25f, area.size().y * 0.4f));
-  ImGui::BeginGroup();
-  ImGui::PushTextWrapPos(area.size().x * 0.75f);
-  ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1.0f), "%s", "Component view: placeholder");
-  ImGui::TextWrapped("%s",
-                     "The component view (thesis 6.1, Fig 6.2) shows two corresponding components side by side for "
-                     "local feature pairs and patch layouts. It arrives with the local-level correspondence issue; "
-                     "nothing here works yet.");
-  ImGui::PopTextWrapPos();
-  if (ImGui::Button("Back to the object view")) view_ = ViewKind::kObject;
-  probes_["placeholder/back"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
-                                     {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
-  ImGui::EndGroup();
-  ImGui::End();
 }
 
 void App::draw_status_bar(const Rect& rect) {

@@ -28,6 +28,7 @@ struct ImGuiContext;
 namespace mm::gui {
 
 class ObjectView;
+class ComponentView;
 class FrameView;
 class Renderer;
 class Worker;
@@ -47,7 +48,7 @@ struct AppOptions {
   bool load_system_font = true;  // DejaVu Sans when installed; else Dear ImGui's built-in font
 };
 
-// Which view the main area shows (View menu). The component view is a placeholder for now.
+// Which view the main area shows (View menu).
 enum class ViewKind { kObject, kComponent, kFrame };
 
 // What the App has done with commands, for tests: each successful execute with the project text
@@ -100,6 +101,7 @@ class App {
   // ---- State, for tests and documentation ----
   const Document* document() const { return doc_.get(); }
   ObjectView& object_view() { return *object_view_; }
+  ComponentView& component_view() { return *component_view_; }
   FrameView& frame_view() { return *frame_view_; }
   ViewKind view() const { return view_; }
   void set_view(ViewKind v) { view_ = v; }
@@ -130,7 +132,6 @@ class App {
   void draw_menu_bar();
   void draw_status_bar(const Rect& rect);
   void draw_dialogs();
-  void draw_placeholder_view(const Rect& area);
   void apply_actions();
   void install(std::unique_ptr<Document> doc, std::string message);
   void start_open(const std::filesystem::path& project);
@@ -151,6 +152,7 @@ class App {
   ImGuiContext* imgui_ = nullptr;
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<ObjectView> object_view_;
+  std::unique_ptr<ComponentView> component_view_;
   std::unique_ptr<FrameView> frame_view_;
   std::unique_ptr<FileDialog> file_dialog_;
   std::unique_ptr<RecentProjects> recent_;

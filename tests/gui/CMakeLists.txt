@@ -20,3 +20,5 @@ mm_add_gui_test(test_gui_units test_camera.cpp test_colours.cpp test_worker.cpp)
 mm_add_gui_test(test_gui_editor gui_driver.cpp test_demos.cpp test_tools.cpp test_undo_redo.cpp test_shell.cpp
                 test_docs_screenshots.cpp test_frame_view.cpp)
 add_dependencies(test_gui_editor metamorph)
+mm_add_gui_test(test_gui_component gui_driver.cpp test_component_view.cpp)
+add_dependencies(test_gui_component metamorph)

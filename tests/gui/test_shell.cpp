@@ -1,5 +1,5 @@
 // The application shell: file dialog, save and quit with unsaved work, autosave and recovery,
-// recent projects, placeholder views, HiDPI scaling.
+// recent projects, switching views, HiDPI scaling.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -246,15 +246,15 @@ TEST(Shell, ErrorsOpeningLeaveTheCurrentProject) {
   EXPECT_EQ(d.doc().file().filename(), "T-U.mmproj");
 }
 
-TEST(Shell, PlaceholderViewsAreLabelledAndTheObjectViewComesBack) {
+TEST(Shell, TheComponentViewReplacesTheObjectViewAndComesBack) {
   Driver d("shell-views");
   d.open(asset("T-U.mmproj"));
   EXPECT_TRUE(d.has_widget("viewport/source"));
   d.app().set_view(ViewKind::kComponent);
-  d.frames(2);
+  d.idle();
   EXPECT_FALSE(d.has_widget("viewport/source"));
-  EXPECT_TRUE(d.has_widget("placeholder/back"));
-  d.click_widget("placeholder/back");
+  EXPECT_TRUE(d.has_widget("component/back"));
+  d.click_widget("component/back");
   EXPECT_EQ(d.app().view(), ViewKind::kObject);
   EXPECT_TRUE(d.has_widget("viewport/source"));
 }
