@@ -30,6 +30,7 @@ add_library(metamorph_gui STATIC
   platform_glfw.cpp
   renderer.cpp
   settings.cpp
+  skeleton_editor.cpp
   worker.cpp
   ${mm_shaders_cpp})
 add_library(metamorph::gui ALIAS metamorph_gui)

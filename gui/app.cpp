@@ -424,7 +424,8 @@ int App::run() {
     const ImGuiIO& io = ImGui::GetIO();
     const bool animate = busy() || io.WantTextInput || !object_view_->side(0).candidates.empty() ||
                          !object_view_->side(1).candidates.empty() || ImGui::IsAnyMouseDown() ||
-                         (view_ == ViewKind::kFrame && frame_view_->animating());
+                         (view_ == ViewKind::kFrame && frame_view_->animating()) ||
+                         (view_ == ViewKind::kObject && object_view_->skeletons().preview && object_view_->skeletons().play);
     window_->poll_events(pending_input_, animate ? 0.0 : 0.25);
     step();
   }

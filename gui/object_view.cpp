@@ -148,6 +148,7 @@ void ObjectView::document_replaced(const Document* doc) {
   pending_pairing_.reset();
   correspondence_.reset();
   correspondence_requested_ = ~std::uint64_t{0};
+  skeletons_.reset();
   colour_preview_ = ColourPreview{};
   rename_for_ = {-1, -1};
   palette_ = {};
@@ -744,10 +745,12 @@ void ObjectView::draw(FrameContext& ctx, const Rect& area) {
   ctx_ = ctx;
   renderer_ = ctx.renderer;
   pixel_scale_ = ctx.pixel_scale;
+  skeletons_.advance(std::clamp(ctx.time - time_, 0.0, 0.1));
   time_ = ctx.time;
   if (ctx.doc) {
     document_changed(*ctx.doc);
     request_correspondence(ctx);
+    skeletons_.request(ctx);
   }
   // Colours: from the latest finished correspondence and the project's user colours.
   if (ctx.doc) {
@@ -838,7 +841,11 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
       d.dragging = false;
       d.drawing_cut = false;
       d.press_shift = io.KeyShift;
+      // A press on a skeletal vertex (select tool) grabs it instead of turning the view.
+      if (d.button == 0 && tool_ == Tool::kSelect && skeletons_.press(s, local, st.camera, vp, ctx.ui_scale))
+        d.button = -2;
     }
+    if (ImGui::IsItemActive() && d.button == -2) skeletons_.drag(s, local, st.camera, vp);
     if (ImGui::IsItemActive() && d.button >= 0) {
       if (!d.dragging && glm::length(local - d.press) > 4.0 * ctx.ui_scale) d.dragging = true;
       if (d.dragging) {
@@ -857,6 +864,15 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
       }
     }
     if (ImGui::IsItemDeactivated()) {
+      if (d.button == -2) {
+        // A click on a skeletal vertex that did not move it is a click on the mesh.
+        if (glm::length(local - d.press) <= 4.0 * ctx.ui_scale) {
+          skeletons_.cancel_grab();
+          viewport_click(ctx, s, glm::dvec2(st.rect.min) + d.press, d.press_shift);
+        } else {
+          skeletons_.release(ctx);
+        }
+      }
       if (!d.dragging && d.button == 0) viewport_click(ctx, s, glm::dvec2(st.rect.min) + d.press, d.press_shift);
       if (d.drawing_cut) finish_cut_line(ctx, s);
       d.button = -1;
@@ -902,6 +918,7 @@ void ObjectView::draw_overlays(FrameContext& ctx, int s) {
   if (ctx.doc) {
     const MeshModel& m = ctx.doc->model(side_enum(s));
     header += cat("  ", m.loaded.display_name, "  (", m.decomposition.components().size(), " components)");
+    if (skeletons_.hides_mesh(s)) header += cat("  - skeleton morph at f = ", std::round(skeletons_.f * 100) / 100);
   }
   const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
   const ImVec2 pad(8 * scale, 5 * scale);
@@ -1001,6 +1018,13 @@ void ObjectView::render(Renderer& renderer, float pixel_scale) {
         d.hover_dot.upload({glm::vec3(to_glm(d.mesh->point(st.hover.vertex)))});
         overlays.push_back({&d.hover_dot, true, glm::vec4(1, 1, 1, 1), 9.0f * pixel_scale, 2e-3f});
       }
+    }
+    if (doc_ && d.mesh) {
+      if (skeletons_.hides_mesh(s)) {
+        mesh = nullptr;
+        overlays.clear();
+      }
+      skeletons_.overlays(s, pixel_scale, st.selection, overlays);
     }
     renderer.draw_viewport(rect, st.camera, mesh, SurfaceStyle{!display_.smooth, display_.wireframe}, pixel_scale,
                            overlays);
@@ -1413,12 +1437,7 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
   }
 
   section("Skeletons");
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.78f, 0.45f, 1.0f));
-  ImGui::TextWrapped(
-      "Placeholder: showing and editing bones (dragging skeletal vertices, inserting and deleting "
-      "them) and the skeleton-morph preview over f arrive with the skeleton issue (thesis 5.2-5.3). "
-      "Nothing in this section works yet.");
-  ImGui::PopStyleColor();
+  skeletons_.draw_panel(ctx, {sides_[kSourceSide].selection, sides_[kTargetSide].selection});
   ImGui::End();
 }
 

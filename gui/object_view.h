@@ -1,6 +1,7 @@
 // The object view (thesis 6.1, Fig 6.1): the two meshes side by side (source | target), the
 // decomposition tools of the Appendix, component pairing with candidates (4.1.5), the constraint
-// history with flexible undo (4.1.4.1), and the complete correspondence G_st (4.1.6).
+// history with flexible undo (4.1.4.1), the complete correspondence G_st (4.1.6), and the skeletons
+// with the skeleton-morph preview (5.2-5.3, gui/skeleton_editor.h).
 //
 // It reads the Document and its own view state, and puts every change to the project into the
 // frame's action queue as a command; nothing here changes the document directly.
@@ -21,6 +22,7 @@
 #include "gui/colours.h"
 #include "gui/correspondence.h"
 #include "gui/frame.h"
+#include "gui/skeleton_editor.h"
 
 namespace mm::gui {
 
@@ -120,6 +122,9 @@ class ObjectView {
   PathState& path() { return path_; }
   const std::optional<PendingPairing>& pending_pairing() const { return pending_pairing_; }
   const std::shared_ptr<const Correspondence>& correspondence() const { return correspondence_; }
+  // The bones over both meshes, their editing and the skeleton-morph preview (thesis 5.2-5.3).
+  SkeletonEditor& skeletons() { return skeletons_; }
+  const SkeletonEditor& skeletons() const { return skeletons_; }
   // The colours the view draws components with (before highlighting).
   const ComponentColours& colours() const { return colours_; }
   // Viewport-local logical position of a world point of `side`, or nothing behind the camera.
@@ -182,6 +187,7 @@ class ObjectView {
   std::uint64_t correspondence_requested_ = ~std::uint64_t{0};
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
   std::uint64_t cut_requests_ = 0;  // cut previews ever requested
+  SkeletonEditor skeletons_;
   ComponentColours colours_;
   std::array<std::map<ComponentId, int>, 2> palette_;  // palette entry per component (view state)
   // Colour being dragged in the colour editor (view state until the gesture ends: STYLE.md §7).

@@ -22,3 +22,5 @@ mm_add_gui_test(test_gui_editor gui_driver.cpp test_demos.cpp test_tools.cpp tes
 add_dependencies(test_gui_editor metamorph)
 mm_add_gui_test(test_gui_component gui_driver.cpp test_component_view.cpp)
 add_dependencies(test_gui_component metamorph)
+mm_add_gui_test(test_gui_skeletons gui_driver.cpp test_skeletons.cpp)
+add_dependencies(test_gui_skeletons metamorph)

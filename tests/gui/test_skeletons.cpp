@@ -1,0 +1,113 @@
+// The object view's skeletons (issue 8, thesis 5.2-5.3): bones drawn over both meshes, a skeletal
+// vertex dragged in the view becomes an undoable bone edit, and the skeleton-morph preview over f.
+#include <gtest/gtest.h>
+
+#include "core/project/project.h"
+#include "core/skeleton/spec.h"
+#include "tests/gui/gui_driver.h"
+
+using namespace mm;
+using namespace mm::gui;
+using namespace mm::gui::test;
+
+namespace {
+
+// Waits (a bounded number of frames) until the skeletons of the current revision are shown.
+const SkeletonResult& skeletons_of(Driver& d) {
+  for (int i = 0; i < 200; ++i) {
+    const auto* r = d.view().skeletons().result();
+    if (r && r->revision == d.doc().revision()) return *r;
+    d.frames(1);
+  }
+  ADD_FAILURE() << "the skeletons never arrived";
+  static const SkeletonResult none;
+  return none;
+}
+
+int bone_index(const SkeletonResult& r, int side, const std::string& name) {
+  for (size_t i = 0; i < r.names[side].size(); ++i)
+    if (r.names[side][i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+TEST(Skeletons, BonesOfEveryComponentAreDrawn) {
+  Driver d("skeletons-drawn");
+  d.open(asset("T-U.mmproj"));
+  const SkeletonResult& r = skeletons_of(d);
+  EXPECT_EQ(r.skeletons[0].bones.size(), 3u);  // the T: left, central, right
+  EXPECT_EQ(r.skeletons[1].bones.size(), 2u);  // the U: left, right
+  ASSERT_TRUE(r.morph) << r.morph_error;
+  d.frames(2);
+  // The tip of the T's left bone is drawn in the bone colour (yellow: red and green well above blue).
+  const int b = bone_index(r, 0, "left");
+  ASSERT_GE(b, 0);
+  const auto local = d.view().project(0, r.skeletons[0].bones[b].points.back());
+  ASSERT_TRUE(local);
+  const glm::dvec2 at = glm::dvec2(d.view().side(0).rect.min) + *local;
+  const Rgb c = d.pixel(at);
+  EXPECT_GT(c[0], 150) << c[0] << " " << c[1] << " " << c[2];
+  EXPECT_GT(c[1], 120);
+  EXPECT_LT(c[2], c[1] - 40);
+  d.screenshot("bones.png");
+}
+
+TEST(Skeletons, DraggingASkeletalVertexIsAnUndoableBoneEdit) {
+  Driver d("skeletons-drag");
+  d.open(asset("T-U.mmproj"));
+  const std::string before = project_text(d.doc().project());
+  const SkeletonResult& r = skeletons_of(d);
+  const int b = bone_index(r, 0, "left");
+  ASSERT_GE(b, 0);
+  const Eigen::Vector3d tip = r.skeletons[0].bones[b].points.back();
+  const size_t tip_index = r.skeletons[0].bones[b].points.size() - 1;
+  const auto local = d.view().project(0, tip);
+  ASSERT_TRUE(local);
+  const glm::dvec2 from = glm::dvec2(d.view().side(0).rect.min) + *local;
+  const auto camera_before = d.view().side(0).camera;
+  d.drag(from, from + glm::dvec2(0, -40));
+  // The camera did not turn: the drag moved the vertex.
+  EXPECT_TRUE(d.view().side(0).camera.same_view(camera_before));
+  const SkeletonSpec spec = skeleton_spec(d.doc().project());
+  ASSERT_TRUE(spec.bones[0].count("left")) << d.app().status();
+  const Bone& edited = spec.bones[0].at("left");
+  ASSERT_EQ(edited.points.size(), tip_index + 1);
+  EXPECT_GT(edited.points.back().y(), tip.y() + 0.05);  // dragged up on the screen: up in the world
+  // The skeletons follow the edit, and undo restores the automatic bone.
+  const SkeletonResult& after = skeletons_of(d);
+  EXPECT_FALSE(after.skeletons[0].automatic[b]);
+  d.key('Z', Modifiers{.ctrl = true});
+  d.frames(2);
+  EXPECT_EQ(project_text(d.doc().project()), before);
+}
+
+TEST(Skeletons, PreviewShowsTheSkeletonMorphAtF) {
+  Driver d("skeletons-preview");
+  d.open(asset("T-U.mmproj"));
+  const SkeletonResult& r = skeletons_of(d);
+  ASSERT_TRUE(r.morph) << r.morph_error;
+  SkeletonEditor& sk = d.view().skeletons();
+  sk.preview = true;
+  sk.f = 0.0;
+  d.frames(2);
+  const auto at0 = sk.pose().bones;
+  sk.f = 0.5;
+  d.frames(2);
+  const auto at_half = sk.pose().bones;
+  ASSERT_EQ(at_half.size(), r.morph->bone_count());
+  ASSERT_EQ(at0.size(), at_half.size());
+  // At f = 0 the pose is the source skeleton; at f = 0.5 some bone has moved.
+  double moved = 0;
+  for (size_t b = 0; b < at0.size(); ++b)
+    for (size_t i = 0; i < std::min(at0[b].points.size(), at_half[b].points.size()); ++i)
+      moved = std::max(moved, (at0[b].points[i] - at_half[b].points[i]).norm());
+  EXPECT_GT(moved, 0.1);
+  EXPECT_TRUE(d.frame_has_content());
+  d.screenshot("preview.png");
+  // Playing advances f.
+  sk.play = true;
+  const double f = sk.f;
+  d.frames(10);
+  EXPECT_NE(sk.f, f);
+}
