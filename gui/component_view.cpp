@@ -582,6 +582,7 @@ void ComponentView::click_vertex(int s, VertexHandle v) {
     pick_error_ = "this vertex was created by Metamorph and has no index in the mesh file; pick another one";
     return;
   }
+  last_side_ = s;
   auto& pk = picks_[s];
   if (mode_ == PickMode::kLink && s == kSourceSide && pk.empty()) {
     // The link starts at a layout node: snap to the nearest node in the window.
@@ -709,6 +710,10 @@ void ComponentView::draw(FrameContext& ctx, const Rect& area, const ComponentCol
         add_link(ctx);
     }
     if (ImGui::IsKeyPressed(key::kEscape, false)) clear_picks();
+    if (ImGui::IsKeyPressed(key::kBackspace, false) && last_side_ >= 0 && !picks_[last_side_].empty()) {
+      picks_[last_side_].pop_back();
+      pick_error_.clear();
+    }
     if (ImGui::IsKeyPressed('F', false)) frame_cameras();
   }
 }

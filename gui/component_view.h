@@ -131,6 +131,7 @@ class ComponentView {
   std::array<FeatureType, 2> type_{FeatureType::kVertex, FeatureType::kVertex};
   std::array<std::vector<VertexHandle>, 2> picks_;
   std::string pick_error_;
+  int last_side_ = -1;  // the side of the last pick (Backspace removes it)
   bool show_patches_ = true, show_features_ = true, link_cameras_ = false;
   bool back_ = false;
 
