@@ -135,11 +135,8 @@ void FrameView::document_replaced(const Document* doc) {
   exporting_ = false;
   export_result_.clear();
   export_folder_.clear();
-  // As `metamorph-cli morph --out out/NAME` from where the editor was started.
-  std::error_code ec;
-  if (doc)
-    export_folder_ =
-        (fs::current_path(ec) / "out" / (doc->file().empty() ? "morph" : doc->file().stem().string())).string();
+  // As `metamorph-cli morph --out out/NAME`: relative to where the editor was started.
+  if (doc) export_folder_ = (fs::path("out") / (doc->file().empty() ? "morph" : doc->file().stem().string())).string();
 }
 
 bool FrameView::meta_ready() const {
