@@ -685,6 +685,8 @@ void App::draw_menu_bar() {
       view_ = ViewKind::kFrame;
       message("Export: choose the format and folder in the frame view's Export section");
     }
+    probes_["menu/export"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                  {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();

@@ -4,7 +4,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "core/interp/frames.h"
 #include "core/interp/stage.h"
@@ -326,6 +329,41 @@ TEST(FrameView, ComparesTwoMethodsSideBySide) {
   EXPECT_EQ(d.doc().text(), before);
   EXPECT_GT(changed_pixels(single, d.app().screenshot(), v.viewport_rect(), d.app().pixel_scale()), 500);
   d.screenshot("compare.png");
+}
+
+// Keyframes of the project are marked on the timeline, and a vertex keyframe moves its vertex there.
+TEST(FrameView, KeyframesAreMarkedAndShapeTheFrame) {
+  Driver d("frame-view-keys");
+  for (const char* f : {"T.obj", "U.obj"}) std::filesystem::copy_file(asset(f), d.dir() / f);
+  auto project = nlohmann::json::parse(read_text(asset("T-U.mmproj")));
+  project["keyframes"] = {{"vertices", {{{"frame", 0.5}, {"side", "source"}, {"vertex", 0}, {"position", {0, 9, 0}}}}}};
+  std::ofstream(d.dir() / "keys.mmproj") << project.dump(2);
+  d.open(d.dir() / "keys.mmproj");
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  wait_for_frame(d);
+  EXPECT_EQ(v.keyframe_marks(), std::vector<double>{0.5});
+  const MetaMesh& meta = *v.meta();
+  int keyed = -1;
+  for (size_t i = 0; i < meta.n_vertices(); ++i)
+    if (meta.source_vertex[i] == 0) keyed = static_cast<int>(i);
+  ASSERT_GE(keyed, 0);
+  EXPECT_LT((v.shown_positions()[keyed] - Eigen::Vector3d(0, 9, 0)).norm(), 1e-6);
+}
+
+// File > Export morph... leads to the frame view.
+TEST(FrameView, TheFileMenuLeadsToTheExport) {
+  Driver d("frame-view-menu");
+  d.open(asset("T-U.mmproj"));
+  EXPECT_EQ(d.app().view(), ViewKind::kObject);
+  d.click({20, 10});  // File
+  d.frames(2);
+  ASSERT_TRUE(d.has_widget("menu/export"));
+  d.click_widget("menu/export");
+  EXPECT_EQ(d.app().view(), ViewKind::kFrame);
+  wait_for_frame(d);
+  EXPECT_TRUE(d.has_widget("frame/export"));
 }
 
 }  // namespace
