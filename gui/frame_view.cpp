@@ -900,8 +900,31 @@ void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     const float grab = ImGui::GetStyle().GrabMinSize * 0.5f + ImGui::GetStyle().FramePadding.y;
     ImDrawList* draw = ImGui::GetWindowDrawList();
+    const TimeWarp& warp = project_settings_.time_warp;
+    const bool warped = settings_valid_ && !warp.identity();
+    auto x_of = [&](double t) { return a.x + grab + static_cast<float>(t) * (b.x - a.x - 2 * grab); };
+    // The whole-morph time warp f = W(t) (thesis 5.5) as a curve across the slider, frame 0 at the
+    // bottom and frame 1 at the top.
+    if (warped) {
+      std::vector<ImVec2> curve;
+      for (int i = 0; i <= 64; ++i) {
+        const double t = i / 64.0;
+        curve.emplace_back(x_of(t), b.y - 2 - static_cast<float>(warp(t)) * (b.y - a.y - 4));
+      }
+      draw->AddPolyline(curve.data(), static_cast<int>(curve.size()), IM_COL32(140, 200, 255, 150), 0, 1.5f * scale);
+    }
     for (double f : marks_) {
-      const float x = a.x + grab + static_cast<float>(f) * (b.x - a.x - 2 * grab);
+      // Keyframes are placed in frames: marked at the first time the warp reaches them.
+      double t = f;
+      if (warped) {
+        constexpr int kSteps = 512;
+        for (int i = 0; i <= kSteps; ++i)
+          if (warp(i / double(kSteps)) >= f) {
+            t = i / double(kSteps);
+            break;
+          }
+      }
+      const float x = x_of(t);
       draw->AddTriangleFilled(ImVec2(x, b.y - 6 * scale), ImVec2(x - 5 * scale, b.y + 3 * scale),
                               ImVec2(x + 5 * scale, b.y + 3 * scale), IM_COL32(255, 190, 60, 255));
       if (ImGui::IsMouseHoveringRect(ImVec2(x - 5 * scale, a.y), ImVec2(x + 5 * scale, b.y + 3 * scale))) {

@@ -337,6 +337,7 @@ TEST(FrameView, KeyframesAreMarkedAndShapeTheFrame) {
   for (const char* f : {"T.obj", "U.obj"}) std::filesystem::copy_file(asset(f), d.dir() / f);
   auto project = nlohmann::json::parse(read_text(asset("T-U.mmproj")));
   project["keyframes"] = {{"vertices", {{{"frame", 0.5}, {"side", "source"}, {"vertex", 0}, {"position", {0, 9, 0}}}}}};
+  project["interpolation"] = {{"time_warp", {{"ease_in", 1}, {"ease_out", 1}}}};
   std::ofstream(d.dir() / "keys.mmproj") << project.dump(2);
   d.open(d.dir() / "keys.mmproj");
   d.app().set_view(ViewKind::kFrame);
@@ -344,6 +345,7 @@ TEST(FrameView, KeyframesAreMarkedAndShapeTheFrame) {
   v.set_time(0.5);
   wait_for_frame(d);
   EXPECT_EQ(v.keyframe_marks(), std::vector<double>{0.5});
+  d.screenshot("keys.png");  // the warp curve and the keyframe's mark on the timeline
   const MetaMesh& meta = *v.meta();
   int keyed = -1;
   for (size_t i = 0; i < meta.n_vertices(); ++i)
