@@ -153,6 +153,10 @@ void SkeletonEditor::draw_panel(FrameContext& ctx, const std::array<std::vector<
       play = false;
     }
   }
+  if (!show && !preview) {
+    ImGui::TextWrapped("Tick Show bones to see and edit each component's bone, or Preview morph to play the skeleton morph.");
+    return;
+  }
   request(ctx);
   if (!result_) {
     ImGui::TextDisabled(ctx.worker && ctx.worker->busy("skeletons") ? "Computing the skeletons..." : "No skeletons yet.");

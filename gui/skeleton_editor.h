@@ -43,7 +43,7 @@ class SkeletonEditor {
   ~SkeletonEditor();
 
   // View options (the Skeletons section of the tools panel).
-  bool show = true;      // draw the bones over both meshes
+  bool show = false;     // draw the bones over both meshes (off: they would hide the component colours)
   bool preview = false;  // the source viewport shows the skeleton morph at `f` instead of the mesh
   bool play = false;     // advance f (loops)
   double f = 0.5;

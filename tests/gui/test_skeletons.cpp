@@ -12,8 +12,10 @@ using namespace mm::gui::test;
 
 namespace {
 
-// Waits (a bounded number of frames) until the skeletons of the current revision are shown.
+// Turns the bones on and waits (a bounded number of frames) until those of the current revision
+// are shown.
 const SkeletonResult& skeletons_of(Driver& d) {
+  d.view().skeletons().show = true;
   for (int i = 0; i < 200; ++i) {
     const auto* r = d.view().skeletons().result();
     if (r && r->revision == d.doc().revision()) return *r;
