@@ -409,7 +409,7 @@ ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& optio
 
   for (int step = 0; step < options.max_steps && !in.done(); ++step) {
     ++stats.steps;
-    const int op = in.byte() % 28;
+    const int op = in.byte() % 30;
     if (op <= 1) {
       if (done.size() > 1) {
         log.push_back("undo");
@@ -552,6 +552,20 @@ ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& optio
         break;
       }
       case 27: execute("set_interpolation", std::make_unique<SetInterpolationSettingsCommand>(d.settings())); break;
+      case 28: {
+        // A layout link between two source vertices of a pair's components, sometimes through a
+        // vertex on each side; usually refused (the ends must be feature vertices of the pair).
+        LayoutLinkSpec link{d.group(Side::kSource), d.group(Side::kTarget), d.vertex_index(Side::kSource),
+                            d.vertex_index(Side::kSource), {}, {}};
+        const std::uint8_t via = in.byte();
+        if (via & 1) link.source_via.push_back(d.vertex_index(Side::kSource));
+        if (via & 2) link.target_via.push_back(d.vertex_index(Side::kTarget));
+        execute("add_layout_link", std::make_unique<AddLayoutLinkCommand>(std::move(link)));
+        break;
+      }
+      case 29:
+        execute("remove_layout_link", std::make_unique<RemoveLayoutLinkCommand>(d.index(doc.project().layout_links.size())));
+        break;
       default: {
         RenameEdit e;
         e.component = d.component(s);
