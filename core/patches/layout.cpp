@@ -150,65 +150,10 @@ class SideBuilder {
   // The cheapest path from node `from` (leaving within `from_sector`) to node `to` (entering within
   // `to_sector`) whose inner vertices are free. Empty if none.
   std::vector<VertexHandle> trace(int from, const Sector& from_sector, int to, const Sector& to_sector) const {
-    const auto& m = mesh();
-    const auto free_mask = blocked();
-    const auto on_side = side_edges();
-    const auto& costs = edge_costs();
-    auto cost = [&](EdgeHandle e) { return costs[e.idx()]; };
-    const VertexHandle s = L.nodes[from], t = L.nodes[to];
-    const size_t n = m.n_vertices();
-    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-    std::vector<int> parent(n, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    double best = std::numeric_limits<double>::infinity();
-    int best_last = -1;  // -2: the direct edge s-t
-    // Entering t from w: the halfedge t->w must lie in t's sector.
-    auto enters = [&](VertexHandle w) {
-      auto h = m.find_halfedge(t, w);
-      return h.is_valid() && !on_side[m.edge_handle(h).idx()] && in_sector(to, to_sector, h);
-    };
-    for (auto h : m.voh_range(s)) {
-      if (!in_sector(from, from_sector, h) || on_side[h.edge().idx()]) continue;
-      const auto w = h.to();
-      const double c = cost(h.edge());
-      if (w == t) {
-        if (enters(s) && c < best) best = c, best_last = -2;
-        continue;
-      }
-      if (free_mask[w.idx()] || m.is_boundary(w)) continue;
-      if (c < dist[w.idx()]) {
-        dist[w.idx()] = c;
-        parent[w.idx()] = -1;
-        queue.push({c, w.idx()});
-      }
-    }
-    while (!queue.empty()) {
-      auto [d, vi] = queue.top();
-      queue.pop();
-      if (d > dist[vi] || d >= best) continue;
-      const auto v = m.vertex_handle(vi);
-      for (auto h : m.voh_range(v)) {
-        const auto w = h.to();
-        const double c = d + cost(h.edge());
-        if (w == t) {
-          if (enters(v) && c < best) best = c, best_last = vi;
-          continue;
-        }
-        if (free_mask[w.idx()] || m.is_boundary(w)) continue;
-        if (c < dist[w.idx()]) {
-          dist[w.idx()] = c;
-          parent[w.idx()] = vi;
-          queue.push({c, w.idx()});
-        }
-      }
-    }
-    if (best_last == -1) return {};
-    std::vector<VertexHandle> path{t};
-    for (int v = best_last; v >= 0; v = parent[v]) path.push_back(m.vertex_handle(v));
-    path.push_back(s);
-    std::reverse(path.begin(), path.end());
-    return path;
+    return leg(
+        L.nodes[from], L.nodes[to], blocked(), side_edges(),
+        [&](HalfedgeHandle h) { return in_sector(from, from_sector, h); },
+        [&](HalfedgeHandle h) { return in_sector(to, to_sector, h); });
   }
 
   // The cheapest path from vertex s to vertex t whose inner vertices are free (not `used`, not on the
