@@ -620,6 +620,14 @@ void App::draw_ui() {
     ctx.probes = &probes_;
     if (view_ == ViewKind::kObject) {
       object_view_->draw(ctx, area);
+      if (const auto open = object_view_->take_open_request(); open && doc_) {
+        // A double-clicked component: the component view on the pair containing it.
+        if (const Component* c = doc_->model(open->first == kSourceSide ? Side::kSource : Side::kTarget)
+                                     .decomposition.find(open->second)) {
+          component_view_->enter(open->first, c->name);
+          view_ = ViewKind::kComponent;
+        }
+      }
     } else if (view_ == ViewKind::kComponent) {
       component_view_->draw(ctx, area, object_view_->colours());
       if (component_view_->take_back_request()) view_ = ViewKind::kObject;

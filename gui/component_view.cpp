@@ -9,11 +9,14 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "core/base/error.h"
 #include "core/local/correspondence.h"
 #include "core/local/features.h"
 #include "core/local/layout_input.h"
+#include "core/param/exact.h"
+#include "core/param/patch_map.h"
 #include "core/patches/layout.h"
 #include "core/project/commands.h"
 #include "core/project/pipeline.h"
@@ -135,6 +138,40 @@ void add_path(const TriMesh& mesh, const std::vector<VertexHandle>& path, bool c
   }
 }
 
+// Patch p of `l` mapped onto the unit disk by both sides, as the meta-mesh stage maps it (4.2.5): the
+// sides' parameters merged, the boundary points at their angles, each side's interior solved.
+PatchMapView compute_patch_map(const CompatibleLayouts& l, int p) {
+  PatchMapView out;
+  out.patch = p;
+  std::vector<MergedSide> merged;
+  for (size_t i = 0; i < l.source.sides.size(); ++i)
+    merged.push_back(merge_parameters(arc_parameters(l.source.region.mesh(), l.source.sides[i].path),
+                                      arc_parameters(l.target.region.mesh(), l.target.sides[i].path)));
+  const PatchBoundary boundary = patch_boundary(l.source.patches[p], merged);
+  const double scale = std::ldexp(1.0, exact::kGridBits);
+  for (int which = 0; which < 2; ++which) {
+    const PatchMap m = map_patch(which == 0 ? l.source : l.target, p, boundary, merged, which);
+    for (const auto& q : m.map.points) out.points[which].emplace_back(double(q.x) / scale, double(q.y) / scale);
+    out.triangles[which] = m.map.triangles;
+    // Reversed orientation in the domain, counted here from the exact coordinates (the map counts
+    // the same way: not counter-clockwise).
+    int flipped = 0;
+    std::set<std::pair<int, int>> edges;
+    for (const auto& t : m.map.triangles) {
+      if (exact::orient(m.map.points[t[0]], m.map.points[t[1]], m.map.points[t[2]]) <= 0) ++flipped;
+      for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    }
+    for (const auto& [a, b] : edges) out.edges[which].push_back({a, b});
+    out.flipped[which] = flipped;
+    out.mean_value[which] = m.mean_value;
+  }
+  return out;
+}
+
+constexpr float kMapSize = 230;  // the patch map canvas, logical pixels at UI scale 1
+const ImU32 kMapSourceColour = IM_COL32(240, 120, 70, 230);
+const ImU32 kMapTargetColour = IM_COL32(80, 200, 235, 200);
+
 }  // namespace
 
 // The local stage and the layouts of every pair of one snapshot of the document (immutable once
@@ -190,6 +227,11 @@ struct ComponentView::SideView {
   bool preview_valid = false;
   std::string preview_error;  // why the picked line or loop cannot be built
   int uploaded_highlight = -2;
+  // Dragging a link vertex: the layout side and the position in its path of the grabbed vertex, and
+  // the vertex it would be dropped on; the link vertex under a resting mouse.
+  int grab_side = -1, grab_index = -1;
+  VertexHandle drop;
+  std::pair<int, int> hover_link{-1, -1};
 };
 
 ComponentView::ComponentView() {
@@ -211,6 +253,11 @@ void ComponentView::document_replaced(const Document* doc) {
   uploaded_ = false;
   highlight_ = -1;
   clear_picks();
+  entering_.reset();
+  map_patch_ = 0;
+  map_requested_.clear();
+  patch_map_.reset();
+  patch_map_key_.clear();
   for (int s = 0; s < 2; ++s) {
     *data_[s] = SideView();
     sides_[s] = SideState();
@@ -241,7 +288,11 @@ void ComponentView::clear_picks() {
 
 void ComponentView::select(int pair) {
   if (!stage_ || pair < 0 || pair >= static_cast<int>(stage_->pairs.size())) return;
-  if (pair != selected_) clear_picks();
+  if (pair != selected_) {
+    clear_picks();
+    map_patch_ = 0;
+  }
+  if (pair != selected_) scroll_to_selected_ = true;
   selected_ = pair;
   selected_name_ = stage_->local.pairs[pair].name;
   uploaded_ = false;
@@ -341,7 +392,10 @@ void ComponentView::stage_arrived() {
   for (size_t i = 0; i < status_.size(); ++i)
     if (status_[i].name == selected_name_) found = static_cast<int>(i);
   const bool same = found >= 0;
-  if (!same) clear_picks();
+  if (!same) {
+    clear_picks();
+    map_patch_ = 0;
+  }
   selected_ = found >= 0 ? found : (status_.empty() ? -1 : 0);
   selected_name_ = selected_ >= 0 ? status_[selected_].name : std::string();
   uploaded_ = false;
@@ -517,24 +571,32 @@ void ComponentView::ensure_ids(int s) {
   d.ids_valid = true;
 }
 
-VertexHandle ComponentView::pick_vertex(int s, const glm::dvec2& window_position) {
-  if (!stage_ || selected_ < 0 || !uploaded_) return VertexHandle();
+int ComponentView::face_at(int s, const glm::dvec2& window_position) {
+  if (!stage_ || selected_ < 0 || !uploaded_) return -1;
   const glm::dvec2 vp(std::max(1.0f, sides_[s].rect.size().x), std::max(1.0f, sides_[s].rect.size().y));
   const glm::dvec2 local = window_position - glm::dvec2(sides_[s].rect.min);
-  if (local.x < 0 || local.y < 0 || local.x >= vp.x || local.y >= vp.y) return VertexHandle();
+  if (local.x < 0 || local.y < 0 || local.x >= vp.x || local.y >= vp.y) return -1;
   ensure_ids(s);
   const SideView& d = *data_[s];
-  if (!d.ids_valid) return VertexHandle();
+  if (!d.ids_valid) return -1;
   const int x = static_cast<int>(local.x * pixel_scale_), y = static_cast<int>(local.y * pixel_scale_);
-  if (x < 0 || y < 0 || x >= d.ids_size.width || y >= d.ids_size.height) return VertexHandle();
+  if (x < 0 || y < 0 || x >= d.ids_size.width || y >= d.ids_size.height) return -1;
   const std::uint32_t id = d.ids[static_cast<size_t>(y) * d.ids_size.width + x];
+  if (id == 0 || id > stage_->pairs[selected_].region(s).mesh().n_faces()) return -1;
+  return static_cast<int>(id - 1);
+}
+
+VertexHandle ComponentView::pick_vertex(int s, const glm::dvec2& window_position) {
+  const int face = face_at(s, window_position);
+  if (face < 0) return VertexHandle();
+  const glm::dvec2 vp(std::max(1.0f, sides_[s].rect.size().x), std::max(1.0f, sides_[s].rect.size().y));
+  const glm::dvec2 local = window_position - glm::dvec2(sides_[s].rect.min);
   const RegionMesh& region = stage_->pairs[selected_].region(s);
   const TriMesh& mesh = region.mesh();
-  if (id == 0 || id > mesh.n_faces()) return VertexHandle();
   // The face's corner nearest to the pixel that is a vertex of the parent mesh (not a refinement one).
   VertexHandle best;
   double best_distance = std::numeric_limits<double>::infinity();
-  for (auto v : mesh.fv_range(mesh.face_handle(static_cast<int>(id - 1)))) {
+  for (auto v : mesh.fv_range(mesh.face_handle(face))) {
     const VertexHandle p = region.parent_vertex(v);
     if (!p.is_valid()) continue;
     const auto& q = mesh.point(v);
@@ -572,6 +634,79 @@ VertexHandle ComponentView::free_vertex_near_centre(int s) {
       return v;
     }
   return VertexHandle();
+}
+
+std::pair<int, int> ComponentView::link_vertex_at(int s, const glm::dvec2& window_position, double radius) {
+  if (!stage_ || selected_ < 0 || !uploaded_ || !show_patches_) return {-1, -1};
+  const SideLayout* layout = stage_->pairs[selected_].layout(s);
+  if (!layout) return {-1, -1};
+  const TriMesh& mesh = layout->region.mesh();
+  const glm::dvec2 vp(std::max(1.0f, sides_[s].rect.size().x), std::max(1.0f, sides_[s].rect.size().y));
+  std::pair<int, int> best{-1, -1};
+  double best_distance = radius;
+  for (size_t i = 0; i < layout->sides.size(); ++i) {
+    const LayoutSide& side = layout->sides[i];
+    if (side.kind != SideKind::kInterLink) continue;
+    for (size_t k = 1; k + 1 < side.path.size(); ++k) {
+      const auto& q = mesh.point(side.path[k]);
+      const auto at = sides_[s].camera.project(glm::dvec3(q[0], q[1], q[2]), vp);
+      if (!at) continue;
+      const glm::dvec2 w = glm::dvec2(sides_[s].rect.min) + *at;
+      const double distance = glm::length(w - window_position);
+      if (distance >= best_distance) continue;
+      // Visible: the face under its pixel is one of its own.
+      const int f = face_at(s, w);
+      bool own = false;
+      for (auto fh : mesh.vf_range(side.path[k])) own |= fh.idx() == f;
+      if (!own) continue;
+      best_distance = distance;
+      best = {static_cast<int>(i), static_cast<int>(k)};
+    }
+  }
+  return best;
+}
+
+std::vector<VertexHandle> ComponentView::link_vertices(int s) {
+  std::vector<VertexHandle> out;
+  if (!stage_ || selected_ < 0) return out;
+  const SideLayout* layout = stage_->pairs[selected_].layout(s);
+  if (!layout) return out;
+  for (const LayoutSide& side : layout->sides) {
+    if (side.kind != SideKind::kInterLink || side.hint >= 0) continue;
+    for (size_t k = 1; k + 1 < side.path.size(); ++k) {
+      const VertexHandle p = layout->region.parent_vertex(side.path[k]);
+      if (!p.is_valid()) continue;
+      const auto at = vertex_position(s, p);
+      if (!at) continue;
+      const auto [i, j] = link_vertex_at(s, *at, 1.5);
+      if (i >= 0 && layout->region.parent_vertex(layout->sides[i].path[j]) == p) out.push_back(p);
+    }
+  }
+  return out;
+}
+
+VertexHandle ComponentView::free_vertex_beside(int s, VertexHandle v) {
+  if (!stage_ || selected_ < 0 || !v.is_valid()) return VertexHandle();
+  const SideLayout* layout = stage_->pairs[selected_].layout(s);
+  if (!layout) return VertexHandle();
+  const RegionMesh& region = layout->region;
+  const TriMesh& mesh = region.mesh();
+  const VertexHandle rv = region.region_vertex(v);
+  if (!rv.is_valid()) return VertexHandle();
+  std::set<int> on_side;
+  for (const LayoutSide& side : layout->sides)
+    for (auto w : side.path) on_side.insert(w.idx());
+  for (auto w : mesh.vv_range(rv)) {
+    const VertexHandle p = region.parent_vertex(w);
+    if (on_side.count(w.idx()) || mesh.is_boundary(w) || !p.is_valid()) continue;
+    const auto at = vertex_position(s, p);
+    if (at && pick_vertex(s, *at) == p) return p;
+  }
+  return VertexHandle();
+}
+
+bool ComponentView::dragging_link(int s) const {
+  return data_[s]->dragging && data_[s]->grab_side >= 0;
 }
 
 void ComponentView::click_vertex(int s, VertexHandle v) {
@@ -635,18 +770,8 @@ void ComponentView::add_link(FrameContext& ctx) {
         "Add link: pick two feature vertices on the source (and optionally vertices between them on either side)");
     return;
   }
-  const local::PairFeatures& pf = stage_->local.pairs[selected_];
   LayoutLinkSpec link;
-  for (int s = 0; s < 2; ++s) {
-    const Decomposition& dec = stage_->doc->model(side_enum(s)).decomposition;
-    // The pair is named by the components of its G_st node (the merged-back ones left out).
-    std::vector<std::string>& names = s == kSourceSide ? link.source : link.target;
-    const auto& comps = pf.components(side_enum(s));
-    const auto& merged = s == kSourceSide ? pf.merged_source : pf.merged_target;
-    for (ComponentId c : comps)
-      if (std::find(merged.begin(), merged.end(), c) == merged.end())
-        if (const Component* x = dec.find(c)) names.push_back(x->name);
-  }
+  link_names(link);
   const TriMesh& source = stage_->mesh(kSourceSide);
   const auto& sp = picks_[kSourceSide];
   link.from = file_index(source, sp.front());
@@ -658,6 +783,202 @@ void ComponentView::add_link(FrameContext& ctx) {
         clear_picks();
         message(c.name());
       }));
+}
+
+bool ComponentView::link_names(LayoutLinkSpec& link) const {
+  if (!stage_ || selected_ < 0) return false;
+  const local::PairFeatures& pf = stage_->local.pairs[selected_];
+  for (int s = 0; s < 2; ++s) {
+    const Decomposition& dec = stage_->doc->model(side_enum(s)).decomposition;
+    // The pair is named by the components of its G_st node (the merged-back ones left out).
+    std::vector<std::string>& names = s == kSourceSide ? link.source : link.target;
+    names.clear();
+    const auto& comps = pf.components(side_enum(s));
+    const auto& merged = s == kSourceSide ? pf.merged_source : pf.merged_target;
+    for (ComponentId c : comps)
+      if (std::find(merged.begin(), merged.end(), c) == merged.end())
+        if (const Component* x = dec.find(c)) names.push_back(x->name);
+  }
+  return true;
+}
+
+// A dragged link vertex dropped on `through`: the link (layout side `layout_side`, the same on both
+// sides) is added to the project as a layout link between its nodes that passes through the vertex.
+void ComponentView::reroute_link(FrameContext& ctx, int s, int layout_side, VertexHandle through) {
+  if (!stage_ || selected_ < 0 || !ctx.actions) return;
+  const Stage::Pair& p = stage_->pairs[selected_];
+  if (!p.layouts || layout_side < 0 || layout_side >= static_cast<int>(p.layouts->source.sides.size())) return;
+  const LayoutSide& side = p.layout(s)->sides[layout_side];
+  if (!through.is_valid()) {
+    ctx.error("Move link vertex: drop it on a vertex of the pair");
+    return;
+  }
+  if (side.hint >= 0) {
+    ctx.error(
+        "Move link vertex: this link is one of the project's layout links; remove it under Layout links and add it "
+        "again through the vertex");
+    return;
+  }
+  const int file = file_index(stage_->mesh(s), through);
+  if (file < 0) {
+    ctx.error("Move link vertex: that vertex was created by Metamorph and has no index in the mesh file; drop it on "
+              "another one");
+    return;
+  }
+  LayoutLinkSpec link;
+  link_names(link);
+  const SideLayout& source = p.layouts->source;
+  link.from = file_index(stage_->mesh(kSourceSide), source.region.parent_vertex(source.nodes[side.from]));
+  link.to = file_index(stage_->mesh(kSourceSide), source.region.parent_vertex(source.nodes[side.to]));
+  (s == kSourceSide ? link.source_via : link.target_via).push_back(file);
+  ctx.push(Action::execute(std::make_unique<AddLayoutLinkCommand>(link),
+                           [message = ctx.message, file, s](const Command& c) {
+                             message(cat(c.name(), ": the link now passes through ", side_label(s), " vertex ", file));
+                           }));
+}
+
+void ComponentView::enter(int s, const std::string& component) {
+  entering_ = std::make_pair(s, component);
+  if (ready()) resolve_enter(ctx_);
+}
+
+void ComponentView::resolve_enter(FrameContext& ctx) {
+  if (!entering_ || !stage_) return;
+  const auto [s, name] = *entering_;
+  entering_.reset();
+  const Decomposition& dec = stage_->doc->model(side_enum(s)).decomposition;
+  for (size_t i = 0; i < stage_->local.pairs.size(); ++i)
+    for (ComponentId c : stage_->local.pairs[i].components(side_enum(s)))
+      if (const Component* x = dec.find(c); x && x->name == name) {
+        select(static_cast<int>(i));
+        return;
+      }
+  if (ctx.error)
+    ctx.error(cat("Component view: the ", side_label(s), " component `", name,
+                  "` is in no component pair; pair it with a target component in the object view first"));
+}
+
+// ---- Patch maps ----
+
+std::string ComponentView::map_key() const {
+  if (!stage_ || selected_ < 0) return {};
+  return cat(generation_, "/", stage_->revision, "/", selected_, "/", map_patch_);
+}
+
+void ComponentView::set_map_patch(int patch) {
+  map_patch_ = std::max(0, patch);
+  if (stage_ && selected_ >= 0 && stage_->pairs[selected_].layouts)
+    map_patch_ = std::min(map_patch_, static_cast<int>(stage_->pairs[selected_].layouts->source.patches.size()) - 1);
+}
+
+const PatchMapView* ComponentView::patch_map() const {
+  return patch_map_ && !patch_map_key_.empty() && patch_map_key_ == map_key() ? patch_map_.get() : nullptr;
+}
+
+void ComponentView::request_patch_map(FrameContext& ctx) {
+  if (!ready() || selected_ < 0 || !stage_->pairs[selected_].layouts || !ctx.worker) return;
+  set_map_patch(map_patch_);
+  const std::string key = map_key();
+  if (key == map_requested_) return;
+  map_requested_ = key;
+  std::shared_ptr<const Stage> stage = stage_;
+  const int pair = selected_, patch = map_patch_;
+  ctx.worker->submit(
+      "component-patch-map", "Mapping a patch onto the unit disk",
+      [this, stage, pair, patch, key, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        auto view = std::make_shared<PatchMapView>(compute_patch_map(*stage->pairs[pair].layouts, patch));
+        view->pair = stage->local.pairs[pair].name;
+        return [this, view, key, generation] {
+          if (generation != generation_) return;
+          patch_map_ = view;
+          patch_map_key_ = key;
+        };
+      },
+      [this, key, pair_name = stage->local.pairs[pair].name, patch, generation = generation_](const std::string& m) {
+        if (generation != generation_) return;
+        auto view = std::make_shared<PatchMapView>();
+        view->pair = pair_name;
+        view->patch = patch;
+        view->error = m;
+        patch_map_ = view;
+        patch_map_key_ = key;
+      });
+}
+
+void ComponentView::draw_patch_maps(FrameContext& ctx) {
+  if (!stage_ || selected_ < 0) return;
+  const Stage::Pair& p = stage_->pairs[selected_];
+  section("Patch maps");
+  if (!p.layouts) {
+    help("The pair has no compatible layout, hence no patch maps.");
+    return;
+  }
+  const int n = static_cast<int>(p.layouts->source.patches.size());
+  int patch = map_patch_;
+  ImGui::SetNextItemWidth(std::max(60.0f, ImGui::GetContentRegionAvail().x - ImGui::GetFrameHeight() - 60 * ctx.ui_scale));
+  if (ImGui::SliderInt("Patch", &patch, 0, std::max(0, n - 1))) set_map_patch(patch);
+  probe(ctx, "component/map-patch");
+  ImGui::SameLine();
+  const glm::vec3 c = patch_colour(map_patch_);
+  ImGui::ColorButton("##patch-colour", ImVec4(c.r, c.g, c.b, 1), ImGuiColorEditFlags_NoTooltip);
+  // The map shown: this patch's, or the last one while it is computed.
+  const PatchMapView* m = patch_map_.get();
+  const bool current = patch_map() != nullptr;
+  if (m && (m->pair != stage_->local.pairs[selected_].name || m->patch != map_patch_)) m = nullptr;
+  const float w = std::min(ImGui::GetContentRegionAvail().x, kMapSize * ctx.ui_scale);
+  ImGui::SetCursorPosX(ImGui::GetCursorPosX() + std::max(0.0f, (ImGui::GetContentRegionAvail().x - w) / 2));
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("##patch-map", ImVec2(w, w));
+  probe(ctx, "component/patch-map");
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const ImVec2 centre(at.x + w / 2, at.y + w / 2);
+  const float r = w / 2 - 6 * ctx.ui_scale;
+  draw->AddRectFilled(at, ImVec2(at.x + w, at.y + w), IM_COL32(24, 26, 31, 255), 4 * ctx.ui_scale);
+  draw->AddCircle(centre, r, IM_COL32(120, 124, 132, 255), 96, 1.0f);
+  if (m && m->error.empty()) {
+    auto to_screen = [&](const glm::dvec2& q) {
+      return ImVec2(centre.x + static_cast<float>(q.x) * r, centre.y - static_cast<float>(q.y) * r);
+    };
+    for (int which : {kTargetSide, kSourceSide}) {
+      const ImU32 colour = which == kSourceSide ? kMapSourceColour : kMapTargetColour;
+      for (const auto& e : m->edges[which])
+        draw->AddLine(to_screen(m->points[which][e[0]]), to_screen(m->points[which][e[1]]), colour, 1.0f);
+    }
+  }
+  ImGui::TextColored(ImVec4(0.94f, 0.47f, 0.27f, 1), "source");
+  ImGui::SameLine(0, 4);
+  ImGui::TextDisabled("and");
+  ImGui::SameLine(0, 4);
+  ImGui::TextColored(ImVec4(0.31f, 0.78f, 0.92f, 1), "target");
+  ImGui::SameLine(0, 4);
+  ImGui::TextDisabled("edges, unit disk");
+  if (!m) {
+    ImGui::TextDisabled("Mapping patch %d...", map_patch_);
+  } else if (!m->error.empty()) {
+    error_text(cat("The patch cannot be mapped: ", m->error));
+  } else {
+    for (int which : {kSourceSide, kTargetSide}) {
+      const int f = m->flipped[which];
+      ImGui::Text("%s: %zu triangles,", which == kSourceSide ? "Source" : "Target", m->triangles[which].size());
+      ImGui::SameLine(0, 4);
+      ImGui::TextColored(f == 0 ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1.0f, 0.5f, 0.42f, 1), "%d flipped", f);
+      if (!m->mean_value[which]) {
+        ImGui::SameLine(0, 4);
+        ImGui::TextDisabled("(uniform weights)");
+      }
+    }
+    if (!current) ImGui::TextDisabled("Updating...");
+  }
+  if (ImGui::IsMouseHoveringRect(at, ImVec2(at.x + w, at.y + w))) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 26);
+    ImGui::TextWrapped(
+        "Patch %d of each side mapped onto the same unit disk, its corners at equal angles (4.2.5); the meta-mesh "
+        "stage overlays the two maps. A flipped triangle (orientation reversed) would break the overlay: expected 0.",
+        map_patch_);
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
 }
 
 std::string ComponentView::feature_text(int s, const std::vector<VertexHandle>& path, FeatureType type) const {
@@ -675,7 +996,9 @@ void ComponentView::draw(FrameContext& ctx, const Rect& area, const ComponentCol
   pixel_scale_ = ctx.pixel_scale;
   colours_ = colours;
   sync(ctx);
+  if (entering_ && ready()) resolve_enter(ctx);
   if (stage_ && selected_ >= 0 && !uploaded_) upload_pair();
+  request_patch_map(ctx);
 
   const float scale = ctx.ui_scale;
   float list_width = 290 * scale, panel_width = 380 * scale;
@@ -747,10 +1070,15 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
       d.button = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
       d.press = d.last = local;
       d.dragging = false;
+      // A press on a vertex inside a link grabs it (dragged, it re-routes the link; clicked, it is a pick).
+      d.grab_side = d.grab_index = -1;
+      if (d.button == 0) std::tie(d.grab_side, d.grab_index) = link_vertex_at(s, mouse, 7.0 * ctx.ui_scale);
     }
     if (ImGui::IsItemActive() && d.button >= 0) {
       if (!d.dragging && glm::length(local - d.press) > 4.0 * ctx.ui_scale) d.dragging = true;
-      if (d.dragging) {
+      if (d.dragging && d.grab_side >= 0) {
+        d.drop = pick_vertex(s, mouse);
+      } else if (d.dragging) {
         if (d.button == 2 || (d.button == 1 && io.KeyShift))
           st.camera.pan(local - d.last, vp);
         else
@@ -760,15 +1088,27 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
       }
     }
     if (ImGui::IsItemDeactivated()) {
-      if (!d.dragging && d.button == 0) click_vertex(s, pick_vertex(s, glm::dvec2(st.rect.min) + d.press));
+      if (!d.dragging && d.button == 0) {
+        click_vertex(s, pick_vertex(s, glm::dvec2(st.rect.min) + d.press));
+      } else if (d.dragging && d.grab_side >= 0) {
+        const SideLayout* layout = stage_->pairs[selected_].layout(s);
+        const VertexHandle drop = pick_vertex(s, mouse);
+        const VertexHandle grabbed = layout ? layout->region.parent_vertex(layout->sides[d.grab_side].path[d.grab_index])
+                                            : VertexHandle();
+        if (layout && drop != grabbed) reroute_link(ctx, s, d.grab_side, drop);
+      }
       d.button = -1;
       d.dragging = false;
+      d.grab_side = d.grab_index = -1;
+      d.drop = VertexHandle();
     }
     if (hovered && io.MouseWheel != 0) {
       st.camera.zoom(io.MouseWheel);
       if (link_cameras_) sides_[1 - s].camera.follow(st.camera);
     }
     st.hover = hovered && !ImGui::IsItemActive() ? pick_vertex(s, mouse) : VertexHandle();
+    d.hover_link = hovered && !ImGui::IsItemActive() ? link_vertex_at(s, mouse, 7.0 * ctx.ui_scale)
+                                                      : std::pair<int, int>{-1, -1};
   }
   // Header, and the feature under a resting mouse with its reason.
   ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -790,6 +1130,34 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
   if (!stage_ && ctx.doc)
     draw->AddText(ImVec2(st.rect.min.x + 8 * sc, st.rect.min.y + 30 * sc), IM_COL32(200, 200, 200, 255),
                   "Computing local features...");
+  // The link vertex under the mouse (a ring: it can be dragged), and the one being dragged with the
+  // vertex it would be dropped on.
+  if (stage_ && selected_ >= 0) {
+    if (const SideLayout* layout = stage_->pairs[selected_].layout(s)) {
+      const TriMesh& mesh = layout->region.mesh();
+      auto screen = [&](int side, int k) -> std::optional<ImVec2> {
+        const auto& q = mesh.point(layout->sides[side].path[k]);
+        const auto at = st.camera.project(glm::dvec3(q[0], q[1], q[2]), vp);
+        if (!at) return std::nullopt;
+        return ImVec2(st.rect.min.x + float(at->x), st.rect.min.y + float(at->y));
+      };
+      const ImU32 ring = IM_COL32(255, 220, 60, 255);
+      if (d.dragging && d.grab_side >= 0) {
+        if (auto a = screen(d.grab_side, d.grab_index)) {
+          draw->AddCircle(*a, 6 * sc, ring, 16, 2 * sc);
+          const auto b = vertex_position(s, d.drop);
+          const ImVec2 to = b ? ImVec2(float(b->x), float(b->y)) : ImVec2(float(mouse.x), float(mouse.y));
+          draw->AddLine(*a, to, ring, 1.5f * sc);
+          if (b) draw->AddCircleFilled(to, 5 * sc, ring);
+        }
+      } else if (d.hover_link.first >= 0) {
+        if (auto a = screen(d.hover_link.first, d.hover_link.second)) {
+          draw->AddCircle(*a, 6 * sc, ring, 16, 2 * sc);
+          ImGui::SetTooltip("Drag to move this link vertex: the link is re-routed through the vertex it is dropped on");
+        }
+      }
+    }
+  }
   if (stage_ && selected_ >= 0 && hovered && st.hover.is_valid()) {
     auto it = d.feature_at.find(st.hover.idx());
     if (it != d.feature_at.end() && it->second < static_cast<int>(stage_->local.pairs[selected_].pairs.size())) {
@@ -821,13 +1189,25 @@ void ComponentView::draw_pair_list(FrameContext& ctx, const Rect& rect) {
   help(
       "Every component pair of the complete correspondence G_st: feature pairs (user / implied / assumed) and "
       "whether a compatible patch layout exists. Select one to work on it.");
+  // The list scrolls; below it the Back button and the patch maps of the selected pair.
+  const float line = ImGui::GetTextLineHeightWithSpacing();
+  const bool maps = stage_ && selected_ >= 0 && stage_->pairs[selected_].layouts;
+  const float below = line * 2.5f + (maps ? std::min(ImGui::GetContentRegionAvail().x, kMapSize * ctx.ui_scale) + line * 7
+                                          : line * 3);
+  ImGui::BeginChild("##pairs", ImVec2(0, std::max(line * 5, ImGui::GetContentRegionAvail().y - below)));
   for (size_t i = 0; i < status_.size(); ++i) {
     const ComponentPairStatus& st = status_[i];
     ImGui::PushID(static_cast<int>(i));
     if (ImGui::Selectable("##pair", selected_ == static_cast<int>(i), 0,
-                          ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 2)))
+                          ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 2))) {
       select(static_cast<int>(i));
+      scroll_to_selected_ = false;  // it is in view: it was clicked
+    }
     probe(ctx, cat("component/pair/", i));
+    if (static_cast<int>(i) == selected_ && scroll_to_selected_) {
+      ImGui::SetScrollHereY(0.5f);
+      scroll_to_selected_ = false;
+    }
     ImGui::SameLine(ImGui::GetStyle().ItemSpacing.x);
     ImGui::BeginGroup();
     ImGui::Text("%s", shown(st.name).c_str());
@@ -860,9 +1240,11 @@ void ComponentView::draw_pair_list(FrameContext& ctx, const Rect& rect) {
     for (const auto& in : stage_->local.inactive)
       error_text(cat("feature pair ", in.user_index + 1, ": ", shown(in.reason)));
   }
+  ImGui::EndChild();
   ImGui::Spacing();
   if (ImGui::Button("Back to the object view")) back_ = true;
   probe(ctx, "component/back");
+  draw_patch_maps(ctx);
   ImGui::End();
 }
 

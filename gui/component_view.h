@@ -46,6 +46,19 @@ struct ComponentPairStatus {
 // What the clicks in the viewports build.
 enum class PickMode { kFeature, kLink };
 
+// One patch of a pair's compatible layouts mapped onto the common unit-disk domain by each side (thesis
+// 4.2.5, Fig 4.19: the maps the meta-mesh stage overlays), for the 2D panel.
+struct PatchMapView {
+  std::string pair;  // the component pair
+  int patch = -1;
+  std::array<std::vector<glm::dvec2>, 2> points;                // per side: map vertices in the unit disk
+  std::array<std::vector<std::array<int, 3>>, 2> triangles;     // per side
+  std::array<std::vector<std::array<int, 2>>, 2> edges;         // per side, each edge once
+  std::array<int, 2> flipped{0, 0};       // triangles whose orientation in the domain is reversed (expected 0)
+  std::array<bool, 2> mean_value{true, true};  // false: the uniform (Tutte) fallback was used
+  std::string error;                      // the map could not be computed
+};
+
 class ComponentView {
  public:
   ComponentView();
@@ -92,6 +105,30 @@ class ComponentView {
   bool& show_patches() { return show_patches_; }
   // The "Back to the object view" button was clicked since the last call.
   bool take_back_request() { return std::exchange(back_, false); }
+  // Opens the view on the pair containing component `component` (by name) of `side`, as a double
+  // click in the object view does: selected (cameras framed) once the stage of the current revision
+  // is known; a component in no pair is said in the status bar.
+  void enter(int side, const std::string& component);
+  // enter() is waiting for the stage.
+  bool entering() const { return entering_.has_value(); }
+
+  // ---- Layout adjustment: dragging a link vertex (4.2.4, last paragraph) ----
+  // Parent-mesh vertices inside the inter-links of the selected pair's `side` layout (not the
+  // nodes), that are visible in the viewport: a press on one and a drag re-routes its link.
+  std::vector<VertexHandle> link_vertices(int side);
+  // A parent-mesh vertex next to `v` on no side of the layout and off the boundary, visible in the
+  // viewport (a place to drop a dragged link vertex); invalid if none.
+  VertexHandle free_vertex_beside(int side, VertexHandle v);
+  // A link vertex is being dragged on `side`.
+  bool dragging_link(int side) const;
+
+  // ---- Patch maps (4.2.5, Fig 4.19) ----
+  // The patch of the selected pair whose maps the 2D panel shows.
+  int map_patch() const { return map_patch_; }
+  void set_map_patch(int patch);
+  // The maps of that patch at the current revision; null while they are computed (on the worker)
+  // or when the pair has no layout.
+  const PatchMapView* patch_map() const;
 
  private:
   struct Stage;
@@ -111,6 +148,15 @@ class ComponentView {
   void draw_picking(FrameContext& ctx);
   void pair_picks(FrameContext& ctx);
   void add_link(FrameContext& ctx);
+  void reroute_link(FrameContext& ctx, int side, int layout_side, VertexHandle through);
+  bool link_names(LayoutLinkSpec& link) const;
+  void resolve_enter(FrameContext& ctx);
+  void request_patch_map(FrameContext& ctx);
+  void draw_patch_maps(FrameContext& ctx);
+  // The layout side and the position in its path of the inter-link vertex nearest to a window
+  // position within `radius` logical pixels and visible; {-1, -1} if none.
+  std::pair<int, int> link_vertex_at(int side, const glm::dvec2& window_position, double radius);
+  int face_at(int side, const glm::dvec2& window_position);  // region face under a window position, or -1
   void ensure_ids(int side);
   VertexHandle pick_vertex(int side, const glm::dvec2& window_position);
   std::string feature_text(int side, const std::vector<VertexHandle>& path, FeatureType type) const;
@@ -134,6 +180,14 @@ class ComponentView {
   int last_side_ = -1;  // the side of the last pick (Backspace removes it)
   bool show_patches_ = true, show_features_ = true, link_cameras_ = false;
   bool back_ = false;
+  bool scroll_to_selected_ = false;  // the pair list scrolls to the selected pair (selected from elsewhere)
+  std::optional<std::pair<int, std::string>> entering_;
+  // The patch maps: the chosen patch, the key of the map computed or being computed, the result.
+  int map_patch_ = 0;
+  std::string map_requested_;
+  std::shared_ptr<const PatchMapView> patch_map_;
+  std::string patch_map_key_;  // of patch_map_
+  std::string map_key() const;
 
   ComponentColours colours_;
   std::array<std::unique_ptr<SideView>, 2> data_;

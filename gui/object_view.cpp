@@ -841,6 +841,9 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
       d.dragging = false;
       d.drawing_cut = false;
       d.press_shift = io.KeyShift;
+      // A double click on a component opens the component view on its pair.
+      if (d.button == 0 && tool_ == Tool::kSelect && io.MouseDoubleClicked[0])
+        if (const Pick pick = pick_at(s, mouse)) open_request_ = std::make_pair(s, pick.component);
       // A press on a skeletal vertex (select tool) grabs it instead of turning the view.
       if (d.button == 0 && tool_ == Tool::kSelect && skeletons_.press(s, local, st.camera, vp, ctx.ui_scale))
         d.button = -2;

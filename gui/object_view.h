@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -143,6 +144,9 @@ class ObjectView {
   void confirm() { confirm(ctx_); }
   // Escape: cancels the tool's work in progress, else clears the selection.
   void cancel();
+  // A component double-clicked with the select tool since the last call (its side and id): the App
+  // opens the component view on the pair containing it.
+  std::optional<std::pair<int, ComponentId>> take_open_request() { return std::exchange(open_request_, std::nullopt); }
 
  private:
   struct SideData;
@@ -183,6 +187,7 @@ class ObjectView {
   PathState path_;
   std::optional<PendingPairing> pending_pairing_;
   bool open_pairing_popup_ = false;
+  std::optional<std::pair<int, ComponentId>> open_request_;
   std::shared_ptr<const Correspondence> correspondence_;
   std::uint64_t correspondence_requested_ = ~std::uint64_t{0};
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped

@@ -2,12 +2,15 @@
 // pair list, select a pair, pick a vertex on each side and pair them through the UI (a command,
 // undone with Ctrl+Z), see a refused pair leave the project unchanged, remove a pair with its button; and the
 // screenshot of a cow-triceratops pair with its patch layout (docs/images/component-view.png with $MM_DOCS_IMAGES).
+// Also: entering by a double click in the object view, re-routing a link by dragging one of its vertices, and
+// the patch maps on the unit disk with no flipped triangles.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdlib>
 
 #include "core/base/error.h"
+#include "gui/input.h"
 #include "gui/component_view.h"
 #include "tests/gui/gui_driver.h"
 
@@ -117,6 +120,140 @@ TEST(ComponentView, TUPairsAreCompatibleAndAVertexPairIsAddedAndUndone) {
   EXPECT_EQ(d.doc().project().features.size(), features + 1);
 }
 
+// The source component names of a pair name ("top, stem ↔ bar" -> "top").
+std::string first_source_name(const std::string& pair) {
+  std::string left = pair.substr(0, pair.find(" \u2194 "));
+  return left.substr(0, left.find(", "));
+}
+
+TEST(ComponentView, DoubleClickInTheObjectViewEntersWithThePair) {
+  Driver d("component-view-enter");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kComponent);
+  wait_ready(d);
+  ComponentView& v = d.app().component_view();
+  ASSERT_GE(v.pairs().size(), 2u);
+  // The last pair (not the one selected by default), entered through its first source component.
+  const int pair = static_cast<int>(v.pairs().size()) - 1;
+  ASSERT_EQ(v.selected(), 0);
+  const std::string name = first_source_name(v.pairs()[pair].name);
+  d.click_widget("component/back");
+  ASSERT_EQ(d.app().view(), ViewKind::kObject);
+  const Decomposition& dec = d.doc().model(Side::kSource).decomposition;
+  ComponentId id = -1;
+  for (const auto& c : dec.components())
+    if (c.name == name) id = c.id;
+  ASSERT_GE(id, 0) << name;
+  const auto at = d.app().object_view().visible_point(kSourceSide, id);
+  ASSERT_TRUE(at) << name << " is not visible in the object view";
+  // One click selects the component and stays in the object view; a double click enters.
+  d.click(*at);
+  EXPECT_EQ(d.app().view(), ViewKind::kObject);
+  d.frames(30);  // past the double-click time
+  d.move(*at);
+  for (int i = 0; i < 2; ++i) {
+    d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, true));
+    d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, false));
+  }
+  d.idle();
+  EXPECT_EQ(d.app().view(), ViewKind::kComponent);
+  wait_ready(d);
+  EXPECT_FALSE(v.entering());
+  EXPECT_EQ(v.selected(), pair) << v.pairs()[pair].name;
+  EXPECT_TRUE(d.frame_has_content());
+}
+
+// Drags a vertex inside a link of the automatic layout onto a free vertex beside it: the project gains a
+// layout link through that vertex (undone with Ctrl+Z). Dragging a vertex of that link again is refused
+// (it is the user's: remove it first) with the project unchanged.
+TEST(ComponentView, DraggingALinkVertexAddsALayoutLink) {
+  Driver d("component-view-drag");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kComponent);
+  wait_ready(d);
+  ComponentView& v = d.app().component_view();
+  int side = -1;
+  VertexHandle grab, drop;
+  for (size_t p = 0; p < v.pairs().size() && side < 0; ++p) {
+    d.click_widget(cat("component/pair/", p));
+    d.frames(2);
+    for (int s : {kSourceSide, kTargetSide}) {
+      for (VertexHandle x : v.link_vertices(s)) {
+        const VertexHandle y = v.free_vertex_beside(s, x);
+        if (!y.is_valid()) continue;
+        side = s, grab = x, drop = y;
+        break;
+      }
+      if (side >= 0) break;
+    }
+  }
+  ASSERT_GE(side, 0) << "no link vertex with a free vertex beside it in any T-U pair";
+  const int pair = v.selected();
+  const std::string text = d.doc().text();
+  const size_t links = d.doc().project().layout_links.size();
+  const auto from = v.vertex_position(side, grab), to = v.vertex_position(side, drop);
+  ASSERT_TRUE(from && to);
+  d.drag(*from, *to);
+  ASSERT_FALSE(d.app().status_is_error()) << d.app().status();
+  ASSERT_EQ(d.doc().project().layout_links.size(), links + 1);
+  const LayoutLinkSpec& added = d.doc().project().layout_links.back();
+  const Side which = side == kSourceSide ? Side::kSource : Side::kTarget;
+  const std::vector<int> via{file_index(d.doc().model(which).decomposition.mesh(), drop)};
+  EXPECT_EQ(side == kSourceSide ? added.source_via : added.target_via, via);
+  EXPECT_TRUE((side == kSourceSide ? added.target_via : added.source_via).empty());
+  EXPECT_NE(added.from, added.to);
+  wait_ready(d);
+  EXPECT_EQ(v.selected(), pair);
+  EXPECT_TRUE(v.pairs()[pair].compatible) << v.pairs()[pair].refused;
+  EXPECT_TRUE(d.has_widget(cat("component/remove-link/", links)));
+
+  // The re-routed link is the user's now: dragging one of its vertices is refused, the project unchanged.
+  const std::string with = d.doc().text();
+  // The dropped vertex is on it.
+  const auto on_link = v.vertex_position(side, drop);
+  ASSERT_TRUE(on_link);
+  const VertexHandle elsewhere = v.free_vertex_beside(side, drop);
+  ASSERT_TRUE(elsewhere.is_valid());
+  d.drag(*on_link, *v.vertex_position(side, elsewhere));
+  EXPECT_TRUE(d.app().status_is_error());
+  EXPECT_NE(d.app().status().find("remove it"), std::string::npos) << d.app().status();
+  EXPECT_EQ(d.doc().text(), with);
+
+  // Undo removes the link.
+  d.key('Z', Modifiers{.ctrl = true});
+  EXPECT_EQ(d.doc().project().layout_links.size(), links);
+  EXPECT_EQ(d.doc().text(), text);
+}
+
+TEST(ComponentView, PatchMapsOfATUPairHaveNoFlippedTriangles) {
+  Driver d("component-view-maps");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kComponent);
+  wait_ready(d);
+  ComponentView& v = d.app().component_view();
+  ASSERT_GE(v.selected(), 0);
+  EXPECT_TRUE(d.has_widget("component/patch-map"));
+  EXPECT_TRUE(d.has_widget("component/map-patch"));
+  for (int p = 0; p < v.pairs()[v.selected()].patches; ++p) {
+    v.set_map_patch(p);
+    wait_ready(d);
+    const PatchMapView* m = v.patch_map();
+    ASSERT_NE(m, nullptr) << "patch " << p;
+    ASSERT_TRUE(m->error.empty()) << m->error;
+    EXPECT_EQ(m->patch, p);
+    for (int s : {kSourceSide, kTargetSide}) {
+      EXPECT_FALSE(m->triangles[s].empty());
+      EXPECT_EQ(m->flipped[s], 0) << "patch " << p << " side " << s;
+      // Checked here too: every triangle counter-clockwise, every vertex in the unit disk.
+      for (const auto& t : m->triangles[s]) {
+        const glm::dvec2 a = m->points[s][t[0]], b = m->points[s][t[1]], c = m->points[s][t[2]];
+        EXPECT_GT((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x), 0);
+      }
+      for (const auto& q : m->points[s]) EXPECT_LE(glm::length(q), 1 + 1e-9);
+    }
+  }
+}
+
 TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
   Driver d("component-view-ct");
   d.open(asset("cow-triceratops.mmproj"));
@@ -126,7 +263,8 @@ TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
   const int head = find_pair(v, "head ↔ head");
   ASSERT_GE(head, 0);
   for (const auto& p : v.pairs()) EXPECT_TRUE(p.compatible) << p.name << ": " << p.refused;
-  d.click_widget(cat("component/pair/", head));
+  v.select(head);  // the list scrolls: the head pair is below its end
+  d.frames(3);
   EXPECT_EQ(v.selected(), head);
   // Patch colours on both sides: patch 0's colour appears in each viewport.
   const Rect view = v.viewport_rect(kSourceSide);
