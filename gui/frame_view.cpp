@@ -49,6 +49,10 @@ glm::dvec3 to_glm(const Eigen::Vector3d& p) {
   return {p.x(), p.y(), p.z()};
 }
 
+Eigen::Vector3d to_eigen(const glm::dvec3& p) {
+  return {p.x, p.y, p.z};
+}
+
 void probe(const FrameContext& ctx, const std::string& name) {
   if (!ctx.probes) return;
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -92,6 +96,7 @@ struct FrameView::EvalData {
   std::unique_ptr<FrameEvaluator> evaluator;
   InterpolationSettings settings;
   QualityCurves quality;
+  std::unique_ptr<const SkeletonMorph> morph;  // the evaluator's, for the UI thread (keyframe editing)
   glm::dvec3 lo{0}, hi{0};  // bounding box of the sampled frames (for framing the camera)
 };
 
@@ -135,6 +140,13 @@ void FrameView::document_replaced(const Document* doc) {
   exporting_ = false;
   export_result_.clear();
   export_folder_.clear();
+  keyframes_ = {};
+  bone_ = vertex_ = -1;
+  gizmo_ = 0;
+  warp_target_ = -1;
+  warp_dirty_ = false;
+  curve_drag_ = -1;
+  retime_row_ = -1;
   // As `metamorph-cli morph --out out/NAME`: relative to where the editor was started.
   if (doc) export_folder_ = (fs::path("out") / (doc->file().empty() ? "morph" : doc->file().stem().string())).string();
 }
@@ -272,6 +284,7 @@ void FrameView::sync(FrameContext& ctx) {
       std::sort(marks_.begin(), marks_.end());
       marks_.erase(std::unique(marks_.begin(), marks_.end()), marks_.end());
       project_settings_ = spec.settings;
+      keyframes_ = spec.keyframes;
       settings_valid_ = true;
     } catch (const Error& e) {
       spec_error_ = e.what();
@@ -361,6 +374,7 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
         data->meta = meta;
         data->settings = spec.settings;
         data->evaluator = std::make_unique<FrameEvaluator>(m, morph, spec.settings, spec.keyframes);
+        data->morph = std::make_unique<SkeletonMorph>(data->evaluator->morph());
         // Quality over t, each sample's flips against the previous sample.
         const QualityMeter meter(m.mesh, m.source_position, m.target_position);
         std::vector<Eigen::Vector3d> current(m.n_vertices()), previous;
@@ -660,6 +674,52 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   if (ImGui::IsItemActivated()) {
     button_ = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
     last_ = local;
+    if (button_ == 0 && io.KeyCtrl) {
+      pick(local);  // Ctrl+click: the vertex under the mouse and its meta-bone
+      button_ = -1;
+    } else if (button_ == 0) {
+      glm::dvec3 world, along;
+      glm::dvec2 c;
+      const std::optional<double> f = bone_frame(bone_);
+      if (f && *f > 0 && *f < 1 && gizmo_centre(world, c, along)) {
+        const double radius = 60 * ctx.ui_scale;
+        glm::dvec2 tip = c + glm::dvec2(radius * 1.5, 0);
+        const double len = std::max(glm::distance(camera_.eye(), world), 1e-9) * 0.2;
+        if (const auto s = camera_.project(world + along * len, vp); s && glm::distance(*s, c) > 1)
+          tip = c + glm::normalize(*s - c) * (radius * 1.5);
+        const double d = glm::distance(local, c);
+        gizmo_ = glm::distance(local, tip) < 10 * ctx.ui_scale ? 3
+                 : d < 10 * ctx.ui_scale                       ? 2
+                 : std::abs(d - radius) < 7 * ctx.ui_scale     ? 1
+                                                               : 0;
+        if (gizmo_) {
+          gizmo_from_ = gizmo_to_ = local;
+          button_ = -1;
+        }
+      }
+    }
+  }
+  if (ImGui::IsItemActive() && gizmo_) gizmo_to_ = local;
+  if (ImGui::IsItemDeactivated() && gizmo_) {
+    glm::dvec3 world, along;
+    glm::dvec2 c;
+    if (gizmo_to_ != gizmo_from_ && gizmo_centre(world, c, along)) {
+      const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(world, 1);
+      const double depth = clip.z / clip.w * 0.5 + 0.5;
+      const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
+      if (gizmo_ == 1) {
+        const glm::dvec2 u = gizmo_from_ - c, v = gizmo_to_ - c;
+        // Screen y runs down: a positive angle here turns clockwise as seen, about the axis to the eye.
+        const double angle = -std::atan2(u.x * v.y - u.y * v.x, glm::dot(u, v));
+        const Eigen::Vector3d axis = to_eigen(glm::normalize(camera_.eye() - world));
+        key_bone(ctx, bone_, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
+      } else if (gizmo_ == 2) {
+        key_bone(ctx, bone_, Eigen::Quaterniond::Identity(), to_eigen(offset));
+      } else {
+        key_bone(ctx, bone_, Eigen::Quaterniond::Identity(), to_eigen(along * glm::dot(offset, along)));
+      }
+    }
+    gizmo_ = 0;
   }
   if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
     if (button_ == 2 || (button_ == 1 && io.KeyShift))
@@ -671,6 +731,7 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   if (ImGui::IsItemDeactivated()) button_ = -1;
   if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
 
+  if (panel_ == FramePanel::kKeyframes) draw_gizmo(ctx);
   // Headers (the method of each half) and the state of the computation.
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const float scale = ctx.ui_scale;
@@ -725,6 +786,27 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
   ImGui::Begin("Frame##panel", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const ImGuiTabItemFlags pending = panel_pending_ ? ImGuiTabItemFlags_SetSelected : 0;
+  if (ImGui::BeginTabBar("##frame-tabs")) {
+    const std::pair<FramePanel, const char*> tabs[] = {
+        {FramePanel::kMorph, "Morph"}, {FramePanel::kKeyframes, "Keyframes"}, {FramePanel::kTimeWarp, "Time warp"}};
+    for (const auto& [which, title] : tabs) {
+      const bool open = ImGui::BeginTabItem(title, nullptr, panel_ == which ? pending : 0);
+      probe(ctx, cat("frame/tab/", which == FramePanel::kMorph ? "morph" : which == FramePanel::kKeyframes ? "keyframes" : "warp"));
+      if (!open) continue;
+      if (!panel_pending_) panel_ = which;
+      if (which == FramePanel::kMorph) draw_morph_tab(ctx);
+      if (which == FramePanel::kKeyframes) draw_keyframe_tab(ctx);
+      if (which == FramePanel::kTimeWarp) draw_warp_tab(ctx);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  panel_pending_ = false;
+  ImGui::End();
+}
+
+void FrameView::draw_morph_tab(FrameContext& ctx) {
   const bool ready = ctx.doc && settings_valid_;
   ImGui::BeginDisabled(!ready);
 
@@ -869,7 +951,6 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
     for (const auto& w : tracks_[0].eval->evaluator->warnings()) ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
     ImGui::PopTextWrapPos();
   }
-  ImGui::End();
 }
 
 void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
@@ -960,6 +1041,530 @@ void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
   probe(ctx, "frame/pingpong");
   ImGui::EndDisabled();
   ImGui::End();
+}
+
+// ---- Keyframe editing (thesis 5.5) ----
+
+const SkeletonMorph* FrameView::morph() const {
+  return tracks_[0].eval ? tracks_[0].eval->morph.get() : nullptr;
+}
+
+void FrameView::select_bone(int bone) {
+  const SkeletonMorph* m = morph();
+  bone_ = m && bone >= 0 && static_cast<size_t>(bone) < m->bone_count() ? bone : -1;
+}
+
+void FrameView::select_vertex(int v) {
+  vertex_ = meta_ && v >= 0 && static_cast<size_t>(v) < meta()->n_vertices() ? v : -1;
+  vertex_move_ = {0, 0, 0};
+}
+
+std::optional<double> FrameView::bone_frame(int bone) const {
+  const SkeletonMorph* m = morph();
+  if (!m || bone < 0 || static_cast<size_t>(bone) >= m->bone_count()) return std::nullopt;
+  std::vector<double> frames;
+  mm::bone_frames(*m, tracks_[0].eval->settings, playback_.t, frames);
+  return frames[bone];
+}
+
+double FrameView::time_of_frame(double f) const {
+  const TimeWarp& warp = project_settings_.time_warp;
+  if (!settings_valid_ || warp.identity()) return std::clamp(f, 0.0, 1.0);
+  constexpr int kSteps = 512;
+  for (int i = 0; i <= kSteps; ++i)
+    if (warp(i / double(kSteps)) >= f) return i / double(kSteps);
+  return 1;
+}
+
+namespace {
+
+// Commands run as one undo step (retiming a keyframe: remove it, set it at the new frame).
+class CommandSequence : public Command {
+ public:
+  CommandSequence(std::string name, std::vector<std::unique_ptr<Command>> parts)
+      : name_(std::move(name)), parts_(std::move(parts)) {}
+  std::string name() const override { return name_; }
+  void apply(Document& doc) override {
+    size_t done = 0;
+    try {
+      for (; done < parts_.size(); ++done) parts_[done]->apply(doc);
+    } catch (...) {
+      while (done > 0) parts_[--done]->revert(doc);
+      throw;
+    }
+  }
+  void revert(Document& doc) override {
+    for (size_t i = parts_.size(); i > 0; --i) parts_[i - 1]->revert(doc);
+  }
+
+ private:
+  std::string name_;
+  std::vector<std::unique_ptr<Command>> parts_;
+};
+
+// The meta-bone that drives a meta-vertex: the meta-component of a triangle around it.
+int home_bone(const MetaMesh& m, int v) {
+  for (auto f : m.mesh.vf_range(m.mesh.vertex_handle(v))) return m.face_component[f.idx()];
+  return -1;
+}
+
+bool numeric(FrameContext& ctx, const char* label, double* value, const std::string& name, const char* format = "%.4f",
+             float width = 0) {
+  ImGui::SetNextItemWidth(width > 0 ? width : (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3);
+  const bool changed = ImGui::InputDouble(label, value, 0, 0, format);
+  probe(ctx, name);
+  return changed;
+}
+
+void numeric3(FrameContext& ctx, const char* id, std::array<double, 3>& v, const std::string& name) {
+  ImGui::PushID(id);
+  const char* axes[] = {"x", "y", "z"};
+  const float width = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+  for (int i = 0; i < 3; ++i) {
+    if (i) ImGui::SameLine();
+    numeric(ctx, cat("##", axes[i]).c_str(), &v[i], cat(name, "/", axes[i]), "%.4f", width);
+  }
+  ImGui::PopID();
+}
+
+}  // namespace
+
+void FrameView::key_bone(FrameContext& ctx, int bone, const Eigen::Quaterniond& turn, const Eigen::Vector3d& move) {
+  const SkeletonMorph* m = morph();
+  const std::optional<double> f = bone_frame(bone);
+  if (!m || !f) return;
+  try {
+    BoneKeyframe key = m->pose_key(bone, *f);
+    if (turn.angularDistance(Eigen::Quaterniond::Identity()) > 1e-12) key.rotation = m->rotate_key(bone, *f, turn).rotation;
+    if (move.norm() > 0) key.translation = m->move_key(bone, *f, move).translation;
+    ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(key))));
+  } catch (const Error& e) {
+    ctx.error(cat("Keyframe: ", e.what()));
+  }
+}
+
+void FrameView::key_vertex(FrameContext& ctx, int v, const Eigen::Vector3d& position) {
+  if (!meta_ || v < 0 || static_cast<size_t>(v) >= meta()->n_vertices()) return;
+  const MetaMesh& m = *meta();
+  VertexKeyframe key;
+  // Named by an original vertex the meta-vertex coincides with (the evaluator resolves it back).
+  if (m.source_vertex[v] >= 0) {
+    key.side = Side::kSource;
+    key.vertex = m.source_vertex[v];
+  } else if (m.target_vertex[v] >= 0) {
+    key.side = Side::kTarget;
+    key.vertex = m.target_vertex[v];
+  } else {
+    ctx.error("Keyframe: this meta-vertex coincides with no vertex of the source or target mesh; pick another");
+    return;
+  }
+  const std::optional<double> f = bone_frame(home_bone(m, v));
+  if (!f || !(*f > 0 && *f < 1)) {
+    ctx.error("Keyframe: keyframes lie strictly between frames 0 and 1; scrub to an intermediate frame");
+    return;
+  }
+  key.frame = *f;
+  key.position = position;
+  ctx.push(Action::execute(std::make_unique<SetVertexKeyframeCommand>(key)));
+}
+
+void FrameView::pick(const glm::dvec2& local) {
+  const auto& pos = shown_positions();
+  if (!meta_ || pos.empty()) return;
+  const glm::dvec2 vp(std::max(track_rect(0).size().x, 1.0f), std::max(track_rect(0).size().y, 1.0f));
+  const glm::dvec3 eye = camera_.eye();
+  int best = -1;
+  double best_d = 12.0 * 12.0, best_depth = 0;
+  for (size_t i = 0; i < pos.size(); ++i) {
+    const auto s = camera_.project(to_glm(pos[i]), vp);
+    if (!s) continue;
+    const glm::dvec2 d = *s - local;
+    const double d2 = glm::dot(d, d);
+    const double depth = glm::distance(eye, to_glm(pos[i]));
+    // Nearest on screen; among those within a few pixels, the one nearest the eye.
+    if (d2 < best_d - 9 || (d2 < best_d + 9 && best >= 0 && depth < best_depth)) {
+      best = static_cast<int>(i);
+      best_d = std::min(best_d, d2);
+      best_depth = depth;
+    }
+  }
+  if (best < 0) return;
+  select_vertex(best);
+  select_bone(home_bone(*meta(), best));
+}
+
+bool FrameView::gizmo_centre(glm::dvec3& world, glm::dvec2& screen, glm::dvec3& along) const {
+  const SkeletonMorph* m = morph();
+  if (!m || bone_ < 0 || compare_) return false;
+  std::vector<double> frames;
+  mm::bone_frames(*m, tracks_[0].eval->settings, playback_.t, frames);
+  SkeletonPose pose;
+  m->pose(frames, pose);
+  const BonePose& b = pose.bones[bone_];
+  if (b.points.empty()) return false;
+  world = to_glm(b.points.front());
+  along = b.frames.empty() ? glm::dvec3(1, 0, 0) : glm::dvec3(b.frames.front()(0, 0), b.frames.front()(1, 0), b.frames.front()(2, 0));
+  const glm::dvec2 vp(std::max(viewport_.size().x, 1.0f), std::max(viewport_.size().y, 1.0f));
+  const auto s = camera_.project(world, vp);
+  if (!s) return false;
+  screen = *s;
+  return true;
+}
+
+// The gizmo over the selected meta-bone's first skeletal vertex: a ring (drag along it to turn the
+// bone about the view axis), the centre (drag to move it in the view plane) and an arrow along the
+// bone (drag to move it along itself). The keyframe is set when the drag ends.
+void FrameView::draw_gizmo(FrameContext& ctx) {
+  glm::dvec3 world, along;
+  glm::dvec2 c;
+  if (!gizmo_centre(world, c, along)) return;
+  const std::optional<double> f = bone_frame(bone_);
+  if (!f || !(*f > 0 && *f < 1)) return;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float scale = ctx.ui_scale;
+  const ImVec2 o(viewport_.min.x, viewport_.min.y);
+  const ImVec2 centre(o.x + static_cast<float>(c.x), o.y + static_cast<float>(c.y));
+  const float radius = 60 * scale;
+  const glm::dvec2 vp(std::max(viewport_.size().x, 1.0f), std::max(viewport_.size().y, 1.0f));
+  glm::dvec2 tip = c + glm::dvec2(radius * 1.5, 0);
+  const double len = std::max(glm::distance(camera_.eye(), world), 1e-9) * 0.2;
+  if (const auto s = camera_.project(world + along * len, vp); s && glm::distance(*s, c) > 1) {
+    tip = c + glm::normalize(*s - c) * (radius * 1.5);
+  }
+  const ImU32 ring = gizmo_ == 1 ? IM_COL32(255, 230, 120, 255) : IM_COL32(120, 200, 255, 220);
+  draw->AddCircle(centre, radius, ring, 64, 2.5f * scale);
+  const ImVec2 tip_at(o.x + static_cast<float>(tip.x), o.y + static_cast<float>(tip.y));
+  const ImU32 arrow = gizmo_ == 3 ? IM_COL32(255, 230, 120, 255) : IM_COL32(255, 120, 110, 230);
+  draw->AddLine(centre, tip_at, arrow, 2.5f * scale);
+  draw->AddCircleFilled(tip_at, 6 * scale, arrow);
+  draw->AddCircleFilled(centre, 7 * scale, gizmo_ == 2 ? IM_COL32(255, 230, 120, 255) : IM_COL32(240, 240, 245, 230));
+  if (gizmo_ == 1) {
+    const ImVec2 a(o.x + static_cast<float>(gizmo_from_.x), o.y + static_cast<float>(gizmo_from_.y));
+    const ImVec2 b(o.x + static_cast<float>(gizmo_to_.x), o.y + static_cast<float>(gizmo_to_.y));
+    draw->AddLine(centre, a, IM_COL32(255, 230, 120, 120), 1.5f * scale);
+    draw->AddLine(centre, b, IM_COL32(255, 230, 120, 255), 1.5f * scale);
+  } else if (gizmo_ >= 2) {
+    draw->AddLine(ImVec2(o.x + static_cast<float>(gizmo_from_.x), o.y + static_cast<float>(gizmo_from_.y)),
+                  ImVec2(o.x + static_cast<float>(gizmo_to_.x), o.y + static_cast<float>(gizmo_to_.y)),
+                  IM_COL32(255, 230, 120, 255), 1.5f * scale);
+  }
+}
+
+void FrameView::draw_keyframe_tab(FrameContext& ctx) {
+  const SkeletonMorph* m = morph();
+  if (!ctx.doc || !m) {
+    ImGui::TextDisabled(ctx.doc ? "Preparing the frames..." : "Open a project first");
+    return;
+  }
+  const MetaSkeleton& skeleton = m->skeleton();
+  if (bone_ >= static_cast<int>(skeleton.bones.size())) bone_ = -1;
+
+  section("Meta-bone");
+  ImGui::SetNextItemWidth(-1);
+  const std::string current = bone_ >= 0 ? describe(skeleton.bones[bone_].ref) : std::string("(choose, or Ctrl+click the mesh)");
+  if (ImGui::BeginCombo("##bone", current.c_str())) {
+    for (size_t b = 0; b < skeleton.bones.size(); ++b)
+      if (ImGui::Selectable(cat(describe(skeleton.bones[b].ref), "##", b).c_str(), static_cast<int>(b) == bone_))
+        select_bone(static_cast<int>(b));
+    ImGui::EndCombo();
+  }
+  probe(ctx, "frame/key/bone");
+  const std::optional<double> f = bone_frame(bone_);
+  const bool keyable = f && *f > 0 && *f < 1;
+  if (bone_ >= 0) {
+    if (keyable)
+      ImGui::Text("At frame %.4f%s", *f, find_bone_keyframe(keyframes_, skeleton.bones[bone_].ref, *f) ? " (keyed)" : "");
+    else
+      ImGui::TextDisabled("Scrub to an intermediate frame to key it");
+  }
+  ImGui::BeginDisabled(bone_ < 0 || !keyable);
+  ImGui::TextUnformatted("Turn about axis (world), degrees");
+  numeric3(ctx, "axis", axis_, "frame/key/axis");
+  numeric(ctx, "angle##turn", &angle_, "frame/key/angle", "%.2f");
+  ImGui::TextUnformatted("Move by (world)");
+  numeric3(ctx, "move", move_, "frame/key/move");
+  if (ImGui::Button("Set keyframe")) {
+    const Eigen::Vector3d axis(axis_[0], axis_[1], axis_[2]);
+    Eigen::Quaterniond turn = Eigen::Quaterniond::Identity();
+    if (axis.norm() > 0 && angle_ != 0) turn = Eigen::Quaterniond(Eigen::AngleAxisd(angle_ * M_PI / 180, axis.normalized()));
+    key_bone(ctx, bone_, turn, Eigen::Vector3d(move_[0], move_[1], move_[2]));
+    angle_ = 0;
+    move_ = {0, 0, 0};
+  }
+  probe(ctx, "frame/key/apply");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Keys the bone's pose at this frame, turned and moved by the amounts above (zero: as it is)");
+  ImGui::EndDisabled();
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("Or drag the gizmo in the view: the ring turns the bone, the centre moves it, the arrow slides it");
+  ImGui::PopTextWrapPos();
+
+  section("Vertex");
+  const MetaMesh* mm_ = meta();
+  if (vertex_ < 0 || !mm_ || static_cast<size_t>(vertex_) >= shown_positions().size()) {
+    ImGui::TextDisabled("Ctrl+click the mesh to pick a vertex");
+  } else {
+    const Eigen::Vector3d& p = shown_positions()[vertex_];
+    const int sv = mm_->source_vertex[vertex_], tv = mm_->target_vertex[vertex_];
+    if (sv >= 0)
+      ImGui::Text("Source vertex %d", sv);
+    else if (tv >= 0)
+      ImGui::Text("Target vertex %d", tv);
+    else
+      ImGui::TextDisabled("Meta-vertex %d (no original vertex: cannot be keyed)", vertex_);
+    ImGui::Text("at (%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+    ImGui::TextUnformatted("Move by (world)");
+    numeric3(ctx, "vmove", vertex_move_, "frame/vkey/move");
+    ImGui::BeginDisabled(!keyable && !bone_frame(home_bone(*mm_, vertex_)));
+    if (ImGui::Button("Set vertex keyframe")) {
+      key_vertex(ctx, vertex_, p + Eigen::Vector3d(vertex_move_[0], vertex_move_[1], vertex_move_[2]));
+      vertex_move_ = {0, 0, 0};
+    }
+    probe(ctx, "frame/vkey/apply");
+    ImGui::EndDisabled();
+  }
+  draw_keyframe_list(ctx);
+}
+
+void FrameView::draw_keyframe_list(FrameContext& ctx) {
+  section("Keyframes");
+  const size_t rows = keyframes_.bones.size() + keyframes_.vertices.size();
+  if (rows == 0) {
+    ImGui::TextDisabled("None yet");
+    return;
+  }
+  retime_.resize(rows);
+  const float w = ImGui::GetContentRegionAvail().x;
+  for (size_t i = 0; i < rows; ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    const bool is_bone = i < keyframes_.bones.size();
+    const size_t j = is_bone ? i : i - keyframes_.bones.size();
+    const double frame = is_bone ? keyframes_.bones[j].frame : keyframes_.vertices[j].frame;
+    const std::string label = is_bone ? cat("bone ", describe(keyframes_.bones[j].bone))
+                                      : cat(side_name(keyframes_.vertices[j].side), " vertex ", keyframes_.vertices[j].vertex);
+    const bool at = std::abs(time_of_frame(frame) - playback_.t) < 1e-9;
+    if (ImGui::Selectable(label.c_str(), at, 0, ImVec2(w * 0.5f, 0))) {
+      playback_.playing = false;
+      set_time(time_of_frame(frame));
+      if (is_bone) {
+        const SkeletonMorph* m = morph();
+        if (m)
+          for (size_t b = 0; b < m->bone_count(); ++b)
+            if (m->skeleton().bones[b].ref == keyframes_.bones[j].bone) select_bone(static_cast<int>(b));
+      }
+    }
+    probe(ctx, cat("frame/keys/row/", i));
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s at frame %.4f: click to go there", label.c_str(), frame);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(w * 0.25f);
+    if (retime_row_ != static_cast<int>(i)) retime_[i] = frame;
+    if (ImGui::InputDouble("##frame", &retime_[i], 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        retime_[i] != frame) {
+      std::vector<std::unique_ptr<Command>> parts;
+      if (is_bone) {
+        BoneKeyframe k = keyframes_.bones[j];
+        parts.push_back(std::make_unique<RemoveBoneKeyframeCommand>(k.bone, k.frame));
+        k.frame = retime_[i];
+        parts.push_back(std::make_unique<SetBoneKeyframeCommand>(k));
+      } else {
+        VertexKeyframe k = keyframes_.vertices[j];
+        parts.push_back(std::make_unique<RemoveVertexKeyframeCommand>(k.side, k.vertex, k.frame));
+        k.frame = retime_[i];
+        parts.push_back(std::make_unique<SetVertexKeyframeCommand>(k));
+      }
+      ctx.push(Action::execute(
+          std::make_unique<CommandSequence>(cat("Move the keyframe of ", label, " to frame ", retime_[i]), std::move(parts))));
+    }
+    probe(ctx, cat("frame/keys/retime/", i));
+    if (ImGui::IsItemActive())
+      retime_row_ = static_cast<int>(i);
+    else if (retime_row_ == static_cast<int>(i))
+      retime_row_ = -1;  // shows the project's frame again
+    ImGui::SameLine();
+    if (ImGui::Button("Delete")) {
+      if (is_bone)
+        ctx.push(Action::execute(std::make_unique<RemoveBoneKeyframeCommand>(keyframes_.bones[j].bone, frame)));
+      else
+        ctx.push(Action::execute(std::make_unique<RemoveVertexKeyframeCommand>(keyframes_.vertices[j].side,
+                                                                               keyframes_.vertices[j].vertex, frame)));
+    }
+    probe(ctx, cat("frame/keys/delete/", i));
+    ImGui::PopID();
+  }
+}
+
+// ---- Time warps (thesis 5.5) ----
+
+TimeWarp FrameView::project_warp(int target) const {
+  if (target < 0) return project_settings_.time_warp;
+  const SkeletonMorph* m = morph();
+  if (!m || static_cast<size_t>(target) >= m->bone_count()) return {};
+  for (const auto& w : project_settings_.component_time_warps)
+    if (w.bone == m->skeleton().bones[target].ref) return w.warp;
+  return {};
+}
+
+void FrameView::commit_warp(FrameContext& ctx, const TimeWarp& warp) {
+  if (!settings_valid_) return;
+  try {
+    check_time_warp(warp);
+  } catch (const Error& e) {
+    ctx.error(cat("Time warp: ", e.what()));
+    return;
+  }
+  InterpolationSettings s = project_settings_;
+  if (warp_target_ < 0) {
+    s.time_warp = warp;
+  } else {
+    const SkeletonMorph* m = morph();
+    if (!m || static_cast<size_t>(warp_target_) >= m->bone_count()) return;
+    const BoneRef& ref = m->skeleton().bones[warp_target_].ref;
+    auto& list = s.component_time_warps;
+    list.erase(std::remove_if(list.begin(), list.end(), [&](const ComponentTimeWarp& w) { return w.bone == ref; }),
+               list.end());
+    if (!warp.identity()) list.push_back({ref, warp});
+  }
+  set_method(ctx, s);
+}
+
+void FrameView::draw_warp_tab(FrameContext& ctx) {
+  const SkeletonMorph* m = morph();
+  if (!ctx.doc || !settings_valid_) {
+    ImGui::TextDisabled("Open a project first");
+    return;
+  }
+  section("Warp of");
+  if (!m) warp_target_ = -1;
+  if (m && warp_target_ >= static_cast<int>(m->bone_count())) warp_target_ = -1;
+  ImGui::SetNextItemWidth(-1);
+  const std::string current = warp_target_ < 0 ? std::string("the whole morph") : describe(m->skeleton().bones[warp_target_].ref);
+  if (ImGui::BeginCombo("##warp-target", current.c_str())) {
+    if (ImGui::Selectable("the whole morph", warp_target_ < 0)) set_warp_target(-1);
+    if (m)
+      for (size_t b = 0; b < m->bone_count(); ++b)
+        if (ImGui::Selectable(cat("component ", describe(m->skeleton().bones[b].ref), "##", b).c_str(),
+                              static_cast<int>(b) == warp_target_))
+          set_warp_target(static_cast<int>(b));
+    ImGui::EndCombo();
+  }
+  probe(ctx, "frame/warp/target");
+  if (!warp_dirty_) warp_edit_ = project_warp(warp_target_);
+  TimeWarp& w = warp_edit_;
+  bool active = false;  // a widget of the warp is being dragged or typed into: commit afterwards
+
+  section("Warp f = W(t)");
+  const int kind = !w.curve.empty() ? 2 : w.identity() ? 0 : 1;
+  if (ImGui::RadioButton("Linear", kind == 0) && kind != 0) {
+    w = TimeWarp{};
+    warp_dirty_ = true;
+  }
+  probe(ctx, "frame/warp/linear");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Ease in/out", kind == 1) && kind != 1) {
+    w = TimeWarp{.ease_in = 0.5, .ease_out = 0.5};
+    warp_dirty_ = true;
+  }
+  probe(ctx, "frame/warp/ease");
+  ImGui::SameLine();
+  if (ImGui::RadioButton("Curve", kind == 2) && kind != 2) {
+    // The current warp sampled at a few points, to edit from.
+    const TimeWarp from = w;
+    w = TimeWarp{};
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) w.curve.emplace_back(t, std::clamp(from(t), 0.0, 1.0));
+    warp_dirty_ = true;
+  }
+  probe(ctx, "frame/warp/curve");
+
+  if (w.curve.empty() && !w.identity()) {
+    float in = static_cast<float>(w.ease_in), out = static_cast<float>(w.ease_out);
+    ImGui::SetNextItemWidth(-90 * ctx.ui_scale);
+    if (ImGui::SliderFloat("Ease in", &in, 0, 1, "%.2f", ImGuiSliderFlags_AlwaysClamp)) {
+      w.ease_in = in;
+      warp_dirty_ = true;
+    }
+    probe(ctx, "frame/warp/ease_in");
+    active |= ImGui::IsItemActive();
+    ImGui::SetNextItemWidth(-90 * ctx.ui_scale);
+    if (ImGui::SliderFloat("Ease out", &out, 0, 1, "%.2f", ImGuiSliderFlags_AlwaysClamp)) {
+      w.ease_out = out;
+      warp_dirty_ = true;
+    }
+    probe(ctx, "frame/warp/ease_out");
+    active |= ImGui::IsItemActive();
+  }
+
+  // The curve widget: t across, f up; the current time marked. With a curve: drag its points (the
+  // ends stay at (0, 0) and (1, 1)), double-click to add one, right-click one to remove it.
+  const float scale = ctx.ui_scale;
+  const float width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 size(width, std::min(width, 170 * scale));
+  const ImVec2 a = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("##warp-canvas", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  probe(ctx, "frame/warp/canvas");
+  const float pad = 8 * scale;
+  auto to_screen = [&](double t, double f) {
+    return ImVec2(a.x + pad + static_cast<float>(t) * (size.x - 2 * pad), a.y + size.y - pad - static_cast<float>(f) * (size.y - 2 * pad));
+  };
+  const ImGuiIO& io = ImGui::GetIO();
+  const double mt = std::clamp((io.MousePos.x - a.x - pad) / (size.x - 2 * pad), 0.0f, 1.0f);
+  const double mf = std::clamp((a.y + size.y - pad - io.MousePos.y) / (size.y - 2 * pad), 0.0f, 1.0f);
+  auto nearest = [&]() {
+    int best = -1;
+    float best_d = 9 * scale;
+    for (size_t i = 0; i < w.curve.size(); ++i) {
+      const ImVec2 p = to_screen(w.curve[i].x(), w.curve[i].y());
+      const float d = std::hypot(p.x - io.MousePos.x, p.y - io.MousePos.y);
+      if (d < best_d) best_d = d, best = static_cast<int>(i);
+    }
+    return best;
+  };
+  if (!w.curve.empty()) {
+    if (ImGui::IsItemActivated() && io.MouseClicked[0]) curve_drag_ = nearest();
+    if (ImGui::IsItemActive() && curve_drag_ > 0 && curve_drag_ + 1 < static_cast<int>(w.curve.size())) {
+      const double lo = w.curve[curve_drag_ - 1].x() + 0.01, hi = w.curve[curve_drag_ + 1].x() - 0.01;
+      w.curve[curve_drag_] = Eigen::Vector2d(std::clamp(mt, lo, std::max(lo, hi)), mf);
+      warp_dirty_ = true;
+    }
+    if (!ImGui::IsItemActive()) curve_drag_ = -1;
+    if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(0) && nearest() < 0) {
+      auto at = std::lower_bound(w.curve.begin(), w.curve.end(), mt, [](const Eigen::Vector2d& p, double t) { return p.x() < t; });
+      if (at != w.curve.begin() && at != w.curve.end() && at->x() - mt > 0.01 && mt - (at - 1)->x() > 0.01) {
+        w.curve.insert(at, Eigen::Vector2d(mt, mf));
+        warp_dirty_ = true;
+      }
+    }
+    if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(1)) {
+      const int i = nearest();
+      if (i > 0 && i + 1 < static_cast<int>(w.curve.size())) {
+        w.curve.erase(w.curve.begin() + i);
+        warp_dirty_ = true;
+      }
+    }
+  }
+  active |= ImGui::IsItemActive();
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddRectFilled(a, ImVec2(a.x + size.x, a.y + size.y), IM_COL32(24, 26, 31, 255), 4 * scale);
+  for (int i = 0; i <= 4; ++i) {
+    draw->AddLine(to_screen(i / 4.0, 0), to_screen(i / 4.0, 1), IM_COL32(60, 64, 72, 255));
+    draw->AddLine(to_screen(0, i / 4.0), to_screen(1, i / 4.0), IM_COL32(60, 64, 72, 255));
+  }
+  draw->AddLine(to_screen(0, 0), to_screen(1, 1), IM_COL32(90, 96, 108, 255), 1);
+  std::vector<ImVec2> line;
+  for (int i = 0; i <= 96; ++i) line.push_back(to_screen(i / 96.0, std::clamp(w(i / 96.0), -0.05, 1.05)));
+  draw->AddPolyline(line.data(), static_cast<int>(line.size()), IM_COL32(140, 200, 255, 255), 0, 2 * scale);
+  for (size_t i = 0; i < w.curve.size(); ++i)
+    draw->AddCircleFilled(to_screen(w.curve[i].x(), w.curve[i].y()), 4.5f * scale,
+                          static_cast<int>(i) == curve_drag_ ? IM_COL32(255, 230, 120, 255) : IM_COL32(235, 238, 245, 255));
+  const ImVec2 now = to_screen(playback_.t, std::clamp(w(playback_.t), 0.0, 1.0));
+  draw->AddLine(ImVec2(now.x, a.y + pad), ImVec2(now.x, a.y + size.y - pad), IM_COL32(255, 200, 80, 160), 1);
+  draw->AddCircle(now, 5 * scale, IM_COL32(255, 200, 80, 255), 12, 1.5f * scale);
+  ImGui::TextDisabled("t = %.3f  ->  frame %.3f", playback_.t, w(playback_.t));
+  if (!w.curve.empty()) ImGui::TextDisabled("Drag points; double-click adds, right-click removes");
+
+  if (warp_dirty_ && !active) {
+    warp_dirty_ = false;
+    if (!(w == project_warp(warp_target_))) commit_warp(ctx, w);
+  }
 }
 
 Rect FrameView::track_rect(int k) const {

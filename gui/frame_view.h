@@ -21,6 +21,7 @@
 
 #include "core/interp/settings.h"
 #include "core/param/meta_mesh.h"
+#include "core/skeleton/morph.h"
 #include "core/project/document.h"
 #include "gui/camera.h"
 #include "gui/colours.h"
@@ -30,6 +31,8 @@ namespace mm::gui {
 
 enum class FrameShow { kMesh, kSkeleton, kBoth };
 enum class ExportFormat { kObj, kGlb, kPng };
+// The panel's tabs: the method, display and export; keyframe editing (5.5); time warps (5.5).
+enum class FramePanel { kMorph, kKeyframes, kTimeWarp };
 const char* export_format_name(ExportFormat f);
 
 struct Playback {
@@ -108,6 +111,25 @@ class FrameView {
   ArcballCamera& camera() { return camera_; }
   const Rect& viewport_rect() const { return viewport_; }
 
+  // ---- Keyframe editing (thesis 5.5) ----
+  FramePanel panel() const { return panel_; }
+  void open_panel(FramePanel p) { panel_ = p; panel_pending_ = true; }
+  // The skeleton morph the shown frames are evaluated with (as the evaluator has it, rolls included);
+  // null until the frames are prepared.
+  const SkeletonMorph* morph() const;
+  // The meta-bone being edited (index into the meta-skeleton's bones; -1: none), and the meta-vertex.
+  int selected_bone() const { return bone_; }
+  void select_bone(int bone);
+  int selected_vertex() const { return vertex_; }
+  void select_vertex(int meta_vertex);
+  // The frame of meta-bone `bone` at the current time (the whole-morph warp, then the bone's own).
+  std::optional<double> bone_frame(int bone) const;
+  // The first time at which the whole-morph warp reaches frame f (where the timeline marks it).
+  double time_of_frame(double f) const;
+  // The time-warp tab's target: -1 the whole morph, else a meta-bone.
+  int warp_target() const { return warp_target_; }
+  void set_warp_target(int bone) { warp_target_ = bone; warp_dirty_ = false; }
+
   // Export (on the worker): `frames` frames of the current method into `folder` as an OBJ sequence
   // (frame_0000.obj ...), one morph.glb, or PNG frames (frame_0000.png ...). The files appear
   // together at the end; a failed or cancelled export leaves none.
@@ -135,6 +157,19 @@ class FrameView {
   void draw_viewport(FrameContext& ctx);
   void draw_panel(FrameContext& ctx, const Rect& rect);
   void draw_timeline(FrameContext& ctx, const Rect& rect);
+  void draw_morph_tab(FrameContext& ctx);
+  void draw_keyframe_tab(FrameContext& ctx);
+  void draw_keyframe_list(FrameContext& ctx);
+  void draw_warp_tab(FrameContext& ctx);
+  void draw_gizmo(FrameContext& ctx);
+  bool gizmo_centre(glm::dvec3& world, glm::dvec2& screen, glm::dvec3& along) const;
+  void pick(const glm::dvec2& local);
+  // A keyframe of `bone` at its frame now: its parameters as they are, turned by the world rotation
+  // `turn` about its first skeletal vertex and moved by the world offset `move`.
+  void key_bone(FrameContext& ctx, int bone, const Eigen::Quaterniond& turn, const Eigen::Vector3d& move);
+  void key_vertex(FrameContext& ctx, int meta_vertex, const Eigen::Vector3d& position);
+  TimeWarp project_warp(int target) const;
+  void commit_warp(FrameContext& ctx, const TimeWarp& warp);
   void frame_camera();
 
   const Document* doc_ = nullptr;
@@ -177,6 +212,25 @@ class FrameView {
   // Viewport gesture.
   int button_ = -1;
   glm::dvec2 last_{0};
+
+  // Keyframe editing.
+  FramePanel panel_ = FramePanel::kMorph;
+  bool panel_pending_ = false;
+  KeyframeSpec keyframes_;  // of the project (read in sync)
+  int bone_ = -1, vertex_ = -1;
+  std::array<double, 3> move_{0, 0, 0}, axis_{0, 0, 1}, vertex_move_{0, 0, 0};
+  double angle_ = 0;  // degrees
+  std::vector<double> retime_;  // per row of the keyframe list: the frame typed
+  int retime_row_ = -1;         // the row being typed into
+  // The gizmo: 0 none, 1 the ring (turn about the view axis), 2 the centre (move in the view plane),
+  // 3 the arrow (move along the bone); the drag's start and current mouse position in the viewport.
+  int gizmo_ = 0;
+  glm::dvec2 gizmo_from_{0}, gizmo_to_{0};
+  // Time warp being edited (committed as one command when no widget of it is active).
+  int warp_target_ = -1;
+  TimeWarp warp_edit_;
+  bool warp_dirty_ = false;
+  int curve_drag_ = -1;
 
   ExportFormat export_format_ = ExportFormat::kObj;
   std::string export_folder_;
