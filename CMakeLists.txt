@@ -35,8 +35,12 @@ endif()
 # ASan + UBSan, with undefined behaviour fatal so that the fuzzer stops on it; the fuzz_<target>
 # executables add -fsanitize=fuzzer (libFuzzer's main). Needs clang: the `asan` and `fuzz` presets.
 # The tests built alongside run instrumented too, so one sanitizer build serves both.
+# UBSan's alignment check is off here: with libFuzzer's coverage instrumentation, clang 14 at -O2
+# reports "reference binding to misaligned address" on valid std::shared_ptr dereferences (e.g.
+# Decomposition::mesh() in core/local), which the same code without -fsanitize=fuzzer-no-link does
+# not; every other UBSan check stays on.
 if(METAMORPH_FUZZ)
-  target_compile_options(metamorph_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+  target_compile_options(metamorph_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=alignment
                                                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(metamorph_options INTERFACE -fsanitize=address,undefined)
 endif()

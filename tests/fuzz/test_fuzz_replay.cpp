@@ -37,8 +37,12 @@ void replay(const mm::fuzz::Target& target, const std::filesystem::path& file) {
 class FuzzReplay : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
+    // A scratch folder per test (SeedCorpus and Regressions of one target run in parallel under
+    // ctest -j, and scratch_dir empties the folder it returns).
+    std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    test = test.substr(0, test.find('/'));
     mm::fuzz::set_paths((mm::test::source_dir() / "assets").string(),
-                        mm::test::scratch_dir("fuzz-replay-" + GetParam()).string());
+                        mm::test::scratch_dir("fuzz-replay-" + test + "-" + GetParam()).string());
   }
 };
 
