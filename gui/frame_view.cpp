@@ -486,7 +486,7 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
   export_result_.clear();
   ctx.worker->submit(
       "frame-export", cat("Exporting ", export_format_name(format)),
-      [this, eval = tracks_[0].eval, format, folder, frames, duration, group_colours,
+      [this, eval = tracks_[0].eval, format, folder, frames, duration, group_colours, size = export_size_,
        generation = generation_](Worker::Progress& progress) -> Worker::Finish {
         const MetaMesh& meta = eval->meta->stage.result.meta;
         const auto& names = eval->meta->stage.node_names;
@@ -551,7 +551,7 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
               for (int i = 0; i < frames; ++i) {
                 check_cancelled();
                 std::snprintf(name, sizeof name, "frame_%04d.png", i);
-                write_png_atomically(temp / name, rasterize(triangles, positions[i], face_colour, 960, 720, view));
+                write_png_atomically(temp / name, rasterize(triangles, positions[i], face_colour, size[0], size[1], view));
                 written.push_back(name);
                 progress.fraction = 0.5f + 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
               }
@@ -934,11 +934,21 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   ImGui::TextDisabled("%d frames (the frame count below the view)", std::max(2, playback_.frames));
   if (ImGui::Button("Export")) start_export(ctx, export_format_, export_folder_);
   probe(ctx, "frame/export");
+
   ImGui::EndDisabled();
   if (exporting_) {
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) cancel_export(ctx);
     probe(ctx, "frame/export/cancel");
+  }
+  if (export_format_ == ExportFormat::kPng) {
+    // Below the buttons, so that they stay where they are whatever the format.
+    ImGui::BeginDisabled(exporting_);
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::InputInt2("##png-size", export_size_.data()))
+      for (int& v : export_size_) v = std::clamp(v, 16, 8192);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Width and height of the PNG frames, pixels");
+    ImGui::EndDisabled();
   }
   if (!export_result_.empty()) {
     ImGui::PushTextWrapPos(0);

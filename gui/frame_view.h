@@ -139,6 +139,8 @@ class FrameView {
   const std::string& export_result() const { return export_result_; }
   ExportFormat& export_format() { return export_format_; }
   std::string& export_folder() { return export_folder_; }
+  // Width and height of PNG frames, pixels (16 to 8192).
+  std::array<int, 2>& export_size() { return export_size_; }
 
  private:
   struct MetaData;
@@ -234,6 +236,7 @@ class FrameView {
 
   ExportFormat export_format_ = ExportFormat::kObj;
   std::string export_folder_;
+  std::array<int, 2> export_size_{960, 720};
   bool exporting_ = false;
   std::string export_result_;
 };

@@ -257,6 +257,33 @@ TEST(FrameView, ACancelledExportLeavesNoFiles) {
   EXPECT_TRUE(std::filesystem::is_empty(out)) << "files left after a cancelled export";
 }
 
+// PNG frames at the size the user chose (for video), one per frame.
+TEST(FrameView, PngExportAtAChosenSize) {
+  Driver d("frame-view-png");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  wait_for_frame(d);
+  v.playback().frames = 3;
+  v.export_format() = ExportFormat::kPng;
+  v.export_size() = {320, 200};
+  const auto out = d.dir() / "png";
+  v.export_folder() = out.string();
+  click_now(d, "frame/export");
+  d.idle();
+  EXPECT_FALSE(v.exporting());
+  for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0002.png"}) {
+    const std::string png = read_text(out / f);
+    ASSERT_GT(png.size(), 24u) << f;
+    auto be32 = [&](size_t at) {
+      return (unsigned(uint8_t(png[at])) << 24) | (unsigned(uint8_t(png[at + 1])) << 16) |
+             (unsigned(uint8_t(png[at + 2])) << 8) | unsigned(uint8_t(png[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 320u) << f;  // IHDR width
+    EXPECT_EQ(be32(20), 200u) << f;  // IHDR height
+  }
+}
+
 TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {
   Driver d("frame-view-error");
   for (const char* f : {"T-U.mmproj", "T.obj", "U.obj"}) std::filesystem::copy_file(asset(f), d.dir() / f);
