@@ -1,6 +1,6 @@
 // PNG frames of a morph without a GPU (`metamorph-cli morph --format png`): a small z-buffered
-// rasteriser with Lambert shading under a head light, in the editor's three-quarter view. The editor
-// renders its PNG frames with OpenGL instead (gui/frame_view.h); this one keeps the CLI headless.
+// rasteriser with Lambert shading under a head light, in a three-quarter view that fits every frame.
+// The editor's frame view exports its PNG frames with it too, so both need no GPU.
 #pragma once
 
 #include <Eigen/Core>
