@@ -68,14 +68,14 @@ void run(const Options& o) {
     throw mm::Error(mm::cat("--size `", o.size, "`: expected WxH between 16x16 and 8192x8192, e.g. 960x720"));
   if (o.format == "glb" && !(o.duration > 0)) throw mm::Error("--duration must be positive (seconds)");
   // Options are checked before the project is read (the project's own settings after).
+  if (o.mode != "overlay" && o.mode != "resample")
+    throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
   (void)mm::settings_with_overrides({}, o.method, o.binding, o.blend);
   const auto t0 = std::chrono::steady_clock::now();
   const auto doc = mm::Document::open(o.project);
   const auto settings = mm::settings_with_overrides(mm::interpolation_settings(doc.project(), o.project), o.method,
                                                     o.binding, o.blend);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (o.mode != "overlay" && o.mode != "resample")
-    throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
   auto stage = mm::compute_morph(doc, progress_bar, o.mode == "overlay" ? mm::MetaMeshMode::kOverlay : mm::MetaMeshMode::kResample);
   stage.timings.load = load_ms;
   const auto& meta = stage.result.meta;
