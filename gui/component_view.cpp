@@ -138,6 +138,57 @@ void add_path(const TriMesh& mesh, const std::vector<VertexHandle>& path, bool c
   }
 }
 
+// Twice the signed area of (a, b, c).
+double orient2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// The points where a source edge of `m` properly crosses a target edge (each segment's ends strictly on
+// opposite sides of the other), found through a uniform grid of bounding boxes over the maps' extent.
+void find_crossings(PatchMapView& m) {
+  const auto& ps = m.points[kSourceSide];
+  const auto& pt = m.points[kTargetSide];
+  const auto& es = m.edges[kSourceSide];
+  const auto& et = m.edges[kTargetSide];
+  if (es.empty() || et.empty()) return;
+  glm::dvec2 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto* pts : {&ps, &pt})
+    for (const auto& q : *pts) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const int n = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(std::max(es.size(), et.size())))), 1, 512);
+  const glm::dvec2 size = glm::max(hi - lo, glm::dvec2(1e-12));
+  auto cell = [&](double v, double l, double s) { return std::clamp(static_cast<int>((v - l) / s * n), 0, n - 1); };
+  auto cells = [&](const glm::dvec2& a, const glm::dvec2& b) {
+    return std::array<int, 4>{cell(std::min(a.x, b.x), lo.x, size.x), cell(std::max(a.x, b.x), lo.x, size.x),
+                              cell(std::min(a.y, b.y), lo.y, size.y), cell(std::max(a.y, b.y), lo.y, size.y)};
+  };
+  std::vector<std::vector<int>> grid(static_cast<size_t>(n) * n);
+  for (size_t i = 0; i < et.size(); ++i) {
+    const auto c = cells(pt[et[i][0]], pt[et[i][1]]);
+    for (int y = c[2]; y <= c[3]; ++y)
+      for (int x = c[0]; x <= c[1]; ++x) grid[static_cast<size_t>(y) * n + x].push_back(static_cast<int>(i));
+  }
+  std::vector<int> seen(et.size(), -1);  // the last source edge each target edge was tested against
+  for (size_t j = 0; j < es.size(); ++j) {
+    const glm::dvec2 a = ps[es[j][0]], b = ps[es[j][1]];
+    const auto c = cells(a, b);
+    for (int y = c[2]; y <= c[3]; ++y)
+      for (int x = c[0]; x <= c[1]; ++x)
+        for (int i : grid[static_cast<size_t>(y) * n + x]) {
+          if (seen[i] == static_cast<int>(j)) continue;
+          seen[i] = static_cast<int>(j);
+          const glm::dvec2 p = pt[et[i][0]], q = pt[et[i][1]];
+          const double d1 = orient2(a, b, p), d2 = orient2(a, b, q);
+          const double d3 = orient2(p, q, a), d4 = orient2(p, q, b);
+          if (!((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) || !((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) continue;
+          ++m.crossing_count;
+          if (m.crossings.size() < PatchMapView::kMaxCrossingsShown)
+            m.crossings.push_back(a + (b - a) * (d3 / (d3 - d4)));
+          else
+            m.crossings_capped = true;
+        }
+  }
+}
+
 // Patch p of `l` mapped onto the unit disk by both sides, as the meta-mesh stage maps it (4.2.5): the
 // sides' parameters merged, the boundary points at their angles, each side's interior solved.
 PatchMapView compute_patch_map(const CompatibleLayouts& l, int p) {
@@ -165,12 +216,14 @@ PatchMapView compute_patch_map(const CompatibleLayouts& l, int p) {
     out.flipped[which] = flipped;
     out.mean_value[which] = m.mean_value;
   }
+  find_crossings(out);
   return out;
 }
 
 constexpr float kMapSize = 230;  // the patch map canvas, logical pixels at UI scale 1
 const ImU32 kMapSourceColour = IM_COL32(240, 120, 70, 230);
 const ImU32 kMapTargetColour = IM_COL32(80, 200, 235, 200);
+const ImU32 kMapCrossingColour = IM_COL32(255, 255, 255, 235);
 
 }  // namespace
 
@@ -271,6 +324,19 @@ bool ComponentView::ready() const {
 int ComponentView::feature_pair_count() const {
   if (!stage_ || selected_ < 0) return 0;
   return static_cast<int>(stage_->local.pairs[selected_].pairs.size());
+}
+
+std::vector<std::string> ComponentView::assumed_pairs() const {
+  std::vector<std::string> out;
+  if (!stage_ || selected_ < 0) return out;
+  for (const local::FeaturePair& fp : stage_->local.pairs[selected_].pairs) {
+    if (fp.origin != local::Origin::kAssumed) continue;
+    auto first = [&](int s, const local::Feature& f) {
+      return f.path.empty() ? std::string("-") : cat(type_name(f.type), " ", file_index(stage_->mesh(s), f.path.front()));
+    };
+    out.push_back(cat(local::rule_name(fp.rule), ": ", first(kSourceSide, fp.source), " -> ", first(kTargetSide, fp.target)));
+  }
+  return out;
 }
 
 void ComponentView::set_mode(PickMode m) {
@@ -944,6 +1010,11 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
       for (const auto& e : m->edges[which])
         draw->AddLine(to_screen(m->points[which][e[0]]), to_screen(m->points[which][e[1]]), colour, 1.0f);
     }
+    const float dot = 1.3f * ctx.ui_scale;
+    for (const auto& q : m->crossings) {
+      const ImVec2 c = to_screen(q);
+      draw->AddRectFilled(ImVec2(c.x - dot, c.y - dot), ImVec2(c.x + dot, c.y + dot), kMapCrossingColour);
+    }
   }
   ImGui::TextColored(ImVec4(0.94f, 0.47f, 0.27f, 1), "source");
   ImGui::SameLine(0, 4);
@@ -951,7 +1022,11 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
   ImGui::SameLine(0, 4);
   ImGui::TextColored(ImVec4(0.31f, 0.78f, 0.92f, 1), "target");
   ImGui::SameLine(0, 4);
-  ImGui::TextDisabled("edges, unit disk");
+  ImGui::TextDisabled("edges,");
+  ImGui::SameLine(0, 4);
+  ImGui::Text("intersections");
+  ImGui::SameLine(0, 4);
+  ImGui::TextDisabled("(white)");
   if (!m) {
     ImGui::TextDisabled("Mapping patch %d...", map_patch_);
   } else if (!m->error.empty()) {
@@ -967,6 +1042,10 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
         ImGui::TextDisabled("(uniform weights)");
       }
     }
+    if (m->crossings_capped)
+      ImGui::Text("%zu intersection points (the first %zu drawn)", m->crossing_count, m->crossings.size());
+    else
+      ImGui::Text("%zu intersection points", m->crossing_count);
     if (!current) ImGui::TextDisabled("Updating...");
   }
   if (ImGui::IsMouseHoveringRect(at, ImVec2(at.x + w, at.y + w))) {
@@ -974,7 +1053,8 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
     ImGui::PushTextWrapPos(ImGui::GetFontSize() * 26);
     ImGui::TextWrapped(
         "Patch %d of each side mapped onto the same unit disk, its corners at equal angles (4.2.5); the meta-mesh "
-        "stage overlays the two maps. A flipped triangle (orientation reversed) would break the overlay: expected 0.",
+        "stage overlays the two maps; the white dots are where a source edge crosses a target edge. A flipped "
+        "triangle (orientation reversed) would break the overlay: expected 0.",
         map_patch_);
     ImGui::PopTextWrapPos();
     ImGui::EndTooltip();

@@ -56,6 +56,13 @@ struct PatchMapView {
   std::array<std::vector<std::array<int, 2>>, 2> edges;         // per side, each edge once
   std::array<int, 2> flipped{0, 0};       // triangles whose orientation in the domain is reversed (expected 0)
   std::array<bool, 2> mean_value{true, true};  // false: the uniform (Tutte) fallback was used
+  // The points where a source edge crosses a target edge (Fig 4.19), in double precision for display:
+  // proper crossings only (segments sharing a point or collinear are not counted). `crossing_count` is
+  // every crossing; `crossings` holds at most kMaxCrossingsShown of them (`crossings_capped` then).
+  static constexpr size_t kMaxCrossingsShown = 20000;
+  std::vector<glm::dvec2> crossings;
+  size_t crossing_count = 0;
+  bool crossings_capped = false;
   std::string error;                      // the map could not be computed
 };
 
@@ -85,6 +92,9 @@ class ComponentView {
   int selected() const { return selected_; }
   // The feature pairs of the selected pair, as listed in its history panel.
   int feature_pair_count() const;
+  // The assumed pairs of the selected pair, one line each ("rule: source vertex -> target vertex"),
+  // in the order of its history panel.
+  std::vector<std::string> assumed_pairs() const;
 
   PickMode mode() const { return mode_; }
   void set_mode(PickMode m);

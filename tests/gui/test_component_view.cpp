@@ -234,6 +234,7 @@ TEST(ComponentView, PatchMapsOfATUPairHaveNoFlippedTriangles) {
   ASSERT_GE(v.selected(), 0);
   EXPECT_TRUE(d.has_widget("component/patch-map"));
   EXPECT_TRUE(d.has_widget("component/map-patch"));
+  size_t crossings = 0;
   for (int p = 0; p < v.pairs()[v.selected()].patches; ++p) {
     v.set_map_patch(p);
     wait_ready(d);
@@ -251,7 +252,27 @@ TEST(ComponentView, PatchMapsOfATUPairHaveNoFlippedTriangles) {
       }
       for (const auto& q : m->points[s]) EXPECT_LE(glm::length(q), 1 + 1e-9);
     }
+    // The intersection points (Fig 4.19): as many as a brute-force count of proper crossings, each on
+    // the unit disk.
+    size_t brute = 0;
+    for (const auto& e : m->edges[kSourceSide])
+      for (const auto& f : m->edges[kTargetSide]) {
+        const glm::dvec2 a = m->points[kSourceSide][e[0]], b = m->points[kSourceSide][e[1]];
+        const glm::dvec2 p = m->points[kTargetSide][f[0]], q = m->points[kTargetSide][f[1]];
+        auto orient = [](glm::dvec2 u, glm::dvec2 v, glm::dvec2 w) {
+          return (v.x - u.x) * (w.y - u.y) - (v.y - u.y) * (w.x - u.x);
+        };
+        const double d1 = orient(a, b, p), d2 = orient(a, b, q), d3 = orient(p, q, a), d4 = orient(p, q, b);
+        if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) ++brute;
+      }
+    EXPECT_EQ(m->crossing_count, brute) << "patch " << p;
+    EXPECT_EQ(m->crossings.size(), std::min(brute, PatchMapView::kMaxCrossingsShown)) << "patch " << p;
+    EXPECT_EQ(m->crossings_capped, brute > PatchMapView::kMaxCrossingsShown);
+    for (const auto& q : m->crossings) EXPECT_LE(glm::length(q), 1 + 1e-9);
+    crossings += m->crossing_count;
   }
+  // The two sides' maps of a T-U patch differ inside: their edges cross.
+  EXPECT_GT(crossings, 0u);
 }
 
 TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
