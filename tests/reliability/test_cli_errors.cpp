@@ -43,14 +43,15 @@ void expect_refused(const std::string& args, const std::string& message) {
 
 class CliErrors : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = test::scratch_dir("cli-errors");
+  // A folder per test: ctest runs each test in its own process, in parallel, and scratch_dir empties
+  // the folder it returns.
+  void SetUp() override {
+    dir_ = test::scratch_dir(std::string("cli-errors-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::copy_file(test::asset("T.obj"), dir_ / "T.obj");
     fs::copy_file(test::asset("U.obj"), dir_ / "U.obj");
   }
-  static fs::path dir_;
+  fs::path dir_;
 };
-fs::path CliErrors::dir_;
 
 }  // namespace
 
