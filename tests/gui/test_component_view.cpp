@@ -6,6 +6,8 @@
 // the patch maps on the unit disk with no flipped triangles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 
@@ -298,6 +300,77 @@ TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
     std::filesystem::copy_file(d.dir() / "component-view.png", std::filesystem::path(out) / "component-view.png",
                                std::filesystem::copy_options::overwrite_existing);
   }
+}
+
+// A line pair added through the UI on the cow-triceratops heads (no user features there): pick type
+// "line" on both sides, two clicks on each, Pair. The project gains the line pair, the pair's feature
+// list is recomputed with it (a user pair, and the assumed pairs made for it, thesis 4.2.3), and undo
+// restores the project.
+TEST(ComponentView, ALinePairAddedThroughTheUI) {
+  Driver d("component-view-line");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.app().set_view(ViewKind::kComponent);
+  wait_ready(d);
+  ComponentView& v = d.app().component_view();
+  int pair = -1;
+  for (size_t i = 0; i < v.pairs().size(); ++i)
+    if (first_source_name(v.pairs()[i].name) == "head") pair = static_cast<int>(i);
+  ASSERT_GE(pair, 0);
+  v.select(pair);
+  wait_ready(d);
+  ASSERT_EQ(v.selected(), pair);
+  const ComponentPairStatus before = v.pairs()[pair];
+  const std::vector<std::string> assumed = v.assumed_pairs();
+
+  d.click_widget("component/type/source/line");
+  d.click_widget("component/type/target/line");
+  ASSERT_EQ(v.feature_type(kSourceSide), FeatureType::kLine);
+  ASSERT_EQ(v.feature_type(kTargetSide), FeatureType::kLine);
+  std::array<std::vector<int>, 2> files;
+  for (int s : {kSourceSide, kTargetSide}) {
+    const Side side = s == kSourceSide ? Side::kSource : Side::kTarget;
+    const TriMesh& mesh = d.doc().model(side).decomposition.mesh();
+    const VertexHandle first = v.free_vertex_near_centre(s);
+    ASSERT_TRUE(first.is_valid());
+    click_vertex(d, s, first);
+    ASSERT_EQ(v.picks(s).size(), 1u);
+    // The second end: the nearest shown vertex 25 px or more away on the screen.
+    const glm::dvec2 at = *v.vertex_position(s, v.picks(s)[0]);
+    std::vector<std::pair<double, VertexHandle>> near;
+    for (VertexHandle y : mesh.vertices()) {
+      const auto q = v.vertex_position(s, y);
+      if (!q || y == v.picks(s)[0]) continue;
+      if (const double dist = glm::length(*q - at); dist >= 25) near.emplace_back(dist, y);
+    }
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (size_t k = 0; k < std::min<size_t>(near.size(), 12) && v.picks(s).size() < 2; ++k) {
+      click_vertex(d, s, near[k].second);
+      if (v.picks(s).size() == 2 && v.picks(s)[1] == v.picks(s)[0]) d.key(key::kBackspace);
+    }
+    ASSERT_EQ(v.picks(s).size(), 2u);
+    for (auto p : v.picks(s)) files[s].push_back(file_index(mesh, p));
+  }
+  const std::string text = d.doc().text();
+  const size_t features = d.doc().project().features.size();
+  d.click_widget("component/pair-button");
+  ASSERT_EQ(d.doc().project().features.size(), features + 1) << d.app().status();
+  const FeaturePairSpec& added = d.doc().project().features.back();
+  EXPECT_EQ(added.source.type, FeatureType::kLine);
+  EXPECT_EQ(added.target.type, FeatureType::kLine);
+  EXPECT_EQ(added.source.vertices, files[kSourceSide]);
+  EXPECT_EQ(added.target.vertices, files[kTargetSide]);
+  wait_ready(d);
+  ASSERT_EQ(v.selected(), pair);
+  EXPECT_EQ(v.pairs()[pair].user, before.user + 1);
+  EXPECT_TRUE(v.pairs()[pair].compatible) << v.pairs()[pair].refused;
+  EXPECT_EQ(static_cast<int>(v.assumed_pairs().size()), v.pairs()[pair].assumed);
+  EXPECT_NE(v.assumed_pairs(), assumed) << "the assumed pairs did not follow the user's line pair";
+
+  d.key('Z', Modifiers{.ctrl = true});
+  EXPECT_EQ(d.doc().text(), text);
+  wait_ready(d);
+  EXPECT_EQ(v.pairs()[pair].user, before.user);
+  EXPECT_EQ(v.assumed_pairs(), assumed);
 }
 
 }  // namespace
