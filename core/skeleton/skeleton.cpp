@@ -56,6 +56,32 @@ Eigen::Vector3d boundary_centroid(const TriMesh& mesh, const RegionBoundary& b) 
 }
 
 // Centroid of the level curve {D = level} over the region's faces: each face the level crosses
+
+// On a coarse mesh the level-curve centroids of a straight limb zigzag about its axis (a box of ten
+// triangles has few level curves to average), and vertices bound to differently turned segments of
+// a zigzag bone move apart during the morph. Inner skeletal vertices that all lie within
+// kStraightTolerance of the chord's length from the chord are put on it (keeping their count and
+// their order along it); a bone that really bends strays further and is left as it is.
+constexpr double kStraightTolerance = 0.12;
+void straighten(std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 3) return;
+  const Eigen::Vector3d a = points.front(), chord = points.back() - a;
+  const double length = chord.norm();
+  if (!(length > 0)) return;
+  const Eigen::Vector3d dir = chord / length;
+  double previous = 0;
+  std::vector<Eigen::Vector3d> projected{a};
+  for (size_t i = 1; i + 1 < points.size(); ++i) {
+    const double t = (points[i] - a).dot(dir);
+    if ((points[i] - a - t * dir).norm() > kStraightTolerance * length) return;  // a real bend
+    if (t <= previous || t >= length) return;  // not ordered along the chord
+    previous = t;
+    projected.push_back(a + t * dir);
+  }
+  projected.push_back(points.back());
+  points = std::move(projected);
+}
+
 // contributes its crossing segment's midpoint, weighted by the segment's length.
 std::optional<Eigen::Vector3d> level_centroid(const TriMesh& mesh, const std::vector<FaceHandle>& faces,
                                               const std::vector<double>& distance, double level) {
@@ -221,10 +247,15 @@ Bone automatic_bone(const Decomposition& decomposition, std::span<const Componen
     if (boundaries.size() == 2) {
       far_end = boundaries[1]->vertices;
     } else {
-      int tip = -1;
+      // The far end: every vertex within 2 % of the greatest distance from the boundary, not just the
+      // farthest one — the four corners of a box's end cap are equally far, and taking one of them
+      // would tilt the level curves (and the bone) toward that corner.
+      double farthest = 0;
       for (int v : vertices)
-        if (std::isfinite(from_start[v]) && (tip < 0 || from_start[v] > from_start[tip])) tip = v;
-      if (tip >= 0 && from_start[tip] > 0) far_end.push_back(tip);
+        if (std::isfinite(from_start[v])) farthest = std::max(farthest, from_start[v]);
+      if (farthest > 0)
+        for (int v : vertices)
+          if (std::isfinite(from_start[v]) && from_start[v] >= 0.98 * farthest) far_end.push_back(v);
     }
     if (!far_end.empty()) {
       const auto from_end = distance_field(mesh, {}, far_end, allowed);
@@ -239,7 +270,9 @@ Bone automatic_bone(const Decomposition& decomposition, std::span<const Componen
         if (auto c = level_centroid(mesh, faces, u, static_cast<double>(i) / n)) bone.points.push_back(*c);
       if (boundaries.size() == 2) {
         bone.points.push_back(boundary_centroid(mesh, *boundaries[1]));
+        straighten(bone.points);
       } else if (bone.points.size() >= 2) {
+        straighten(bone.points);  // before the tip is aimed along the last segment
         // The tip: where the last skeletal line, continued, leaves the surface (the centre of a
         // limb's end cap); failing that, the centroid of the last level curve near the end.
         const Eigen::Vector3d c = bone.points.back();

@@ -25,8 +25,9 @@ struct AutoBoneOptions {
 // merged null node (thesis 4.1.6 Heuristic 2). With B boundaries (loops of edges shared with other
 // components; holes of the mesh do not count):
 //   B = 1 (a limb, a head, a tail): from the boundary's centroid to the tip. With D_a the shortest-
-//     path distance over the region's edges from the boundary and D_b that from the vertex farthest
-//     from it, the inner skeletal vertices are the centroids of the level curves of
+//     path distance over the region's edges from the boundary and D_b that from the vertices farthest
+//     from it (all within 2 % of the greatest D_a: the corners of a box's end cap), the inner
+//     skeletal vertices are the centroids of the level curves of
 //     u = D_a / (D_a + D_b) at u = i/n (i = 1..n-1; level curves of u stay near cross sections where
 //     the limb bends), and the tip is where the line through the last two continues out of the
 //     surface (the centre of an end cap);
@@ -35,6 +36,8 @@ struct AutoBoneOptions {
 //     u = D_a / (D_a + D_b), D_a and D_b the distances from the two boundaries;
 //   B = 0 or B >= 3 (a body): a straight bone along the principal axis of largest spread through
 //     the area-weighted centroid, spanning the vertices' extent along that axis.
+// For B = 1 and 2, inner skeletal vertices that all lie within 12 % of the bone's length from its
+// chord are put on the chord (coarse meshes make level-curve centroids zigzag).
 // The direction is provisional: compute_skeleton and the meta-skeleton orient automatic bones by
 // the traversal. Throws mm::Error for an empty region.
 Bone automatic_bone(const Decomposition& decomposition, std::span<const ComponentId> region,
