@@ -510,13 +510,7 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
             positions.push_back(std::move(p));
             progress.fraction = 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
           }
-          std::vector<std::array<int, 3>> triangles;
-          for (auto f : meta.mesh.faces()) {
-            std::array<int, 3> t{};
-            int k = 0;
-            for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
-            triangles.push_back(t);
-          }
+          const std::vector<std::array<int, 3>> triangles = triangle_indices(meta.mesh);
           char name[32];
           if (format == ExportFormat::kObj) {
             TriMesh mesh = meta.mesh;

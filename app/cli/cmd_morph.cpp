@@ -97,12 +97,7 @@ void run(const Options& o) {
     const auto t1 = std::chrono::steady_clock::now();
     if (o.format != "obj") {
       mm::MorphAnimation animation;
-      for (auto f : meta.mesh.faces()) {
-        std::array<int, 3> t{};
-        int k = 0;
-        for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
-        animation.triangles.push_back(t);
-      }
+      animation.triangles = mm::triangle_indices(meta.mesh);
       animation.face_group = meta.face_component;
       animation.group_names = stage.node_names;
       for (size_t g = 0; g < stage.node_names.size(); ++g) animation.group_colours.push_back(group_colour(g));

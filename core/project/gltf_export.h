@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mesh/mesh.h"
 #include "core/project/project.h"
 
 namespace mm {
@@ -36,6 +37,9 @@ struct MorphAnimation {
   std::string name = "morph";
   size_t n_vertices() const { return frames.empty() ? 0 : frames.front().size(); }
 };
+
+// The triangles of a mesh as vertex-index triples, by face index (MorphAnimation::triangles).
+std::vector<std::array<int, 3>> triangle_indices(const TriMesh& mesh);
 
 // The .glb bytes. Throws mm::Error for an animation that cannot be written (fewer than 2 frames,
 // frames of different sizes, a triangle naming a missing vertex, times not increasing).

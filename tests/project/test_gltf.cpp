@@ -186,12 +186,7 @@ TEST(Gltf, TUMorphRoundTrip) {
   const MetaMesh& meta = stage.result.meta;
   FrameEvaluator evaluator(meta, skeleton_morph(doc, stage.global), interpolation_spec(doc).settings);
   MorphAnimation a;
-  for (auto f : meta.mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
-    a.triangles.push_back(t);
-  }
+  a.triangles = triangle_indices(meta.mesh);
   a.face_group = meta.face_component;
   a.group_names = stage.node_names;
   const int frames = 9;
