@@ -8,34 +8,6 @@
 
 namespace mm {
 
-SegmentLocation locate(const BoneRows& bone, double ratio, bool earlier) {
-  SegmentLocation at;
-  const int m = bone.count;
-  if (bone.length > 0) {
-    // Within a relative 1e-12 of a joint the ratio is at the joint (the same skeletal point reached
-    // through either segment's arithmetic).
-    const double s = ratio * bone.length, tol = 1e-12 * bone.length;
-    int j = 0;
-    if (earlier)
-      while (j < m - 1 && bone.rows[j + 1].start < s - tol) ++j;
-    else
-      while (j < m - 1 && bone.rows[j + 1].start <= s + tol) ++j;
-    at.segment = j;
-    at.distance = s - bone.rows[j].start;
-    at.fraction = bone.rows[j].length > 0 ? at.distance / bone.rows[j].length : 0.0;
-    return at;
-  }
-  int j = 0;
-  if (earlier)
-    while (j < m - 1 && bone.partition[j + 1] < ratio - 1e-12) ++j;
-  else
-    while (j < m - 1 && bone.partition[j + 1] <= ratio + 1e-12) ++j;
-  at.segment = j;
-  const double span = bone.partition[j + 1] - bone.partition[j];
-  at.fraction = span > 0 ? std::clamp((ratio - bone.partition[j]) / span, 0.0, 1.0) : 0.0;
-  return at;
-}
-
 BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows) {
   const size_t m = pose.frames.size();
   MM_ASSERT(partition.size() == m + 1, "a partition of ", partition.size(), " ratios for ", m, " segments");

@@ -17,11 +17,21 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "core/skeleton/morph.h"
+
+// Forced inlining for the per-vertex placement functions: out of line, or inlined only in part, their
+// locations come back through the stack and the reload stalls on store forwarding, which cost frame
+// evaluation a third of its time.
+#if defined(__GNUC__)
+#define MM_VERTEX_INLINE inline __attribute__((always_inline))
+#else
+#define MM_VERTEX_INLINE inline
+#endif
 
 namespace mm {
 
@@ -55,18 +65,44 @@ struct SegmentLocation {
   double distance = 0;
   double fraction = 0;
 };
-SegmentLocation locate(const BoneRows& bone, double ratio, bool earlier = false);
+MM_VERTEX_INLINE SegmentLocation locate(const BoneRows& bone, double ratio, bool earlier = false) {
+  SegmentLocation at;
+  const int m = bone.count;
+  if (bone.length > 0) {
+    // Within a relative 1e-12 of a joint the ratio is at the joint (the same skeletal point reached
+    // through either segment's arithmetic).
+    const double s = ratio * bone.length, tol = 1e-12 * bone.length;
+    int j = 0;
+    if (earlier)
+      while (j < m - 1 && bone.rows[j + 1].start < s - tol) ++j;
+    else
+      while (j < m - 1 && bone.rows[j + 1].start <= s + tol) ++j;
+    at.segment = j;
+    at.distance = s - bone.rows[j].start;
+    at.fraction = bone.rows[j].length > 0 ? at.distance / bone.rows[j].length : 0.0;
+    return at;
+  }
+  int j = 0;
+  if (earlier)
+    while (j < m - 1 && bone.partition[j + 1] < ratio - 1e-12) ++j;
+  else
+    while (j < m - 1 && bone.partition[j + 1] <= ratio + 1e-12) ++j;
+  at.segment = j;
+  const double span = bone.partition[j + 1] - bone.partition[j];
+  at.fraction = span > 0 ? std::clamp((ratio - bone.partition[j]) / span, 0.0, 1.0) : 0.0;
+  return at;
+}
 
 // Alg 5.3 Step 3 / Alg 5.4 Step 5: the secondary segment of a primary location (-1 for a bone of one
 // segment).
-inline int secondary_segment(const BoneRows& bone, const SegmentLocation& at) {
+MM_VERTEX_INLINE int secondary_segment(const BoneRows& bone, const SegmentLocation& at) {
   if (bone.count < 2) return -1;
   if (at.segment == 0) return 1;
   if (at.segment == bone.count - 1) return bone.count - 2;
   return at.fraction < 0.5 ? at.segment - 1 : at.segment + 1;
 }
 // Alg 5.4 Step 8: the weight of the primary placement.
-inline double primary_weight(const BoneRows& bone, const SegmentLocation& at) {
+MM_VERTEX_INLINE double primary_weight(const BoneRows& bone, const SegmentLocation& at) {
   if (at.fraction <= 0.5 && at.segment != 0) return 0.5 + at.fraction;
   if (at.fraction > 0.5 && at.segment != bone.count - 1) return 1.5 - at.fraction;
   return 1.0;
@@ -75,16 +111,20 @@ inline double primary_weight(const BoneRows& bone, const SegmentLocation& at) {
 // Alg 5.2 Steps 3-5: the world position from binding parameters; `at`, if given, receives the
 // primary location.
 // `earlier`: at a joint, use the segment ending there (as bind_single does toward a smaller ratio).
-inline Eigen::Vector3d place_single(const BoneRows& bone, const BindingParameters& p, SegmentLocation* at = nullptr,
+MM_VERTEX_INLINE Eigen::Vector3d place_single(const BoneRows& bone, const BindingParameters& p, SegmentLocation* at = nullptr,
                                     bool earlier = false) {
   const SegmentLocation loc = locate(bone, p.ratio, earlier);
   if (at) *at = loc;
   const SegmentRow& row = bone.rows[loc.segment];
-  return row.origin + row.frame * (p.local + Eigen::Vector3d(loc.distance, 0, 0));
+  // (Not p.local + Vector3d(distance, 0, 0): that temporary goes through memory, and reading it back
+  // as a packet stalls.)
+  Eigen::Vector3d local = p.local;
+  local.x() += loc.distance;
+  return row.origin + row.frame * local;
 }
 
 // Alg 5.4 Steps 2, 5-9.
-inline Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingParameters& p, bool earlier = false) {
+MM_VERTEX_INLINE Eigen::Vector3d place_double(const BoneRows& bone, const DoubleBindingParameters& p, bool earlier = false) {
   SegmentLocation at;
   const Eigen::Vector3d x = place_single(bone, p.primary, &at, earlier);
   const double w = primary_weight(bone, at);
@@ -129,10 +169,10 @@ struct KeyBinding {
 std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, bool twice);
 
 // Linear interpolation of binding parameters (Alg 5.2 Step 2, Alg 5.4 Steps 1, 4), exact at u = 0, 1.
-inline BindingParameters lerp(const BindingParameters& a, const BindingParameters& b, double u) {
+MM_VERTEX_INLINE BindingParameters lerp(const BindingParameters& a, const BindingParameters& b, double u) {
   return {(1.0 - u) * a.ratio + u * b.ratio, (1.0 - u) * a.local + u * b.local};
 }
-inline DoubleBindingParameters lerp(const DoubleBindingParameters& a, const DoubleBindingParameters& b, double u) {
+MM_VERTEX_INLINE DoubleBindingParameters lerp(const DoubleBindingParameters& a, const DoubleBindingParameters& b, double u) {
   return {lerp(a.primary, b.primary, u), lerp(a.secondary, b.secondary, u)};
 }
 

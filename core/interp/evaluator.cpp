@@ -25,7 +25,7 @@ void write_record(double* r, const BindingParameters& a, const BindingParameters
   r[7] = b.local.z();
 }
 
-inline BindingParameters read_record(const double* r, double f) {
+MM_VERTEX_INLINE BindingParameters read_record(const double* r, double f) {
   const double g = 1.0 - f;
   return {g * r[0] + f * r[1], Eigen::Vector3d(g * r[2] + f * r[5], g * r[3] + f * r[6], g * r[4] + f * r[7])};
 }
@@ -39,7 +39,7 @@ std::pair<Params, Params> bind_ends(const BoneRows& b0, const BoneRows& b1, cons
   return {keys[0].after, keys[1].before};
 }
 
-inline Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bool twice) {
+MM_VERTEX_INLINE Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bool twice) {
   if (!twice) return place_single(bone, read_record(r, f));
   return place_double(bone, Params{read_record(r, f), read_record(r + 8, f)});
 }
@@ -115,6 +115,7 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
   frames_.assign(bones, 0.0);
   if (skeleton && settings_.fit_twist) fit_twist(mesh);
   if (skeleton) precompute_skeleton(mesh, keyframes);
+  split_work();
   precompute_keyed(mesh, keyframes);
   for (const auto& w : morph_.warnings()) warnings_.push_back(w);
 }
@@ -142,6 +143,22 @@ void FrameEvaluator::set_pose_rows() {
     }
     bones_[b] = BoneRows{rows_.data() + offset, static_cast<int>(m), pose.length(), partition_[b].data()};
     offset += m;
+  }
+}
+
+void FrameEvaluator::split_work() {
+  // A blended vertex is placed twice (on its home and its partner meta-bone), and blended vertices
+  // gather near component boundaries, so equal vertex counts per thread would leave one thread
+  // waiting: each part gets an equal share of placements.
+  const size_t n = n_vertices(), parts = static_cast<size_t>(pool_->size());
+  const size_t total = n + partner_vertex_.size();
+  split_.assign(parts + 1, n);
+  split_[0] = 0;
+  size_t cost = 0, k = 0, part = 1;
+  for (size_t v = 0; v < n && part < parts; ++v) {
+    while (part < parts && cost >= total * part / parts) split_[part++] = v;
+    ++cost;
+    if (k < partner_vertex_.size() && static_cast<size_t>(partner_vertex_[k]) == v) ++cost, ++k;
   }
 }
 
@@ -318,8 +335,7 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
   }
   morph_.pose(frames_, pose_);
   set_pose_rows();
-  const int parts = pool_->size();
-  pool_->run([&](int part) { evaluate_range(n * part / parts, n * (part + 1) / parts, out); });
+  pool_->run([&](int part) { evaluate_range(split_[part], split_[part + 1], out); });
   if (keyed_.empty()) return;
   const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
   const bool twice = settings_.binding == BindingKind::kDouble;

@@ -78,6 +78,7 @@ class FrameEvaluator {
   void fit_twist(const MetaMesh& mesh);
   void precompute_skeleton(const MetaMesh& mesh, const KeyframeSpec& keyframes);
   void precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& keyframes);
+  void split_work();
   void set_pose_rows();
   void evaluate_range(size_t begin, size_t end, std::span<Eigen::Vector3d> out) const;
 
@@ -95,6 +96,7 @@ class FrameEvaluator {
   bool component_warps_ = false;
   BlendWeights blend_;
   std::vector<std::vector<double>> partition_;  // per meta-bone: relative-length partition
+  std::vector<size_t> split_;            // the threads' vertex ranges (parts + 1 bounds), by cost
 
   // Per-frame state, reused.
   std::vector<double> frames_;
