@@ -19,6 +19,7 @@ add_custom_command(
 add_library(metamorph_gui STATIC
   app.cpp
   camera.cpp
+  canvas.cpp
   colours.cpp
   component_view.cpp
   correspondence.cpp

@@ -20,6 +20,7 @@
 #include "core/patches/layout.h"
 #include "core/project/commands.h"
 #include "core/project/pipeline.h"
+#include "gui/canvas.h"
 #include "gui/renderer.h"
 #include "gui/worker.h"
 
@@ -65,18 +66,6 @@ glm::vec3 origin_colour(local::Origin o) {
 
 ImVec4 im_colour(const glm::vec3& c, float a = 1) {
   return ImVec4(c.r, c.g, c.b, a);
-}
-
-const char* type_name(FeatureType t) {
-  switch (t) {
-    case FeatureType::kVertex:
-      return "vertex";
-    case FeatureType::kLine:
-      return "line";
-    case FeatureType::kLoop:
-      return "loop";
-  }
-  return "?";
 }
 
 // Patch p's colour, the same on both sides: palette colours away from the feature colours (no
@@ -332,7 +321,7 @@ std::vector<std::string> ComponentView::assumed_pairs() const {
   for (const local::FeaturePair& fp : stage_->local.pairs[selected_].pairs) {
     if (fp.origin != local::Origin::kAssumed) continue;
     auto first = [&](int s, const local::Feature& f) {
-      return f.path.empty() ? std::string("-") : cat(type_name(f.type), " ", file_index(stage_->mesh(s), f.path.front()));
+      return f.path.empty() ? std::string("-") : cat(feature_type_name(f.type), " ", file_index(stage_->mesh(s), f.path.front()));
     };
     out.push_back(cat(local::rule_name(fp.rule), ": ", first(kSourceSide, fp.source), " -> ", first(kTargetSide, fp.target)));
   }
@@ -813,7 +802,7 @@ void ComponentView::pair_picks(FrameContext& ctx) {
   for (int s = 0; s < 2; ++s) {
     const size_t need = type_[s] == FeatureType::kVertex ? 1 : type_[s] == FeatureType::kLine ? 2 : 3;
     if (picks_[s].size() < need || (type_[s] == FeatureType::kVertex && picks_[s].size() != 1)) {
-      ctx.error(cat("Pair: the ", side_label(s), " feature (", type_name(type_[s]), ") needs ",
+      ctx.error(cat("Pair: the ", side_label(s), " feature (", feature_type_name(type_[s]), ") needs ",
                     need == 1 ? "one picked vertex" : cat("at least ", need, " picked vertices"), "; it has ",
                     picks_[s].size()));
       return;
@@ -1065,7 +1054,7 @@ std::string ComponentView::feature_text(int s, const std::vector<VertexHandle>& 
   if (!stage_ || path.empty()) return "-";
   const TriMesh& mesh = stage_->mesh(s);
   if (type == FeatureType::kVertex) return cat("vertex ", file_index(mesh, path.front()));
-  return cat(type_name(type), " of ", path.size(), " vertices from ", file_index(mesh, path.front()));
+  return cat(feature_type_name(type), " of ", path.size(), " vertices from ", file_index(mesh, path.front()));
 }
 
 // ---- UI ----
@@ -1126,28 +1115,14 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
   SideView& d = *data_[s];
   const glm::vec2 size = st.rect.size();
   if (size.x < 4 || size.y < 4) return;
-  ImGui::SetNextWindowPos(ImVec2(st.rect.min.x, st.rect.min.y));
-  ImGui::SetNextWindowSize(ImVec2(size.x, size.y));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0);
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground |
-                                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                                 ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse |
-                                 ImGuiWindowFlags_NoFocusOnAppearing;
-  ImGui::Begin(s == kSourceSide ? "##component-source" : "##component-target", nullptr, flags);
-  ImGui::PopStyleVar(2);
-  ImGui::InvisibleButton(
-      "##canvas", ImVec2(size.x, size.y),
-      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  const CanvasInput in = begin_canvas(s == kSourceSide ? "##component-source" : "##component-target", st.rect);
   probe(ctx, s == kSourceSide ? "component/viewport/source" : "component/viewport/target");
   const ImGuiIO& io = ImGui::GetIO();
-  const bool hovered = ImGui::IsItemHovered();
-  const glm::dvec2 mouse(io.MousePos.x, io.MousePos.y);
-  const glm::dvec2 local = mouse - glm::dvec2(st.rect.min);
-  const glm::dvec2 vp(size.x, size.y);
+  const bool hovered = in.hovered;
+  const glm::dvec2 mouse = in.mouse, local = in.local, vp = in.size;
   if (stage_ && selected_ >= 0) {
     if (ImGui::IsItemActivated()) {
-      d.button = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
+      d.button = pressed_button();
       d.press = d.last = local;
       d.dragging = false;
       // A press on a vertex inside a link grabs it (dragged, it re-routes the link; clicked, it is a pick).
@@ -1159,10 +1134,7 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
       if (d.dragging && d.grab_side >= 0) {
         d.drop = pick_vertex(s, mouse);
       } else if (d.dragging) {
-        if (d.button == 2 || (d.button == 1 && io.KeyShift))
-          st.camera.pan(local - d.last, vp);
-        else
-          st.camera.rotate(d.last, local, vp);
+        drag_camera(st.camera, d.button, d.last, local, vp);
         if (link_cameras_) sides_[1 - s].camera.follow(st.camera);
         d.last = local;
       }
@@ -1244,7 +1216,7 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
       const local::FeaturePair& fp = stage_->local.pairs[selected_].pairs[it->second];
       ImGui::BeginTooltip();
       ImGui::TextColored(im_colour(origin_colour(fp.origin)), "%s %s pair (%s)", local::origin_name(fp.origin),
-                         type_name((s == kSourceSide ? fp.source : fp.target).type), local::rule_name(fp.rule));
+                         feature_type_name((s == kSourceSide ? fp.source : fp.target).type), local::rule_name(fp.rule));
       ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28);
       ImGui::TextWrapped("%s", shown(fp.reason).c_str());
       ImGui::PopTextWrapPos();
@@ -1377,11 +1349,11 @@ void ComponentView::draw_picking(FrameContext& ctx) {
       ImGui::Text("%s:", s == kSourceSide ? "Source" : "Target");
       for (FeatureType t : {FeatureType::kVertex, FeatureType::kLine, FeatureType::kLoop}) {
         ImGui::SameLine();
-        if (ImGui::RadioButton(type_name(t), type_[s] == t)) {
+        if (ImGui::RadioButton(feature_type_name(t), type_[s] == t)) {
           type_[s] = t;
           if (t == FeatureType::kVertex && picks_[s].size() > 1) picks_[s] = {picks_[s].back()};
         }
-        probe(ctx, cat("component/type/", side_label(s), "/", type_name(t)));
+        probe(ctx, cat("component/type/", side_label(s), "/", feature_type_name(t)));
       }
       ImGui::SameLine();
       ImGui::TextDisabled("%zu picked", picks_[s].size());
@@ -1459,8 +1431,8 @@ void ComponentView::draw_history(FrameContext& ctx) {
     ImGui::BeginGroup();
     ImGui::TextColored(im_colour(origin_colour(fp.origin)), "%zu %s", i + 1, local::origin_name(fp.origin));
     ImGui::SameLine();
-    ImGui::Text("%s %s - %s", fp.mixed() ? "mixed" : type_name(fp.source.type), local::rule_name(fp.rule),
-                fp.source.type == fp.target.type ? "" : type_name(fp.target.type));
+    ImGui::Text("%s %s - %s", fp.mixed() ? "mixed" : feature_type_name(fp.source.type), local::rule_name(fp.rule),
+                fp.source.type == fp.target.type ? "" : feature_type_name(fp.target.type));
     ImGui::EndGroup();
     const bool hovered = ImGui::IsItemHovered();
     if (fp.origin == local::Origin::kUser && fp.user_index >= 0) {

@@ -20,6 +20,7 @@
 #include "core/project/frame_image.h"
 #include "core/project/gltf_export.h"
 #include "core/project/morph.h"
+#include "gui/canvas.h"
 #include "gui/renderer.h"
 #include "gui/worker.h"
 
@@ -649,24 +650,12 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     frame_camera();
     frame_pending_ = false;
   }
-  ImGui::SetNextWindowPos(ImVec2(viewport_.min.x, viewport_.min.y));
-  ImGui::SetNextWindowSize(ImVec2(size.x, size.y));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0);
-  ImGui::Begin("##frame-viewport", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove |
-                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoFocusOnAppearing);
-  ImGui::PopStyleVar(2);
-  ImGui::InvisibleButton("##canvas", ImVec2(size.x, size.y),
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
-                             ImGuiButtonFlags_MouseButtonMiddle);
+  const CanvasInput in = begin_canvas("##frame-viewport", viewport_);
   probe(ctx, "frame/viewport");
   const ImGuiIO& io = ImGui::GetIO();
-  const glm::dvec2 local = glm::dvec2(io.MousePos.x, io.MousePos.y) - glm::dvec2(viewport_.min);
-  const glm::dvec2 vp(std::max(size.x, 1.0f), std::max(size.y, 1.0f));
+  const glm::dvec2 local = in.local, vp = in.size;
   if (ImGui::IsItemActivated()) {
-    button_ = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
+    button_ = pressed_button();
     last_ = local;
     if (button_ == 0 && io.KeyCtrl) {
       pick(local);  // Ctrl+click: the vertex under the mouse and its meta-bone
@@ -716,14 +705,11 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     gizmo_ = 0;
   }
   if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
-    if (button_ == 2 || (button_ == 1 && io.KeyShift))
-      camera_.pan(local - last_, vp);
-    else
-      camera_.rotate(last_, local, vp);
+    drag_camera(camera_, button_, last_, local, vp);
     last_ = local;
   }
   if (ImGui::IsItemDeactivated()) button_ = -1;
-  if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
+  if (in.hovered && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
 
   if (panel_ == FramePanel::kKeyframes) draw_gizmo(ctx);
   // Headers (the method of each half) and the state of the computation.

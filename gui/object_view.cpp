@@ -11,6 +11,7 @@
 #include "core/base/error.h"
 #include "core/mesh/paths.h"
 #include "core/project/commands.h"
+#include "gui/canvas.h"
 #include "gui/renderer.h"
 #include "gui/worker.h"
 
@@ -814,29 +815,15 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
     d.frame_pending = false;
     if (display_.link_cameras && s == kTargetSide) st.camera.follow(sides_[kSourceSide].camera);
   }
-  ImGui::SetNextWindowPos(ImVec2(st.rect.min.x, st.rect.min.y));
-  ImGui::SetNextWindowSize(ImVec2(size.x, size.y));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0);
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground |
-                                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                                 ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse |
-                                 ImGuiWindowFlags_NoFocusOnAppearing;
-  ImGui::Begin(s == kSourceSide ? "##source-viewport" : "##target-viewport", nullptr, flags);
-  ImGui::PopStyleVar(2);
-  ImGui::InvisibleButton(
-      "##canvas", ImVec2(size.x, size.y),
-      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  const CanvasInput in = begin_canvas(s == kSourceSide ? "##source-viewport" : "##target-viewport", st.rect);
   probe(ctx, s == kSourceSide ? "viewport/source" : "viewport/target");
   const ImGuiIO& io = ImGui::GetIO();
-  const bool hovered = ImGui::IsItemHovered();
-  const glm::dvec2 mouse(io.MousePos.x, io.MousePos.y);
-  const glm::dvec2 local = mouse - glm::dvec2(st.rect.min);
-  const glm::dvec2 vp = viewport_size(s);
+  const bool hovered = in.hovered;
+  const glm::dvec2 mouse = in.mouse, local = in.local, vp = in.size;
 
   if (ctx.doc) {
     if (ImGui::IsItemActivated()) {
-      d.button = io.MouseClicked[0] ? 0 : io.MouseClicked[1] ? 1 : 2;
+      d.button = pressed_button();
       d.press = d.last = local;
       d.dragging = false;
       d.drawing_cut = false;
@@ -855,12 +842,8 @@ void ObjectView::draw_viewport(FrameContext& ctx, int s) {
         if (d.button == 0 && tool_ == Tool::kCut) {
           d.drawing_cut = true;  // the line is drawn by draw_overlays; the cut starts on release
           d.last = local;
-        } else if (d.button == 2 || (d.button == 1 && io.KeyShift)) {
-          st.camera.pan(local - d.last, vp);
-          camera_changed(s);
-          d.last = local;
         } else {
-          st.camera.rotate(d.last, local, vp);
+          drag_camera(st.camera, d.button, d.last, local, vp);
           camera_changed(s);
           d.last = local;
         }

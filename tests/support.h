@@ -58,5 +58,7 @@ inline RunResult run(const std::string& command) {
 }
 
 inline std::string cli() { return std::string(MM_BINARY_DIR) + "/app/metamorph-cli"; }
+// A path as one shell word (the test paths hold no quote).
+inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 }  // namespace mm::test

@@ -9,10 +9,6 @@
 namespace mm::local {
 
 namespace {
-const char* type_name(FeatureType t) {
-  return t == FeatureType::kVertex ? "vertex" : t == FeatureType::kLine ? "line" : "loop";
-}
-
 // The sorted names of a pair's own components on one side (without the null components merged back).
 std::vector<std::string> own_names(const Document& doc, const PairFeatures& pair, Side side) {
   const auto& dec = doc.model(side).decomposition;
@@ -79,7 +75,7 @@ LayoutInput to_layout_input(const Document& doc, const PairFeatures& pair) {
     if (fp.mixed())
       throw Error(cat(pair.name, ": ",
                       fp.user_index >= 0 ? cat("feature pair ", fp.user_index + 1) : std::string("a pair"), " pairs a ",
-                      type_name(fp.source.type), " with a ", type_name(fp.target.type),
+                      feature_type_name(fp.source.type), " with a ", feature_type_name(fp.target.type),
                       " (Fig 4.22); the meta-mesh stage opens the line or vertex into a slit loop before patch "
                       "partitioning (docs/local.md), which is not available yet"));
     LayoutFeaturePair lp;
@@ -105,7 +101,7 @@ LayoutInput to_layout_input(const Document& doc, const PairFeatures& pair) {
     }
     lp.label = fp.user_index >= 0 && fp.origin == Origin::kUser
                    ? cat("feature pair ", fp.user_index + 1)
-                   : cat(origin_name(fp.origin), " ", type_name(fp.source.type), " pair (", rule_name(fp.rule), ")");
+                   : cat(origin_name(fp.origin), " ", feature_type_name(fp.source.type), " pair (", rule_name(fp.rule), ")");
     in.pairs.push_back(std::move(lp));
   }
   // The user's layout adjustments of this pair (Project::layout_links), matched by the components of

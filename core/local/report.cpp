@@ -8,10 +8,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-const char* type_name(FeatureType t) {
-  return t == FeatureType::kVertex ? "vertex" : t == FeatureType::kLine ? "line" : "loop";
-}
-
 Json indices(const TriMesh& m, const std::vector<VertexHandle>& path) {
   Json list = Json::array();
   for (auto v : path) list.push_back(file_index(m, v));
@@ -48,7 +44,7 @@ std::vector<VertexHandle> feature_vertices(const PairFeatures& pair, const Featu
 
 Json feature_json(const TriMesh& m, const Feature& f, const std::vector<VertexHandle>& loop_vertices) {
   Json j;
-  j["type"] = type_name(f.type);
+  j["type"] = feature_type_name(f.type);
   if (!f.picks.empty())
     j["vertices"] = indices(m, f.picks);
   else if (f.type == FeatureType::kLine)
@@ -79,8 +75,8 @@ nlohmann::ordered_json local_json(const Document& doc, const LocalStage& stage) 
       f["rule"] = rule_name(fp.rule);
       f["reason"] = fp.reason;
       f["user_pair"] = fp.user_index >= 0 ? Json(fp.user_index + 1) : Json(nullptr);
-      f["type"] = fp.mixed() ? cat(type_name(fp.source.type), "-", type_name(fp.target.type))
-                             : std::string(type_name(fp.source.type));
+      f["type"] = fp.mixed() ? cat(feature_type_name(fp.source.type), "-", feature_type_name(fp.target.type))
+                             : std::string(feature_type_name(fp.source.type));
       f["source"] = feature_json(ms, fp.source, feature_vertices(pair, fp.source, true));
       f["target"] = feature_json(mt, fp.target, feature_vertices(pair, fp.target, false));
       features.push_back(std::move(f));

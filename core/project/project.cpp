@@ -20,15 +20,6 @@ namespace {
 
 json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-const char* feature_type_name(FeatureType t) {
-  switch (t) {
-    case FeatureType::kVertex: return "vertex";
-    case FeatureType::kLine: return "line";
-    case FeatureType::kLoop: return "loop";
-  }
-  return "vertex";
-}
-
 json feature_to_json(const FeatureSpec& f) { return {{"type", feature_type_name(f.type)}, {"vertices", f.vertices}}; }
 
 FeatureSpec feature_from_json(const JsonReader& r) {
@@ -129,6 +120,15 @@ MeshSpec mesh_from_json(const JsonReader& r) {
 }
 
 }  // namespace
+
+const char* feature_type_name(FeatureType t) {
+  switch (t) {
+    case FeatureType::kVertex: return "vertex";
+    case FeatureType::kLine: return "line";
+    case FeatureType::kLoop: return "loop";
+  }
+  return "vertex";
+}
 
 std::optional<std::string> feature_shape_problem(const FeatureSpec& f) {
   if (f.type == FeatureType::kVertex && f.vertices.size() != 1) return std::string("a feature vertex has exactly one vertex");

@@ -100,6 +100,8 @@ struct FeatureSpec {
 // message, or nothing if `f` obeys it. The project reader and AddFeaturePairCommand share it, so that
 // every project the editor saves can be opened again.
 std::optional<std::string> feature_shape_problem(const FeatureSpec& f);
+// "vertex", "line" or "loop": the project file's word for a feature type, used in messages too.
+const char* feature_type_name(FeatureType t);
 struct FeaturePairSpec {
   FeatureSpec source, target;
   bool operator==(const FeaturePairSpec&) const = default;

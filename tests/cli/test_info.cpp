@@ -13,12 +13,8 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace test = mm::test;
 
-namespace {
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
-}  // namespace
-
 TEST(CliInfo, MeshReport) {
-  const auto r = test::run(test::cli() + " info " + quoted(test::asset("T.obj")));
+  const auto r = test::run(test::cli() + " info " + test::quoted(test::asset("T.obj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   EXPECT_EQ(j["vertices"], 20);
@@ -37,7 +33,7 @@ TEST(CliInfo, MeshReport) {
 }
 
 TEST(CliInfo, RepairsOfTheCow) {
-  const auto r = test::run(test::cli() + " info " + quoted(test::asset("cow.obj")));
+  const auto r = test::run(test::cli() + " info " + test::quoted(test::asset("cow.obj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   ASSERT_EQ(j["repairs"].size(), 1u);
@@ -46,7 +42,7 @@ TEST(CliInfo, RepairsOfTheCow) {
 }
 
 TEST(CliInfo, ProjectReport) {
-  const auto r = test::run(test::cli() + " info " + quoted(test::asset("cow-triceratops.mmproj")));
+  const auto r = test::run(test::cli() + " info " + test::quoted(test::asset("cow-triceratops.mmproj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   EXPECT_EQ(j["source"]["components"].size(), 15u);
@@ -56,7 +52,7 @@ TEST(CliInfo, ProjectReport) {
 }
 
 TEST(CliInfo, BadInputExitsOneWithAMessageAndNoStdout) {
-  const auto r = test::run(test::cli() + " info " + quoted(test::data("broken/two_pieces.obj")));
+  const auto r = test::run(test::cli() + " info " + test::quoted(test::data("broken/two_pieces.obj")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_THAT(r.err, HasSubstr("metamorph-cli: error: two_pieces.obj: the mesh has 2 disconnected pieces"));
@@ -77,9 +73,9 @@ TEST(CliInfo, MissingArgumentAndHelp) {
 
 TEST(CliDecompose, WritesOneGroupPerComponent) {
   const auto dir = test::scratch_dir("cli-decompose");
-  const auto r = test::run(test::cli() + " decompose " + quoted(test::asset("cow-triceratops.mmproj")) + " --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " decompose " + test::quoted(test::asset("cow-triceratops.mmproj")) + " --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto info = test::run(test::cli() + " info " + quoted(dir / "source.obj"));
+  const auto info = test::run(test::cli() + " info " + test::quoted(dir / "source.obj"));
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const auto j = json::parse(info.out);
   EXPECT_EQ(j["components"].size(), 15u);
@@ -93,14 +89,14 @@ TEST(CliDecompose, WritesOneGroupPerComponent) {
 
 TEST(CliDemoAssets, RegeneratesTheShippedFiles) {
   const auto dir = test::scratch_dir("cli-demo-assets");
-  const auto r = test::run(test::cli() + " demo-assets --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " demo-assets --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::read_text(dir / "T.obj"), test::read_text(test::asset("T.obj")));
   EXPECT_EQ(test::read_text(dir / "U.obj"), test::read_text(test::asset("U.obj")));
 }
 
 TEST(CliCorrespond, TUReport) {
-  const auto r = test::run(test::cli() + " correspond " + quoted(test::asset("T-U.mmproj")));
+  const auto r = test::run(test::cli() + " correspond " + test::quoted(test::asset("T-U.mmproj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   ASSERT_EQ(j["constraints"].size(), 2u);
@@ -113,7 +109,7 @@ TEST(CliCorrespond, TUReport) {
 }
 
 TEST(CliCorrespond, BrokenProjectExitsOne) {
-  const auto r = test::run(test::cli() + " correspond " + quoted(test::data("broken/no_faces.obj")));
+  const auto r = test::run(test::cli() + " correspond " + test::quoted(test::data("broken/no_faces.obj")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.out.empty());
   EXPECT_THAT(r.err, HasSubstr("not valid JSON"));
@@ -121,7 +117,7 @@ TEST(CliCorrespond, BrokenProjectExitsOne) {
 
 TEST(CliMorph, WritesFramesAndReport) {
   const auto dir = test::scratch_dir("cli-morph");
-  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 3 --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 3 --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"frame_0000.obj", "frame_0001.obj", "frame_0002.obj", "report.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
@@ -142,7 +138,7 @@ TEST(CliMorph, WritesFramesAndReport) {
     EXPECT_GT(f["area"].get<double>(), 0);
   }
   // Frame 0 is the T: the meta-components are its groups.
-  const auto info = json::parse(test::run(test::cli() + " info " + quoted(dir / "frame_0000.obj")).out);
+  const auto info = json::parse(test::run(test::cli() + " info " + test::quoted(dir / "frame_0000.obj")).out);
   EXPECT_EQ(info["components"].size(), 3u);
   EXPECT_EQ(info["genus"], 0);
 }
@@ -154,12 +150,12 @@ TEST(CliMorph, MethodsAgreeAtTheEndsOnly) {
   std::map<std::string, std::vector<std::vector<double>>> frames;
   for (const char* method : {"skeleton", "linear"}) {
     const auto dir = test::scratch_dir(std::string("cli-morph-") + method);
-    const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 3 --method " +
-                             method + " --out " + quoted(dir));
+    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 3 --method " +
+                             method + " --out " + test::quoted(dir));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(json::parse(test::read_text(dir / "report.json"))["interpolation"]["method"], method);
     for (const char* f : {"frame_0000.obj", "frame_0001.obj", "frame_0002.obj"}) {
-      const auto info = test::run(test::cli() + " info " + quoted(dir / f));
+      const auto info = test::run(test::cli() + " info " + test::quoted(dir / f));
       ASSERT_EQ(info.exit_code, 0) << info.err;
       std::vector<double> centroids;
       const auto parsed = json::parse(info.out);
@@ -182,18 +178,18 @@ TEST(CliMorph, MethodsAgreeAtTheEndsOnly) {
 
 TEST(CliMorph, FailureWritesNothing) {
   const auto dir = test::scratch_dir("cli-morph-fail");
-  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --frames 1 --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 1 --out " + test::quoted(dir));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("--frames must be at least 2"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-  const auto bad = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --method warp --out " + quoted(dir));
+  const auto bad = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --method warp --out " + test::quoted(dir));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.err, HasSubstr("unknown --method `warp`"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
 TEST(CliCorrespond, LayoutsOfEveryPair) {
-  const auto r = test::run(test::cli() + " correspond " + quoted(test::asset("cow-triceratops.mmproj")));
+  const auto r = test::run(test::cli() + " correspond " + test::quoted(test::asset("cow-triceratops.mmproj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   ASSERT_EQ(j["layouts"].size(), 9u);

@@ -12,14 +12,10 @@ using ::testing::HasSubstr;
 using nlohmann::json;
 namespace test = mm::test;
 
-namespace {
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
-}  // namespace
-
 TEST(CliMorphFormats, GlbHasOneTargetPerFrameAfterTheFirst) {
   const auto dir = test::scratch_dir("cli-morph-glb");
-  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
-                           " --frames 4 --format glb --duration 3 --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
+                           " --frames 4 --format glb --duration 3 --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["format"], "glb");
   const auto glb = mm::read_glb(dir / "morph.glb");
@@ -33,8 +29,8 @@ TEST(CliMorphFormats, GlbHasOneTargetPerFrameAfterTheFirst) {
 
 TEST(CliMorphFormats, PngFramesAtTheChosenSize) {
   const auto dir = test::scratch_dir("cli-morph-png");
-  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
-                           " --frames 3 --format png --size 200x150 --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
+                           " --frames 3 --format png --size 200x150 --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0002.png"}) {
     const std::string png = test::read_text(dir / f);
@@ -51,12 +47,12 @@ TEST(CliMorphFormats, PngFramesAtTheChosenSize) {
 
 TEST(CliMorphFormats, RefusedFormatWritesNothing) {
   const auto dir = test::scratch_dir("cli-morph-format-refused");
-  const auto r = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) + " --format fbx --out " + quoted(dir));
+  const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --format fbx --out " + test::quoted(dir));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("unknown --format `fbx`"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
-  const auto s = test::run(test::cli() + " morph " + quoted(test::asset("T-U.mmproj")) +
-                           " --format png --size 10x10 --out " + quoted(dir));
+  const auto s = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
+                           " --format png --size 10x10 --out " + test::quoted(dir));
   EXPECT_EQ(s.exit_code, 1);
   EXPECT_THAT(s.err, HasSubstr("--size"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));

@@ -17,7 +17,6 @@ namespace test = mm::test;
 
 namespace {
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path p = dir / name;
@@ -57,33 +56,33 @@ class CliErrors : public ::testing::Test {
 
 TEST_F(CliErrors, InfoOnBrokenMeshes) {
   for (const auto& entry : fs::directory_iterator(test::data("broken"))) {
-    const auto r = test::run(test::cli() + " info " + quoted(entry.path()));
+    const auto r = test::run(test::cli() + " info " + test::quoted(entry.path()));
     if (r.exit_code == 0) continue;  // repaired, not refused (their own tests say which)
-    expect_refused("info " + quoted(entry.path()), entry.path().filename().string());
+    expect_refused("info " + test::quoted(entry.path()), entry.path().filename().string());
   }
-  expect_refused("info " + quoted(dir_ / "missing.obj"), "no such file");
-  expect_refused("info " + quoted(dir_), "unknown mesh format");
-  expect_refused("info " + quoted(write(dir_, "empty.obj", "")), "no faces");
-  expect_refused("info " + quoted(write(dir_, "empty.off", "")), "empty.off");
-  expect_refused("info " + quoted(write(dir_, "empty.ply", "")), "empty.ply");
-  expect_refused("info " + quoted(write(dir_, "empty.stl", "")), "empty.stl");
-  expect_refused("info " + quoted(write(dir_, "garbage.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12))), "garbage.obj");
-  expect_refused("info " + quoted(write(dir_, "garbage.ply", "ply\nformat ascii 1.0\nelement vertex x\nend_header\n")), "garbage.ply");
-  expect_refused("info " + quoted(write(dir_, "text.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n")), "text.stl");
-  expect_refused("info " + quoted(write(dir_, "mesh.xyz", "v 0 0 0\n")), "Metamorph reads .obj, .off, .ply and .stl");
-  expect_refused("info " + quoted(write(dir_, "short.off", "OFF\n3 4000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")),
+  expect_refused("info " + test::quoted(dir_ / "missing.obj"), "no such file");
+  expect_refused("info " + test::quoted(dir_), "unknown mesh format");
+  expect_refused("info " + test::quoted(write(dir_, "empty.obj", "")), "no faces");
+  expect_refused("info " + test::quoted(write(dir_, "empty.off", "")), "empty.off");
+  expect_refused("info " + test::quoted(write(dir_, "empty.ply", "")), "empty.ply");
+  expect_refused("info " + test::quoted(write(dir_, "empty.stl", "")), "empty.stl");
+  expect_refused("info " + test::quoted(write(dir_, "garbage.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12))), "garbage.obj");
+  expect_refused("info " + test::quoted(write(dir_, "garbage.ply", "ply\nformat ascii 1.0\nelement vertex x\nend_header\n")), "garbage.ply");
+  expect_refused("info " + test::quoted(write(dir_, "text.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0\n")), "text.stl");
+  expect_refused("info " + test::quoted(write(dir_, "mesh.xyz", "v 0 0 0\n")), "Metamorph reads .obj, .off, .ply and .stl");
+  expect_refused("info " + test::quoted(write(dir_, "short.off", "OFF\n3 4000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")),
                  "short.off:2: the mesh has 4000000000 faces");
-  expect_refused("info " + quoted(write(dir_, "ngon.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n")),
+  expect_refused("info " + test::quoted(write(dir_, "ngon.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n")),
                  "a face has 1000000000 corners");
-  expect_refused("info " + quoted(write(dir_, "binary.off", "OFF BINARY\n\x03\0\0\0")), "binary OFF files are not supported");
+  expect_refused("info " + test::quoted(write(dir_, "binary.off", "OFF BINARY\n\x03\0\0\0")), "binary OFF files are not supported");
   std::string stl(80, ' ');
   const std::uint32_t claimed = 4'000'000'000u;
   stl.append(reinterpret_cast<const char*>(&claimed), 4);
-  expect_refused("info " + quoted(write(dir_, "claim.stl", stl)), "the mesh has 4000000000 faces");
+  expect_refused("info " + test::quoted(write(dir_, "claim.stl", stl)), "the mesh has 4000000000 faces");
   std::string truncated(80, ' ');
   const std::uint32_t some = 1000;
   truncated.append(reinterpret_cast<const char*>(&some), 4);
-  expect_refused("info " + quoted(write(dir_, "truncated.stl", truncated + std::string(70, '\0'))), "truncated");
+  expect_refused("info " + test::quoted(write(dir_, "truncated.stl", truncated + std::string(70, '\0'))), "truncated");
 }
 
 TEST_F(CliErrors, InfoAndDecomposeOnBrokenProjects) {
@@ -116,48 +115,48 @@ TEST_F(CliErrors, InfoAndDecomposeOnBrokenProjects) {
   int i = 0;
   for (const auto& [text, message] : projects) {
     const fs::path p = write(dir_, "p" + std::to_string(i++) + ".mmproj", text);
-    expect_refused("info " + quoted(p), message);
-    expect_refused("decompose " + quoted(p) + " --out " + quoted(dir_ / "out"), message);
+    expect_refused("info " + test::quoted(p), message);
+    expect_refused("decompose " + test::quoted(p) + " --out " + test::quoted(dir_ / "out"), message);
   }
-  expect_refused("info " + quoted(dir_ / "missing.mmproj"), "cannot be opened");
+  expect_refused("info " + test::quoted(dir_ / "missing.mmproj"), "cannot be opened");
   fs::create_directories(dir_ / "folder.mmproj");
-  expect_refused("info " + quoted(dir_ / "folder.mmproj"), "folder.mmproj");
+  expect_refused("info " + test::quoted(dir_ / "folder.mmproj"), "folder.mmproj");
 }
 
 TEST_F(CliErrors, DecomposeIntoAnImpossibleFolder) {
   const fs::path p = write(dir_, "ok.mmproj", R"({"format": "metamorph-project", "version": 1, "source": {"mesh": "T.obj"},)"
                                                R"( "target": {"mesh": "U.obj"}})");
-  expect_refused("decompose " + quoted(p) + " --out /dev/null/out", "cannot create the folder");
-  expect_refused("decompose " + quoted(dir_ / "missing.mmproj") + " --out " + quoted(dir_ / "out"), "cannot be opened");
+  expect_refused("decompose " + test::quoted(p) + " --out /dev/null/out", "cannot create the folder");
+  expect_refused("decompose " + test::quoted(dir_ / "missing.mmproj") + " --out " + test::quoted(dir_ / "out"), "cannot be opened");
 }
 
 TEST_F(CliErrors, GlobalOnBrokenInput) {
   for (const auto& entry : fs::directory_iterator(test::source_dir() / "tests" / "global" / "data")) {
     if (entry.path().filename().string().rfind("invalid_", 0) != 0) continue;
-    expect_refused("global " + quoted(entry.path()), entry.path().filename().string());
+    expect_refused("global " + test::quoted(entry.path()), entry.path().filename().string());
   }
-  expect_refused("global " + quoted(dir_ / "missing.json"), "cannot read");
-  expect_refused("global " + quoted(write(dir_, "empty.json", "")), "not valid JSON");
-  expect_refused("global " + quoted(write(dir_, "array.json", "[]")), "must be an object");
-  expect_refused("global " + quoted(write(dir_, "deep.json", std::string(100000, '[') + std::string(100000, ']'))),
+  expect_refused("global " + test::quoted(dir_ / "missing.json"), "cannot read");
+  expect_refused("global " + test::quoted(write(dir_, "empty.json", "")), "not valid JSON");
+  expect_refused("global " + test::quoted(write(dir_, "array.json", "[]")), "must be an object");
+  expect_refused("global " + test::quoted(write(dir_, "deep.json", std::string(100000, '[') + std::string(100000, ']'))),
                  "deep.json");
-  expect_refused("global " + quoted(write(dir_, "types.json", R"({"source": {"components": [1, 2]}, "target": {"components": []}})")),
+  expect_refused("global " + test::quoted(write(dir_, "types.json", R"({"source": {"components": [1, 2]}, "target": {"components": []}})")),
                  "source.components[0]");
-  expect_refused("global " + quoted(write(dir_, "ops.json", R"({"source": {"components": ["a"]}, "target": {"components": ["b"]},)"
+  expect_refused("global " + test::quoted(write(dir_, "ops.json", R"({"source": {"components": ["a"]}, "target": {"components": ["b"]},)"
                                                               R"( "operations": [{"op": "undo", "constraint": 1.5}]})")),
                  "\"constraint\" must be a number");
   // A deeply nested value in an error message was written recursively (a stack overflow).
-  expect_refused("global " + quoted(write(dir_, "deep-op.json", R"({"source": {"components": ["a"]}, "target": {"components": ["b"]},)"
+  expect_refused("global " + test::quoted(write(dir_, "deep-op.json", R"({"source": {"components": ["a"]}, "target": {"components": ["b"]},)"
                                                                  R"( "operations": [{"op": "undo", "constraint": )" +
                                                                      std::string(200000, '[') + std::string(200000, ']') + "}]}")),
                  "\"constraint\" must be a number from 1 to 0 (the active constraints, in the order given), not array");
-  expect_refused("global " + quoted(dir_), "cli-errors");
+  expect_refused("global " + test::quoted(dir_), "cli-errors");
 }
 
 TEST_F(CliErrors, DemoAssetsIntoAnImpossibleFolder) {
   expect_refused("demo-assets --out /dev/null/assets", "cannot create the folder");
   const fs::path file = write(dir_, "a-file", "x");
-  expect_refused("demo-assets --out " + quoted(file), "a-file");
+  expect_refused("demo-assets --out " + test::quoted(file), "a-file");
 }
 
 TEST_F(CliErrors, UsageErrorsAreNotCrashes) {
