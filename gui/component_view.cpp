@@ -253,11 +253,7 @@ struct ComponentView::SideView {
   std::map<int, int> feature_at;
   std::optional<local::Region> region;  // the pair's faces on the parent mesh (feature paths)
   // Picking buffer cache.
-  std::vector<std::uint32_t> ids;
-  Size ids_size;
-  ArcballCamera ids_camera;
-  std::uint64_t ids_geometry = ~std::uint64_t{0};
-  bool ids_valid = false;
+  FaceIdImage ids;
   // The current mouse gesture.
   int button = -1;
   glm::dvec2 press{0}, last{0};
@@ -483,7 +479,7 @@ void ComponentView::upload_pair() {
     const TriMesh& parent = stage_->mesh(s);
     const Decomposition& dec = stage_->doc->model(side_enum(s)).decomposition;
     d.gpu.upload_geometry(mesh);
-    d.ids_valid = false;
+    d.ids.invalidate();
     d.preview_valid = false;
     d.region.emplace(parent, p.faces[s]);
     // Slots: by patch (layout), or by component.
@@ -616,14 +612,7 @@ void ComponentView::ensure_ids(int s) {
   if (!renderer_ || !uploaded_) return;
   const glm::vec2 size = sides_[s].rect.size() * pixel_scale_;
   const Size px{std::max(1, static_cast<int>(std::lround(size.x))), std::max(1, static_cast<int>(std::lround(size.y)))};
-  if (d.ids_valid && d.ids_size.width == px.width && d.ids_size.height == px.height &&
-      d.ids_camera.same_view(sides_[s].camera) && d.ids_geometry == d.gpu.geometry_version())
-    return;
-  renderer_->render_ids(px, sides_[s].camera, d.gpu, d.ids);
-  d.ids_size = px;
-  d.ids_camera = sides_[s].camera;
-  d.ids_geometry = d.gpu.geometry_version();
-  d.ids_valid = true;
+  d.ids.update(*renderer_, px, sides_[s].camera, d.gpu);
 }
 
 int ComponentView::face_at(int s, const glm::dvec2& window_position) {
@@ -633,10 +622,7 @@ int ComponentView::face_at(int s, const glm::dvec2& window_position) {
   if (local.x < 0 || local.y < 0 || local.x >= vp.x || local.y >= vp.y) return -1;
   ensure_ids(s);
   const SideView& d = *data_[s];
-  if (!d.ids_valid) return -1;
-  const int x = static_cast<int>(local.x * pixel_scale_), y = static_cast<int>(local.y * pixel_scale_);
-  if (x < 0 || y < 0 || x >= d.ids_size.width || y >= d.ids_size.height) return -1;
-  const std::uint32_t id = d.ids[static_cast<size_t>(y) * d.ids_size.width + x];
+  const std::uint32_t id = d.ids.at(static_cast<int>(local.x * pixel_scale_), static_cast<int>(local.y * pixel_scale_));
   if (id == 0 || id > stage_->pairs[selected_].region(s).mesh().n_faces()) return -1;
   return static_cast<int>(id - 1);
 }

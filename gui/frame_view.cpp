@@ -660,11 +660,16 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     if (button_ == 0 && io.KeyCtrl) {
       pick(local);  // Ctrl+click: the vertex under the mouse and its meta-bone
       button_ = -1;
-    } else if (button_ == 0) {
+    } else if (button_ == 0 && panel_ == FramePanel::kKeyframes) {
       glm::dvec3 world, along;
-      glm::dvec2 c;
+      glm::dvec2 c, handle;
       const std::optional<double> f = bone_frame(bone_);
-      if (f && *f > 0 && *f < 1 && gizmo_centre(world, c, along)) {
+      if (vertex_handle(handle) && glm::distance(local, handle) < 9 * ctx.ui_scale) {
+        // A press on the selected vertex's handle drags the vertex (a vertex keyframe on release).
+        gizmo_ = 4;
+        gizmo_from_ = gizmo_to_ = local;
+        button_ = -1;
+      } else if (f && *f > 0 && *f < 1 && gizmo_centre(world, c, along)) {
         const double radius = 60 * ctx.ui_scale;
         glm::dvec2 tip = c + glm::dvec2(radius * 1.5, 0);
         const double len = std::max(glm::distance(camera_.eye(), world), 1e-9) * 0.2;
@@ -683,6 +688,18 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     }
   }
   if (ImGui::IsItemActive() && gizmo_) gizmo_to_ = local;
+  if (ImGui::IsItemDeactivated() && gizmo_ == 4) {
+    // The vertex moves in the plane through it facing the eye, as far as the mouse moved.
+    glm::dvec2 handle;
+    if (gizmo_to_ != gizmo_from_ && vertex_handle(handle)) {
+      const glm::dvec3 p = to_glm(shown_positions()[vertex_]);
+      const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(p, 1);
+      const double depth = clip.z / clip.w * 0.5 + 0.5;
+      const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
+      key_vertex(ctx, vertex_, to_eigen(p + offset));
+    }
+    gizmo_ = 0;
+  }
   if (ImGui::IsItemDeactivated() && gizmo_) {
     glm::dvec3 world, along;
     glm::dvec2 c;
@@ -711,7 +728,10 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   if (ImGui::IsItemDeactivated()) button_ = -1;
   if (in.hovered && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
 
-  if (panel_ == FramePanel::kKeyframes) draw_gizmo(ctx);
+  if (panel_ == FramePanel::kKeyframes) {
+    draw_gizmo(ctx);
+    draw_vertex_handle(ctx);
+  }
   // Headers (the method of each half) and the state of the computation.
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const float scale = ctx.ui_scale;
@@ -1204,6 +1224,36 @@ bool FrameView::gizmo_centre(glm::dvec3& world, glm::dvec2& screen, glm::dvec3& 
 // The gizmo over the selected meta-bone's first skeletal vertex: a ring (drag along it to turn the
 // bone about the view axis), the centre (drag to move it in the view plane) and an arrow along the
 // bone (drag to move it along itself). The keyframe is set when the drag ends.
+bool FrameView::vertex_handle(glm::dvec2& screen) const {
+  const MetaMesh* m = meta();
+  if (!m || compare_ || vertex_ < 0 || static_cast<size_t>(vertex_) >= shown_positions().size()) return false;
+  if (m->source_vertex[vertex_] < 0 && m->target_vertex[vertex_] < 0) return false;
+  const std::optional<double> f = bone_frame(home_bone(*m, vertex_));
+  if (!f || !(*f > 0 && *f < 1)) return false;
+  const glm::dvec2 vp(std::max(viewport_.size().x, 1.0f), std::max(viewport_.size().y, 1.0f));
+  const auto s = camera_.project(to_glm(shown_positions()[vertex_]), vp);
+  if (!s) return false;
+  screen = *s;
+  return true;
+}
+
+void FrameView::draw_vertex_handle(FrameContext& ctx) {
+  glm::dvec2 c;
+  if (!vertex_handle(c)) return;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float scale = ctx.ui_scale;
+  const ImVec2 o(viewport_.min.x, viewport_.min.y);
+  const ImVec2 at(o.x + static_cast<float>(c.x), o.y + static_cast<float>(c.y));
+  const ImU32 colour = gizmo_ == 4 ? IM_COL32(255, 230, 120, 255) : IM_COL32(120, 255, 170, 235);
+  draw->AddCircle(at, 8 * scale, colour, 24, 2.0f * scale);
+  draw->AddCircleFilled(at, 3 * scale, colour);
+  if (gizmo_ == 4) {
+    const ImVec2 to(at.x + static_cast<float>(gizmo_to_.x - gizmo_from_.x), at.y + static_cast<float>(gizmo_to_.y - gizmo_from_.y));
+    draw->AddLine(at, to, IM_COL32(255, 230, 120, 255), 1.5f * scale);
+    draw->AddCircleFilled(to, 5 * scale, IM_COL32(255, 230, 120, 255));
+  }
+}
+
 void FrameView::draw_gizmo(FrameContext& ctx) {
   glm::dvec3 world, along;
   glm::dvec2 c;
@@ -1233,7 +1283,7 @@ void FrameView::draw_gizmo(FrameContext& ctx) {
     const ImVec2 b(o.x + static_cast<float>(gizmo_to_.x), o.y + static_cast<float>(gizmo_to_.y));
     draw->AddLine(centre, a, IM_COL32(255, 230, 120, 120), 1.5f * scale);
     draw->AddLine(centre, b, IM_COL32(255, 230, 120, 255), 1.5f * scale);
-  } else if (gizmo_ >= 2) {
+  } else if (gizmo_ == 2 || gizmo_ == 3) {
     draw->AddLine(ImVec2(o.x + static_cast<float>(gizmo_from_.x), o.y + static_cast<float>(gizmo_from_.y)),
                   ImVec2(o.x + static_cast<float>(gizmo_to_.x), o.y + static_cast<float>(gizmo_to_.y)),
                   IM_COL32(255, 230, 120, 255), 1.5f * scale);
@@ -1303,6 +1353,7 @@ void FrameView::draw_keyframe_tab(FrameContext& ctx) {
     else
       ImGui::TextDisabled("Meta-vertex %d (no original vertex: cannot be keyed)", vertex_);
     ImGui::Text("at (%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+    ImGui::TextDisabled("Drag its green handle in the view, or:");
     ImGui::TextUnformatted("Move by (world)");
     numeric3(ctx, "vmove", vertex_move_, "frame/vkey/move");
     ImGui::BeginDisabled(!keyable && !bone_frame(home_bone(*mm_, vertex_)));

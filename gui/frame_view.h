@@ -165,6 +165,10 @@ class FrameView {
   void draw_warp_tab(FrameContext& ctx);
   void draw_gizmo(FrameContext& ctx);
   bool gizmo_centre(glm::dvec3& world, glm::dvec2& screen, glm::dvec3& along) const;
+  // The selected vertex's handle (its viewport position) while it can be keyed by dragging: it
+  // coincides with an original vertex and its meta-bone is at an intermediate frame.
+  bool vertex_handle(glm::dvec2& screen) const;
+  void draw_vertex_handle(FrameContext& ctx);
   void pick(const glm::dvec2& local);
   // A keyframe of `bone` at its frame now: its parameters as they are, turned by the world rotation
   // `turn` about its first skeletal vertex and moved by the world offset `move`.
@@ -226,7 +230,7 @@ class FrameView {
   int retime_row_ = -1;         // the row being typed into
   // The gizmo: 0 none, 1 the ring (turn about the view axis), 2 the centre (move in the view plane),
   // 3 the arrow (move along the bone); the drag's start and current mouse position in the viewport.
-  int gizmo_ = 0;
+  int gizmo_ = 0;  // the dragged handle: 1 ring, 2 centre, 3 arrow (the bone gizmo), 4 the selected vertex
   glm::dvec2 gizmo_from_{0}, gizmo_to_{0};
   // Time warp being edited (committed as one command when no widget of it is active).
   int warp_target_ = -1;

@@ -101,11 +101,7 @@ struct ObjectView::SideData {
   std::vector<int> face_slots;
   std::uint64_t face_slots_revision = ~std::uint64_t{0}, face_slots_preview = ~std::uint64_t{0};
   // Picking buffer cache.
-  std::vector<std::uint32_t> ids;
-  Size ids_size;
-  ArcballCamera ids_camera;
-  std::uint64_t ids_geometry = ~std::uint64_t{0};
-  bool ids_valid = false;
+  FaceIdImage ids;
   bool frame_pending = false;
   // The current mouse gesture in this viewport.
   int button = -1;
@@ -179,7 +175,7 @@ void ObjectView::sync_geometry(const Document& doc, int s) {
     d.radius = std::max(glm::length(hi - lo) * 0.5, 1e-9);
     sides_[s].camera.reset_orientation();
     d.frame_pending = true;  // framed when the viewport's size is known
-    d.ids_valid = false;
+    d.ids.invalidate();
   }
   d.slot_component.clear();
   d.slot_of.clear();
@@ -293,14 +289,7 @@ void ObjectView::ensure_ids(int s) {
   if (!renderer_ || !d.mesh) return;
   const glm::dvec2 size = viewport_size(s) * static_cast<double>(pixel_scale_);
   const Size px{std::max(1, static_cast<int>(std::lround(size.x))), std::max(1, static_cast<int>(std::lround(size.y)))};
-  if (d.ids_valid && d.ids_size.width == px.width && d.ids_size.height == px.height &&
-      d.ids_camera.same_view(sides_[s].camera) && d.ids_geometry == d.gpu.geometry_version())
-    return;
-  renderer_->render_ids(px, sides_[s].camera, d.gpu, d.ids);
-  d.ids_size = px;
-  d.ids_camera = sides_[s].camera;
-  d.ids_geometry = d.gpu.geometry_version();
-  d.ids_valid = true;
+  d.ids.update(*renderer_, px, sides_[s].camera, d.gpu);
 }
 
 Pick ObjectView::pick_at(int s, const glm::dvec2& window_position) {
@@ -310,10 +299,7 @@ Pick ObjectView::pick_at(int s, const glm::dvec2& window_position) {
   if (local.x < 0 || local.y < 0 || local.x >= viewport_size(s).x || local.y >= viewport_size(s).y) return pick;
   ensure_ids(s);
   const SideData& d = *data_[s];
-  if (!d.ids_valid) return pick;
-  const int x = static_cast<int>(local.x * pixel_scale_), y = static_cast<int>(local.y * pixel_scale_);
-  if (x < 0 || y < 0 || x >= d.ids_size.width || y >= d.ids_size.height) return pick;
-  const std::uint32_t id = d.ids[static_cast<size_t>(y) * d.ids_size.width + x];
+  const std::uint32_t id = d.ids.at(static_cast<int>(local.x * pixel_scale_), static_cast<int>(local.y * pixel_scale_));
   if (id == 0 || id > d.mesh->n_faces()) return pick;
   const Decomposition& dec = doc_->model(side_enum(s)).decomposition;
   const TriMesh& mesh = *d.mesh;
@@ -354,13 +340,12 @@ std::optional<glm::dvec2> ObjectView::visible_point(int s, ComponentId id) {
   if (!dec.find(id)) return std::nullopt;
   ensure_ids(s);
   const SideData& d = *data_[s];
-  if (!d.ids_valid) return std::nullopt;
+  if (!d.ids.valid()) return std::nullopt;
   auto centre = project(s, dec.stats(id).centroid);
   const glm::dvec2 target = centre ? *centre * static_cast<double>(pixel_scale_) : glm::dvec2(0);
-  const int w = d.ids_size.width, h = d.ids_size.height;
+  const int w = d.ids.size().width, h = d.ids.size().height;
   auto component_at = [&](int x, int y) -> ComponentId {
-    if (x < 0 || y < 0 || x >= w || y >= h) return -1;
-    const std::uint32_t f = d.ids[static_cast<size_t>(y) * w + x];
+    const std::uint32_t f = d.ids.at(x, y);
     return f == 0 ? -1 : dec.component_of(d.mesh->face_handle(static_cast<int>(f - 1)));
   };
   // The pixel of the component nearest its projected centroid whose neighbourhood is all of it

@@ -360,4 +360,15 @@ void Renderer::render_ids(Size size, const ArcballCamera& camera, const MeshGpu&
   gl::check_errors("rendering the picking buffer");
 }
 
+void FaceIdImage::update(Renderer& renderer, Size size, const ArcballCamera& camera, const MeshGpu& mesh) {
+  if (valid_ && size_.width == size.width && size_.height == size.height && camera_.same_view(camera) &&
+      geometry_ == mesh.geometry_version())
+    return;
+  renderer.render_ids(size, camera, mesh, ids_);
+  size_ = size;
+  camera_ = camera;
+  geometry_ = mesh.geometry_version();
+  valid_ = true;
+}
+
 }  // namespace mm::gui

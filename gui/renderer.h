@@ -120,4 +120,28 @@ class Renderer {
   gl::VertexArray empty_vao_;
 };
 
+// The face-id image of one viewport, for picking: rendered again only when the viewport's size, the
+// camera or the mesh's geometry has changed since the last time.
+class FaceIdImage {
+ public:
+  // Brings the image up to date for `camera` and `mesh` in a viewport of `size` device pixels.
+  void update(Renderer& renderer, Size size, const ArcballCamera& camera, const MeshGpu& mesh);
+  void invalidate() { valid_ = false; }
+  bool valid() const { return valid_; }
+  Size size() const { return size_; }
+  // Face index + 1 at device pixel (x, y) (row 0 at the top); 0 for the background, outside the
+  // image, or before the first update.
+  std::uint32_t at(int x, int y) const {
+    if (!valid_ || x < 0 || y < 0 || x >= size_.width || y >= size_.height) return 0;
+    return ids_[static_cast<size_t>(y) * size_.width + x];
+  }
+
+ private:
+  std::vector<std::uint32_t> ids_;
+  Size size_;
+  ArcballCamera camera_;
+  std::uint64_t geometry_ = ~std::uint64_t{0};
+  bool valid_ = false;
+};
+
 }  // namespace mm::gui

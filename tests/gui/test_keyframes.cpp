@@ -168,6 +168,51 @@ TEST(Keyframes, AVertexKeyframeMovesItsVertexAtItsFrame) {
   EXPECT_LT((v.shown_positions()[vertex] - (was + Eigen::Vector3d(0, 1.5, 0))).norm(), 1e-6);
 }
 
+TEST(Keyframes, DraggingTheVertexHandleKeysTheVertexWhereItIsDropped) {
+  Driver d("keyframes-vertex-drag");
+  FrameView& v = open_keyframes(d);
+  const MetaMesh& meta = *v.meta();
+  const Rect r = v.viewport_rect();
+  const glm::dvec2 vp(r.size());
+  // A vertex of an original vertex whose handle lies well inside the viewport.
+  int vertex = -1;
+  glm::dvec2 at;
+  for (size_t i = 0; i < meta.n_vertices() && vertex < 0; ++i) {
+    if (meta.source_vertex[i] < 0) continue;
+    const Eigen::Vector3d& p = v.shown_positions()[i];
+    const auto s = v.camera().project({p.x(), p.y(), p.z()}, vp);
+    if (s && s->x > 100 && s->y > 100 && s->x < vp.x - 100 && s->y < vp.y - 100) {
+      vertex = static_cast<int>(i);
+      at = *s;
+    }
+  }
+  ASSERT_GE(vertex, 0);
+  v.select_vertex(vertex);
+  d.frames(2);
+  const Eigen::Vector3d was = v.shown_positions()[vertex];
+  const glm::dvec2 from = glm::dvec2(r.min) + at, to = from + glm::dvec2(40, -30);
+  d.drag(from, to, MouseButton::kLeft, 12);
+  d.frames(2);
+  const KeyframeSpec keys = keyframe_spec(d.doc().project());
+  ASSERT_EQ(keys.vertices.size(), 1u) << "the drag made no vertex keyframe";
+  EXPECT_EQ(keys.vertices[0].vertex, meta.source_vertex[vertex]);
+  EXPECT_EQ(keys.vertices[0].frame, 0.5);
+  EXPECT_TRUE(keys.bones.empty()) << "the drag turned the view or a bone instead";
+  // Dropped under the mouse: the keyed position projects where the drag ended, at the vertex's depth.
+  const Eigen::Vector3d& key = keys.vertices[0].position;
+  const auto s = v.camera().project({key.x(), key.y(), key.z()}, vp);
+  ASSERT_TRUE(s);
+  EXPECT_LT(glm::distance(glm::dvec2(r.min) + *s, to), 1.0);
+  EXPECT_GT((key - was).norm(), 1e-3);
+  wait_for_frame(d);
+  EXPECT_LT((v.shown_positions()[vertex] - key).norm(), 1e-6);
+  d.screenshot("vertex-drag.png");
+  // Undo takes the keyframe back.
+  d.key('Z', Modifiers{.ctrl = true});
+  d.frames(2);
+  EXPECT_TRUE(keyframe_spec(d.doc().project()).vertices.empty());
+}
+
 TEST(Keyframes, TheListRetimesAndDeletes) {
   Driver d("keyframes-list");
   FrameView& v = open_keyframes(d);
