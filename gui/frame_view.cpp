@@ -818,18 +818,31 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     set_method(ctx, s);
   }
   probe(ctx, "frame/method/linear");
-  if (ImGui::RadioButton("Skeleton, single binding", ready && !linear && s.binding == BindingKind::kSingle)) {
-    s.method = InterpolationMethod::kSkeleton;
-    s.binding = BindingKind::kSingle;
-    set_method(ctx, s);
+  ImGui::TextUnformatted("Skeleton-guided, binding:");
+  // Thesis 5.4.2 and 5.4.3, then ours (binding.h).
+  const struct {
+    BindingKind kind;
+    const char* label;
+    const char* probe;
+    const char* tip;
+  } bindings[] = {
+      {BindingKind::kSingle, "single", "frame/method/single", "Algorithms 5.1, 5.2: each vertex bound to the segment of its nearest skeletal point"},
+      {BindingKind::kDouble, "double", "frame/method/double",
+       "Algorithms 5.3, 5.4: bound to two segments near a joint, the placements blended"},
+      {BindingKind::kSmooth, "smooth", "frame/method/smooth",
+       "Ours: bound to frames that turn smoothly along each bone, so a vertex does not jump where its\n"
+       "skeletal point crosses a joint; on T-U fewer folds and stretched edges than double binding"},
+  };
+  for (const auto& b : bindings) {
+    if (b.kind != BindingKind::kSingle) ImGui::SameLine();
+    if (ImGui::RadioButton(b.label, ready && !linear && s.binding == b.kind)) {
+      s.method = InterpolationMethod::kSkeleton;
+      s.binding = b.kind;
+      set_method(ctx, s);
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.tip);
+    probe(ctx, b.probe);
   }
-  probe(ctx, "frame/method/single");
-  if (ImGui::RadioButton("Skeleton, double binding", ready && !linear && s.binding == BindingKind::kDouble)) {
-    s.method = InterpolationMethod::kSkeleton;
-    s.binding = BindingKind::kDouble;
-    set_method(ctx, s);
-  }
-  probe(ctx, "frame/method/double");
   ImGui::BeginDisabled(linear);
   bool blend = s.blend != BlendMode::kNone;
   if (ImGui::Checkbox("Blend at component boundaries", &blend)) {
@@ -869,12 +882,12 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     const InterpolationSettings& c = compare_settings_;
     const bool c_linear = c.method == InterpolationMethod::kLinear;
     ImGui::SameLine();
-    const char* labels[] = {"linear", "single binding", "double binding"};
-    int choice = c_linear ? 0 : c.binding == BindingKind::kSingle ? 1 : 2;
+    const char* labels[] = {"linear", "single binding", "double binding", "smooth binding"};
+    const BindingKind kinds[] = {BindingKind::kDouble, BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth};
+    int choice = c_linear ? 0 : c.binding == BindingKind::kSingle ? 1 : c.binding == BindingKind::kDouble ? 2 : 3;
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::Combo("##compare-method", &choice, labels, 3))
-      set_compare_settings(choice == 0 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton,
-                           choice == 1 ? BindingKind::kSingle : BindingKind::kDouble, c.blend);
+    if (ImGui::Combo("##compare-method", &choice, labels, 4))
+      set_compare_settings(choice == 0 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton, kinds[choice], c.blend);
     bool c_blend = c.blend != BlendMode::kNone;
     ImGui::BeginDisabled(c_linear);
     if (ImGui::Checkbox("Blend##compare", &c_blend))

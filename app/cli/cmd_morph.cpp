@@ -1,5 +1,5 @@
 // metamorph-cli morph PROJECT --frames N --out DIR [--format obj|glb|png] [--method skeleton|linear]
-// [--binding single|double] [--blend topology|distance|none]: the morph, by the project's
+// [--binding single|double|smooth] [--blend topology|distance|none]: the morph, by the project's
 // interpolation settings (skeleton-guided by default, thesis 5.4) or the options that override them,
 // as an OBJ sequence (meta-components as groups), as one glTF binary DIR/morph.glb with the frames as morph
 // targets and a weights animation (core/project/gltf_export.h, issue 10), or as PNG frames rendered
@@ -165,7 +165,7 @@ void add_morph_command(CLI::App& app) {
   cmd->add_option("--method", o->method,
                   "skeleton: skeleton-guided (thesis 5.4); linear: straight lines between source and target positions.\n"
                   "Default: the project's interpolation settings (skeleton unless the project says otherwise)");
-  cmd->add_option("--binding", o->binding, "single or double binding of vertices to bones (5.4.2, 5.4.3); default: the project's");
+  cmd->add_option("--binding", o->binding, "single or double binding of vertices to bones (5.4.2, 5.4.3), or smooth (ours: continuous frames along each bone); default: the project's");
   cmd->add_option("--blend", o->blend, "topology, distance or none: blending near component boundaries (5.4.4); default: the project's");
   cmd->add_option("--mode", o->mode,
                   "overlay: the exact common refinement of both meshes; resample: the source's connectivity mapped onto the\n"

@@ -8,17 +8,22 @@
 
 namespace mm {
 
-BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows) {
+BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, SegmentRow* rows) {
   const size_t m = pose.frames.size();
   MM_ASSERT(partition.size() == m + 1, "a partition of ", partition.size(), " ratios for ", m, " segments");
-  rows.resize(m);
   for (size_t j = 0; j < m; ++j) {
     rows[j].origin = pose.points[j];
     rows[j].frame = pose.frames[j];
+    rows[j].rotation = Eigen::Quaterniond(pose.frames[j]).normalized();
     rows[j].start = pose.cumulative[j];
     rows[j].length = pose.cumulative[j + 1] - pose.cumulative[j];
   }
-  return {rows.data(), static_cast<int>(m), pose.length(), partition.data()};
+  return {rows, static_cast<int>(m), pose.length(), partition.data()};
+}
+
+BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows) {
+  rows.resize(pose.frames.size());
+  return bone_rows(pose, partition, rows.data());
 }
 
 namespace {
@@ -87,7 +92,16 @@ DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d&
   return bind_double(bone, x, r, r);
 }
 
-std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, bool twice) {
+BindingParameters bind_smooth(const BoneRows& bone, const Eigen::Vector3d& x, double ratio) {
+  const SegmentLocation at = locate(bone, ratio);
+  return {ratio, smooth_frame(bone, at).transpose() * (x - origin_at(bone, at))};
+}
+
+BindingParameters bind_smooth(const BoneRows& bone, const Eigen::Vector3d& x) {
+  return bind_smooth(bone, x, nearest_ratio(bone, x));
+}
+
+std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, BindingKind kind) {
   const size_t n = bones.size();
   MM_ASSERT(n >= 2 && x.size() == n, "binding keys: ", n, " bones for ", x.size(), " positions");
   std::vector<double> ratio(n, 0.0);
@@ -111,8 +125,8 @@ std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<con
     }
   }
   auto bind = [&](size_t i, double toward) {
-    if (twice) return bind_double(bones[i], x[i], ratio[i], toward);
-    const auto p = bind_single(bones[i], x[i], ratio[i], toward);
+    if (kind == BindingKind::kDouble) return bind_double(bones[i], x[i], ratio[i], toward);
+    const auto p = kind == BindingKind::kSmooth ? bind_smooth(bones[i], x[i], ratio[i]) : bind_single(bones[i], x[i], ratio[i], toward);
     return DoubleBindingParameters{p, p};
   };
   std::vector<KeyBinding> keys(n);

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <optional>
 #include <span>
@@ -35,6 +36,11 @@
 
 namespace mm {
 
+// Single and double binding are the thesis's (Algorithms 5.1-5.4). Smooth binding is ours: one
+// binding, like single, but to the bone's continuous frame field (smooth_frame below) instead of the
+// frame of the segment holding the skeletal point.
+enum class BindingKind { kSingle, kDouble, kSmooth };
+
 struct BindingParameters {
   double ratio = 0;                                   // relative length of the skeletal point, in [0, 1]
   Eigen::Vector3d local = Eigen::Vector3d::Zero();    // local coordinates (X along the segment)
@@ -47,6 +53,7 @@ struct DoubleBindingParameters {
 struct SegmentRow {
   Eigen::Vector3d origin;  // starting skeletal vertex
   Eigen::Matrix3d frame;   // columns X (along the segment), Y, Z
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // `frame` as a unit quaternion
   double start = 0;        // arc length of `origin` along the bone
   double length = 0;
 };
@@ -138,8 +145,70 @@ MM_VERTEX_INLINE Eigen::Vector3d place_double(const BoneRows& bone, const Double
   return w * x + (1.0 - w) * x2;
 }
 
-// Flattens a bone pose into rows (reusing `rows`).
+// Smooth binding: the frame field along a bone that turns continuously from one segment's frame to
+// the next. On the outer halves of the end segments and at the middle of each segment it is that
+// segment's frame; from the middle of a segment to the joint it turns halfway towards the next
+// segment's frame (normalised linear blend of the quaternions, weight growing linearly with the
+// distance from the middle), and on from the joint to the next segment's middle. The skeletal
+// point's origin is the point of the polyline. Frame and origin are continuous in the relative
+// length, so a vertex whose interpolated ratio crosses a joint between the end frames does not jump
+// (with single binding its local coordinates, bound in one segment's frame at an end, are applied in
+// the other segment's frame there: the vertex swings by the bend angle), and the two end bindings
+// mean the same thing at every frame. The same weights as Alg 5.4 Step 8, applied to the frames
+// rather than to two placements.
+// The neighbour segment whose frame the field turns towards at `at`, and its weight (-1 and 0 where
+// the field is the segment's own frame).
+MM_VERTEX_INLINE void smooth_neighbour(const BoneRows& bone, const SegmentLocation& at, int& other, double& w) {
+  other = -1;
+  w = 0;
+  if (at.fraction < 0.5 && at.segment > 0) {
+    other = at.segment - 1;
+    w = 0.5 - at.fraction;
+  } else if (at.fraction > 0.5 && at.segment < bone.count - 1) {
+    other = at.segment + 1;
+    w = at.fraction - 0.5;
+  }
+  if (!(w > 0)) other = -1;
+}
+
+// The field's rotation at `at` as an unnormalised quaternion (x, y, z, w), and as a matrix.
+MM_VERTEX_INLINE Eigen::Vector4d smooth_rotation(const BoneRows& bone, const SegmentLocation& at, int other, double w) {
+  const Eigen::Vector4d a = bone.rows[at.segment].rotation.coeffs(), o = bone.rows[other].rotation.coeffs();
+  return (1.0 - w) * a + (a.dot(o) < 0 ? -w : w) * o;
+}
+MM_VERTEX_INLINE Eigen::Matrix3d smooth_frame(const BoneRows& bone, const SegmentLocation& at) {
+  int other;
+  double w;
+  smooth_neighbour(bone, at, other, w);
+  if (other < 0) return bone.rows[at.segment].frame;
+  const Eigen::Vector4d b = smooth_rotation(bone, at, other, w);
+  return Eigen::Quaterniond(b / b.norm()).toRotationMatrix();
+}
+
+MM_VERTEX_INLINE Eigen::Vector3d place_smooth(const BoneRows& bone, const BindingParameters& p) {
+  const SegmentLocation at = locate(bone, p.ratio);
+  const SegmentRow& row = bone.rows[at.segment];
+  const Eigen::Vector3d origin = row.origin + at.distance * row.frame.col(0);
+  int other;
+  double w;
+  smooth_neighbour(bone, at, other, w);
+  if (other < 0) return origin + row.frame * p.local;
+  // The local coordinates turned by the blended quaternion b = (u, s) without normalising it:
+  // v' = v + 2 / |b|^2 (s (u x v) + u x (u x v)).
+  const Eigen::Vector4d b = smooth_rotation(bone, at, other, w);
+  const double ux = b[0], uy = b[1], uz = b[2], s = b[3];
+  const double k = 2.0 / (ux * ux + uy * uy + uz * uz + s * s);
+  const double vx = p.local.x(), vy = p.local.y(), vz = p.local.z();
+  const double tx = uy * vz - uz * vy, ty = uz * vx - ux * vz, tz = ux * vy - uy * vx;
+  const double rx = vx + k * (s * tx + uy * tz - uz * ty);
+  const double ry = vy + k * (s * ty + uz * tx - ux * tz);
+  const double rz = vz + k * (s * tz + ux * ty - uy * tx);
+  return Eigen::Vector3d(origin.x() + rx, origin.y() + ry, origin.z() + rz);
+}
+
+// Flattens a bone pose into rows (reusing `rows`, or writing `out`, pose.frames.size() rows).
 BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, std::vector<SegmentRow>& rows);
+BoneRows bone_rows(const BonePose& pose, std::span<const double> partition, SegmentRow* out);
 
 // Alg 5.1 Step 1: the relative length of the skeletal point nearest to x (ties to the earlier
 // segment). The bone must have length.
@@ -157,6 +226,10 @@ BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x, do
 DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x, double ratio, double toward);
 // The binding at one frame with the nearest ratio (bones with length).
 BindingParameters bind_single(const BoneRows& bone, const Eigen::Vector3d& x);
+// Smooth binding at the skeletal point of relative length `ratio` (no side to choose: the frame field
+// is continuous), and at the nearest one.
+BindingParameters bind_smooth(const BoneRows& bone, const Eigen::Vector3d& x, double ratio);
+BindingParameters bind_smooth(const BoneRows& bone, const Eigen::Vector3d& x);
 DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d& x);
 
 // The bindings of one vertex at a sequence of keyframes (frames 0 and 1 and any vertex keyframes in
@@ -166,7 +239,8 @@ DoubleBindingParameters bind_double(const BoneRows& bone, const Eigen::Vector3d&
 struct KeyBinding {
   DoubleBindingParameters before, after;
 };
-std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, bool twice);
+// With single or smooth binding, secondary = primary.
+std::vector<KeyBinding> bind_keys(std::span<const BoneRows> bones, std::span<const Eigen::Vector3d> x, BindingKind kind);
 
 // Linear interpolation of binding parameters (Alg 5.2 Step 2, Alg 5.4 Steps 1, 4), exact at u = 0, 1.
 MM_VERTEX_INLINE BindingParameters lerp(const BindingParameters& a, const BindingParameters& b, double u) {

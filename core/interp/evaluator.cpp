@@ -35,17 +35,19 @@ std::pair<Params, Params> bind_ends(const BoneRows& b0, const BoneRows& b1, cons
                                     BindingKind kind) {
   const BoneRows bones[2] = {b0, b1};
   const Eigen::Vector3d x[2] = {x0, x1};
-  const auto keys = bind_keys(bones, x, kind == BindingKind::kDouble);
+  const auto keys = bind_keys(bones, x, kind);
   return {keys[0].after, keys[1].before};
 }
 
-MM_VERTEX_INLINE Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, bool twice) {
-  if (!twice) return place_single(bone, read_record(r, f));
+MM_VERTEX_INLINE Eigen::Vector3d place(const BoneRows& bone, const double* r, double f, BindingKind kind) {
+  if (kind == BindingKind::kSingle) return place_single(bone, read_record(r, f));
+  if (kind == BindingKind::kSmooth) return place_smooth(bone, read_record(r, f));
   return place_double(bone, Params{read_record(r, f), read_record(r + 8, f)});
 }
 
-inline Eigen::Vector3d place(const BoneRows& bone, const Params& p, bool twice, bool earlier = false) {
-  return twice ? place_double(bone, p, earlier) : place_single(bone, p.primary, nullptr, earlier);
+inline Eigen::Vector3d place(const BoneRows& bone, const Params& p, BindingKind kind, bool earlier = false) {
+  if (kind == BindingKind::kSmooth) return place_smooth(bone, p.primary);
+  return kind == BindingKind::kDouble ? place_double(bone, p, earlier) : place_single(bone, p.primary, nullptr, earlier);
 }
 
 // The parameters of a keyed vertex at frame f, and whether placement must take the segment ending at
@@ -132,17 +134,8 @@ void FrameEvaluator::set_pose_rows() {
   bones_.resize(bones);
   size_t offset = 0;
   for (size_t b = 0; b < bones; ++b) {
-    const BonePose& pose = pose_.bones[b];
-    const size_t m = pose.frames.size();
-    for (size_t j = 0; j < m; ++j) {
-      SegmentRow& row = rows_[offset + j];
-      row.origin = pose.points[j];
-      row.frame = pose.frames[j];
-      row.start = pose.cumulative[j];
-      row.length = pose.cumulative[j + 1] - pose.cumulative[j];
-    }
-    bones_[b] = BoneRows{rows_.data() + offset, static_cast<int>(m), pose.length(), partition_[b].data()};
-    offset += m;
+    bones_[b] = bone_rows(pose_.bones[b], partition_[b], rows_.data() + offset);
+    offset += pose_.bones[b].frames.size();
   }
 }
 
@@ -268,10 +261,6 @@ void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& 
     }
   }
   const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
-  const bool twice = settings_.binding == BindingKind::kDouble;
-  SkeletonPose pose;
-  std::vector<std::vector<SegmentRow>> store(morph_.bone_count());
-  std::vector<BoneRows> rows(morph_.bone_count());
   for (auto& [v, list] : by_vertex) {
     std::sort(list.begin(), list.end(), [](const VertexKeyframe* a, const VertexKeyframe* b) { return a->frame < b->frame; });
     KeyedVertex kv;
@@ -298,7 +287,7 @@ void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& 
       auto bind = [&](int bone) {
         std::vector<BoneRows> bones;
         for (size_t i = 0; i < keys; ++i) bones.push_back(rows[i][bone]);
-        return bind_keys(bones, kv.positions, twice);
+        return bind_keys(bones, kv.positions, settings_.binding);
       };
       kv.home_keys = bind(home_bone_[v]);
       if (blend_.partner[v] >= 0) kv.partner_keys = bind(blend_.partner[v]);
@@ -338,7 +327,6 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
   pool_->run([&](int part) { evaluate_range(split_[part], split_[part + 1], out); });
   if (keyed_.empty()) return;
   const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
-  const bool twice = settings_.binding == BindingKind::kDouble;
   for (const auto& kv : keyed_) {
     const int v = kv.vertex;
     const double fh = frames_[home_bone_[v]];
@@ -349,11 +337,11 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
     }
     bool earlier = false;
     const Params home = keyed_params(kv.times, kv.home_keys, fh, earlier);
-    Eigen::Vector3d x = place(bones_[home_bone_[v]], home, twice, earlier);
+    Eigen::Vector3d x = place(bones_[home_bone_[v]], home, settings_.binding, earlier);
     if (!kv.partner_keys.empty()) {
       const int pb = blend_.partner[v];
       const Params partner = keyed_params(kv.times, kv.partner_keys, frames_[pb], earlier);
-      const Eigen::Vector3d xp = place(bones_[pb], partner, twice, earlier);
+      const Eigen::Vector3d xp = place(bones_[pb], partner, settings_.binding, earlier);
       const double wb = blend_.weight(v, fh);
       x = wb * x + (1.0 - wb) * xp;
     }
@@ -370,13 +358,13 @@ void FrameEvaluator::evaluate_range(size_t begin, size_t end, std::span<Eigen::V
     }
     return;
   }
-  const bool twice = settings_.binding == BindingKind::kDouble;
+  const BindingKind kind = settings_.binding;
   const int* bone = home_bone_.data();
   const double* rec = home_.data();
   const size_t stride = static_cast<size_t>(stride_);
   for (size_t v = begin; v < end; ++v) {
     const int b = bone[v];
-    out[v] = place(bones_[b], rec + v * stride, frames_[b], twice);
+    out[v] = place(bones_[b], rec + v * stride, frames_[b], kind);
   }
   const auto first = std::lower_bound(partner_vertex_.begin(), partner_vertex_.end(), static_cast<int>(begin));
   const size_t pstride = 2 + stride;
@@ -387,7 +375,7 @@ void FrameEvaluator::evaluate_range(size_t begin, size_t end, std::span<Eigen::V
     const int b = partner_bone_[k];
     const double fh = frames_[bone[v]];
     const double w = 0.5 + 0.5 * ((1.0 - fh) * r[0] + fh * r[1]);
-    const Eigen::Vector3d xp = place(bones_[b], r + 2, frames_[b], twice);
+    const Eigen::Vector3d xp = place(bones_[b], r + 2, frames_[b], kind);
     out[v] = w * out[v] + (1.0 - w) * xp;
   }
 }

@@ -71,8 +71,10 @@ InterpolationSettings settings_with_overrides(InterpolationSettings s, const std
     s.binding = BindingKind::kSingle;
   } else if (binding == "double") {
     s.binding = BindingKind::kDouble;
+  } else if (binding == "smooth") {
+    s.binding = BindingKind::kSmooth;
   } else if (!binding.empty()) {
-    throw Error(cat("unknown --binding `", binding, "`; use single or double"));
+    throw Error(cat("unknown --binding `", binding, "`; use single, double (thesis 5.4.2, 5.4.3) or smooth"));
   }
   if (blend == "topology") {
     s.blend = BlendMode::kTopology;

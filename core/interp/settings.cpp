@@ -12,7 +12,14 @@ namespace mm {
 using nlohmann::json;
 
 const char* method_name(InterpolationMethod m) { return m == InterpolationMethod::kSkeleton ? "skeleton" : "linear"; }
-const char* binding_name(BindingKind b) { return b == BindingKind::kSingle ? "single" : "double"; }
+const char* binding_name(BindingKind b) {
+  switch (b) {
+    case BindingKind::kSingle: return "single";
+    case BindingKind::kDouble: return "double";
+    case BindingKind::kSmooth: return "smooth";
+  }
+  return "double";
+}
 const char* blend_name(BlendMode b) {
   switch (b) {
     case BlendMode::kNone: return "none";
@@ -117,7 +124,7 @@ InterpolationSettings interpolation_settings_from_json(const json& section, cons
   if (auto v = r.optional("method"))
     s.method = choose<InterpolationMethod>(*v, {{"skeleton", InterpolationMethod::kSkeleton}, {"linear", InterpolationMethod::kLinear}});
   if (auto v = r.optional("binding"))
-    s.binding = choose<BindingKind>(*v, {{"single", BindingKind::kSingle}, {"double", BindingKind::kDouble}});
+    s.binding = choose<BindingKind>(*v, {{"single", BindingKind::kSingle}, {"double", BindingKind::kDouble}, {"smooth", BindingKind::kSmooth}});
   if (auto v = r.optional("blend"))
     s.blend = choose<BlendMode>(*v, {{"topology", BlendMode::kTopology}, {"distance", BlendMode::kDistance}, {"none", BlendMode::kNone}});
   if (auto v = r.optional("blend_hops")) {

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/interp/binding.h"
 #include "core/skeleton/curves.h"
 #include "core/skeleton/spec.h"
 
@@ -30,7 +31,6 @@ namespace mm {
 struct Project;
 
 enum class InterpolationMethod { kSkeleton, kLinear };
-enum class BindingKind { kSingle, kDouble };
 enum class BlendMode { kNone, kTopology, kDistance };
 
 // A time warp f(t) (thesis 5.5: q(t) = p(f(t))) from [0, 1] onto [0, 1] with f(0) = 0, f(1) = 1.

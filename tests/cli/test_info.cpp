@@ -186,6 +186,27 @@ TEST(CliMorph, FailureWritesNothing) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.err, HasSubstr("unknown --method `warp`"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+  const auto binding = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --binding triple --out " +
+                                 test::quoted(dir));
+  EXPECT_EQ(binding.exit_code, 1);
+  EXPECT_THAT(binding.err, HasSubstr("unknown --binding `triple`; use single, double (thesis 5.4.2, 5.4.3) or smooth"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+// --binding smooth (ours) is taken and reported; T-U's frames flip fewer triangles than with the
+// project's double binding.
+TEST(CliMorph, SmoothBinding) {
+  std::map<std::string, int> flips;
+  for (const char* binding : {"double", "smooth"}) {
+    const auto dir = test::scratch_dir(std::string("cli-morph-binding-") + binding);
+    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 11 --binding " +
+                             binding + " --out " + test::quoted(dir));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto report = json::parse(test::read_text(dir / "report.json"));
+    EXPECT_EQ(report["interpolation"]["binding"], binding);
+    for (const auto& f : report["interpolation"]["frames"]) flips[binding] += f["normal_flips"].get<int>();
+  }
+  EXPECT_LT(flips["smooth"], flips["double"]);
 }
 
 TEST(CliCorrespond, LayoutsOfEveryPair) {

@@ -187,8 +187,14 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   wait_for_frame(d, InterpolationMethod::kSkeleton);
   EXPECT_EQ(v.evaluated_settings()->blend, BlendMode::kNone);
 
-  // Undo three times: the project's settings as they were, and the frame with them.
-  for (int i = 0; i < 3; ++i) d.key('Z', Modifiers{.ctrl = true});
+  // Smooth binding (ours): the frame changes with it.
+  d.click_widget("frame/method/smooth");
+  EXPECT_EQ(interpolation_settings(d.doc().project()).binding, BindingKind::kSmooth);
+  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  EXPECT_EQ(v.evaluated_settings()->binding, BindingKind::kSmooth);
+
+  // Undo four times: the project's settings as they were, and the frame with them.
+  for (int i = 0; i < 4; ++i) d.key('Z', Modifiers{.ctrl = true});
   d.frames(2);
   const InterpolationSettings s = interpolation_settings(d.doc().project());
   EXPECT_EQ(s, before);

@@ -1,5 +1,5 @@
 // Benchmarks of frame evaluation (issue 7): the skeleton-guided morph of a tube into a bent tube
-// (double binding, distance blending) on meta-meshes of about 10 k, 100 k and 1 M vertices, on one
+// (double binding, distance blending; smooth binding at 1 M) on meta-meshes of about 10 k, 100 k and 1 M vertices, on one
 // and two threads, with the bytes each frame reads and writes, beside a memory-copy benchmark of the
 // same run for the machine's bandwidth. Figures in docs/performance.md.
 #include <benchmark/benchmark.h>
@@ -27,10 +27,9 @@ const test::SameConnectivityMorph& morph_of(int vertices) {
   return *slot;
 }
 
-void BM_FrameEvaluation(benchmark::State& state) {
+void run_frames(benchmark::State& state, const InterpolationSettings& settings) {
   const auto& morph = morph_of(static_cast<int>(state.range(0)));
   const int threads = static_cast<int>(state.range(1));
-  InterpolationSettings settings;  // skeleton-guided, double binding, distance blending
   FrameEvaluator evaluator = morph.evaluator(settings, {}, threads);
   std::vector<Eigen::Vector3d> out(evaluator.n_vertices());
   double t = 0.1;
@@ -44,8 +43,24 @@ void BM_FrameEvaluation(benchmark::State& state) {
   state.counters["MB_per_frame"] = bytes / 1e6;
   state.counters["bytes_per_second"] = benchmark::Counter(bytes, benchmark::Counter::kIsIterationInvariantRate);
 }
+
+void BM_FrameEvaluation(benchmark::State& state) {
+  run_frames(state, InterpolationSettings{});  // skeleton-guided, double binding, distance blending
+}
 BENCHMARK(BM_FrameEvaluation)
     ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgNames({"vertices", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Smooth binding (ours): one placement per bone with a quaternion blend instead of two.
+void BM_FrameEvaluationSmooth(benchmark::State& state) {
+  InterpolationSettings settings;
+  settings.binding = BindingKind::kSmooth;
+  run_frames(state, settings);
+}
+BENCHMARK(BM_FrameEvaluationSmooth)
+    ->ArgsProduct({{1000000}, {1, 2}})
     ->ArgNames({"vertices", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

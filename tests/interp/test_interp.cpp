@@ -35,7 +35,7 @@ std::vector<InterpolationSettings> every_setting() {
   InterpolationSettings linear;
   linear.method = InterpolationMethod::kLinear;
   all.push_back(linear);
-  for (auto binding : {BindingKind::kSingle, BindingKind::kDouble})
+  for (auto binding : {BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth})
     for (auto blend : {BlendMode::kNone, BlendMode::kTopology, BlendMode::kDistance}) {
       InterpolationSettings s;
       s.binding = binding;
@@ -99,8 +99,40 @@ TEST(Binding, PlacementInvertsBindingOnEveryFrame) {
       const Vector3d x = pose.bones[top].points[i % pose.bones[top].points.size()] + 0.4 * Vector3d(g(rng), g(rng), g(rng));
       EXPECT_NEAR((place_single(bone, bind_single(bone, x)) - x).norm(), 0, 1e-12);
       EXPECT_NEAR((place_double(bone, bind_double(bone, x)) - x).norm(), 0, 1e-12);
+      EXPECT_NEAR((place_smooth(bone, bind_smooth(bone, x)) - x).norm(), 0, 1e-12);
     }
   }
+}
+
+// Smooth binding's frame field turns continuously along the bone: the placement of fixed local
+// coordinates moves by no more than the ratio step times a bound, across joints too (single
+// binding's jumps there by the bend angle), and is the segment's own frame at its middle.
+TEST(Binding, SmoothFramesAreContinuousAcrossJoints) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const auto morph = m.morph();
+  SkeletonPose pose;
+  std::vector<SegmentRow> rows;
+  morph.pose(1.0, pose);
+  const int top = m.bone("top");
+  const BoneRows bone = bone_rows(pose.bones[top], m.skeleton.bones[top].ratios, rows);
+  ASSERT_GE(bone.count, 3);
+  const Vector3d local(0.05, 0.3, -0.2);
+  double smooth_jump = 0, single_jump = 0;
+  const double step = 1e-6;
+  for (int j = 1; j < bone.count; ++j) {
+    const double joint = bone.rows[j].start / bone.length;
+    auto at = [&](double r, bool smooth) {
+      const BindingParameters p{r, local};
+      return smooth ? place_smooth(bone, p) : place_single(bone, p);
+    };
+    smooth_jump = std::max(smooth_jump, (at(joint + step, true) - at(joint - step, true)).norm());
+    single_jump = std::max(single_jump, (at(joint + step, false) - at(joint - step, false)).norm());
+    const SegmentLocation middle{j, 0.5 * bone.rows[j].length, 0.5};
+    EXPECT_LT((smooth_frame(bone, middle) - bone.rows[j].frame).norm(), 1e-12);
+  }
+  // Within a few steps of bone length (the field turns by at most a bend angle over half a segment).
+  EXPECT_LT(smooth_jump, 1e-4);
+  EXPECT_GT(single_jump, 1e-2);
 }
 
 // Fig 5.11: a mesh morphed into a copy of itself turned by 75 degrees about the vertical axis. The
@@ -267,6 +299,19 @@ TEST(FrameEvaluator, DoubleBindingRemovesTheFoldOverOfSingleBinding) {
     pd = b;
   }
   EXPECT_LT(4 * flips_double, flips_single);
+  // Smooth binding: no fold either, and no more flips than double binding.
+  InterpolationSettings smooth = twice;
+  smooth.binding = BindingKind::kSmooth;
+  auto sm = m.evaluator(smooth);
+  EXPECT_EQ(inverted_at(sm, m.mesh, 0.5, 50), 0);
+  int flips_smooth = 0;
+  Positions pm = m.mesh.source_position;
+  for (int i = 1; i <= 100; ++i) {
+    const auto c = evaluate(sm, i / 100.0);
+    flips_smooth += meter.measure(c, i / 100.0, pm).normal_flips;
+    pm = c;
+  }
+  EXPECT_LE(flips_smooth, flips_double);
   // Without sliding, the bone follows the bend closely enough that no vertex crosses a joint: no
   // fold with either binding.
   const auto plain = test::bent_tube(0.2, M_PI / 2);
@@ -392,6 +437,9 @@ TEST(InterpolationSettings, RoundTripAndErrors) {
   s.translation = CurveKind::kSpline;
   s.time_warp = {0, 0, {{0, 0}, {0.3, 0.5}, {1, 1}}};
   s.component_time_warps.push_back({BoneRef{{"a"}, {"b"}}, TimeWarp{0.5, 0, {}}});
+  EXPECT_EQ(interpolation_settings_from_json(interpolation_settings_to_json(s), "x"), s);
+  s.binding = BindingKind::kSmooth;
+  EXPECT_EQ(interpolation_settings_to_json(s)["binding"], "smooth");
   EXPECT_EQ(interpolation_settings_from_json(interpolation_settings_to_json(s), "x"), s);
   EXPECT_TRUE(interpolation_settings_to_json({}).is_null());
   auto error = [](const char* text) {

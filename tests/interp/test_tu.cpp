@@ -60,7 +60,7 @@ TU& tu() {
 }
 
 TEST(TU, EndFramesAreTheTAndTheU) {
-  for (auto binding : {BindingKind::kSingle, BindingKind::kDouble}) {
+  for (auto binding : {BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth}) {
     InterpolationSettings s;
     s.binding = binding;
     auto ev = tu().evaluator(s);
@@ -103,6 +103,36 @@ TEST(TU, DoubleBindingFoldsLessThanSingle) {
   const double folded_single = tu().inverted_share(s, 0.5, 50), folded_double = tu().inverted_share(d, 0.5, 50);
   EXPECT_GT(folded_single, 0.01);
   EXPECT_LT(folded_double, 0.7 * folded_single);
+}
+
+// Smooth binding (binding.h) on T-U with the project's blending: fewer triangles flip between
+// frames than with double binding, and no edge is stretched as far beyond the blend of its end
+// lengths (measured over 10 steps: 650 flips against 1025; greatest deviation 10.0 against 17.2).
+TEST(TU, SmoothBindingFlipsAndStretchesLessThanDouble) {
+  InterpolationSettings twice, smooth;
+  twice.binding = BindingKind::kDouble;
+  smooth.binding = BindingKind::kSmooth;
+  auto d = tu().evaluator(twice), s = tu().evaluator(smooth);
+  const auto& meta = tu().meta;
+  QualityMeter meter(meta.mesh, meta.source_position, meta.target_position);
+  int flips_double = 0, flips_smooth = 0;
+  double max_double = 0, max_smooth = 0;
+  Positions pd = meta.source_position, ps = pd, out(meta.n_vertices());
+  for (int i = 1; i <= 10; ++i) {
+    const double f = i / 10.0;
+    d.evaluate(f, out);
+    const FrameQuality qd = meter.measure(out, f, pd);
+    pd = out;
+    s.evaluate(f, out);
+    const FrameQuality qs = meter.measure(out, f, ps);
+    ps = out;
+    flips_double += qd.normal_flips;
+    flips_smooth += qs.normal_flips;
+    max_double = std::max(max_double, qd.max_edge_deviation);
+    max_smooth = std::max(max_smooth, qs.max_edge_deviation);
+  }
+  EXPECT_LT(flips_smooth, 0.7 * flips_double);
+  EXPECT_LT(max_smooth, 0.7 * max_double);
 }
 
 // 5.4.4 on T-U, whose only boundaries are those of central-T shrinking away between the arms: within
