@@ -1,6 +1,6 @@
 // The frame view (thesis 6.1, Fig 6.3): the morph at time t, played or scrubbed on a timeline with
-// the keyframes marked, by the project's interpolation method (linear, or skeleton-guided with single
-// or double binding, with or without blending), the meta-skeleton's bones over or instead of the
+// the keyframes marked, by the project's interpolation method (linear, or skeleton-guided with single,
+// double or smooth binding, with or without blending), the meta-skeleton's bones over or instead of the
 // mesh, quality plots over t, and the export of the morph (OBJ sequence, glb, PNG frames).
 //
 // Everything heavy runs on the worker: the meta-mesh (compute_morph) of a snapshot of the document,

@@ -56,7 +56,9 @@ struct ComponentTimeWarp {
 
 struct InterpolationSettings {
   InterpolationMethod method = InterpolationMethod::kSkeleton;
-  BindingKind binding = BindingKind::kDouble;
+  // Smooth binding by default (ours; binding.h): on T-U it folds and stretches less than the
+  // thesis's double binding, and on single-segment bones it is the same as single binding.
+  BindingKind binding = BindingKind::kSmooth;
   BlendMode blend = BlendMode::kDistance;
   int blend_hops = 3;
   double blend_distance = 0.25;

@@ -129,9 +129,9 @@ TEST(CliMorph, WritesFramesAndReport) {
   EXPECT_EQ(report["components"]["null"], 1);
   for (const char* stage : {"load", "global", "local", "patches", "param", "merge", "frames"})
     EXPECT_TRUE(report["timings_ms"].contains(stage)) << stage;
-  // The project's settings (none: skeleton-guided, double binding), each frame measured.
+  // The project's settings (none: skeleton-guided, smooth binding), each frame measured.
   EXPECT_EQ(report["method"], "skeleton");
-  EXPECT_EQ(report["interpolation"]["binding"], "double");
+  EXPECT_EQ(report["interpolation"]["binding"], "smooth");
   ASSERT_EQ(report["interpolation"]["frames"].size(), 3u);
   for (const auto& f : report["interpolation"]["frames"]) {
     EXPECT_GT(f["volume"].get<double>(), 0);
@@ -193,8 +193,8 @@ TEST(CliMorph, FailureWritesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
-// --binding smooth (ours) is taken and reported; T-U's frames flip fewer triangles than with the
-// project's double binding.
+// --binding double and smooth are taken and reported; T-U's frames flip fewer triangles with smooth
+// binding (the default) than with double binding.
 TEST(CliMorph, SmoothBinding) {
   std::map<std::string, int> flips;
   for (const char* binding : {"double", "smooth"}) {

@@ -161,7 +161,7 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   wait_for_frame(d, InterpolationMethod::kSkeleton);
   const std::vector<Eigen::Vector3d> skeleton = v.shown_positions();
   const InterpolationSettings before = interpolation_settings(d.doc().project());
-  ASSERT_EQ(before.binding, BindingKind::kDouble);
+  ASSERT_EQ(before.binding, BindingKind::kSmooth);
   ASSERT_NE(before.blend, BlendMode::kNone);
   const size_t commands = d.app().command_log().size();
 
@@ -187,11 +187,11 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   wait_for_frame(d, InterpolationMethod::kSkeleton);
   EXPECT_EQ(v.evaluated_settings()->blend, BlendMode::kNone);
 
-  // Smooth binding (ours): the frame changes with it.
-  d.click_widget("frame/method/smooth");
-  EXPECT_EQ(interpolation_settings(d.doc().project()).binding, BindingKind::kSmooth);
+  // Double binding (the thesis's): the frame is evaluated with it.
+  d.click_widget("frame/method/double");
+  EXPECT_EQ(interpolation_settings(d.doc().project()).binding, BindingKind::kDouble);
   wait_for_frame(d, InterpolationMethod::kSkeleton);
-  EXPECT_EQ(v.evaluated_settings()->binding, BindingKind::kSmooth);
+  EXPECT_EQ(v.evaluated_settings()->binding, BindingKind::kDouble);
 
   // Undo four times: the project's settings as they were, and the frame with them.
   for (int i = 0; i < 4; ++i) d.key('Z', Modifiers{.ctrl = true});

@@ -45,7 +45,9 @@ void run_frames(benchmark::State& state, const InterpolationSettings& settings) 
 }
 
 void BM_FrameEvaluation(benchmark::State& state) {
-  run_frames(state, InterpolationSettings{});  // skeleton-guided, double binding, distance blending
+  InterpolationSettings settings;  // skeleton-guided, distance blending
+  settings.binding = BindingKind::kDouble;
+  run_frames(state, settings);
 }
 BENCHMARK(BM_FrameEvaluation)
     ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
