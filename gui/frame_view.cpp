@@ -883,7 +883,7 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     const bool c_linear = c.method == InterpolationMethod::kLinear;
     ImGui::SameLine();
     const char* labels[] = {"linear", "single binding", "double binding", "smooth binding"};
-    const BindingKind kinds[] = {BindingKind::kDouble, BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth};
+    const BindingKind kinds[] = {BindingKind::kDouble /* unused: linear */, BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth};
     int choice = c_linear ? 0 : c.binding == BindingKind::kSingle ? 1 : c.binding == BindingKind::kDouble ? 2 : 3;
     ImGui::SetNextItemWidth(-1);
     if (ImGui::Combo("##compare-method", &choice, labels, 4))

@@ -156,6 +156,7 @@ MM_VERTEX_INLINE Eigen::Vector3d place_double(const BoneRows& bone, const Double
 // the other segment's frame there: the vertex swings by the bend angle), and the two end bindings
 // mean the same thing at every frame. The same weights as Alg 5.4 Step 8, applied to the frames
 // rather than to two placements.
+
 // The neighbour segment whose frame the field turns towards at `at`, and its weight (-1 and 0 where
 // the field is the segment's own frame).
 MM_VERTEX_INLINE void smooth_neighbour(const BoneRows& bone, const SegmentLocation& at, int& other, double& w) {

@@ -10,7 +10,7 @@
 //
 // Methods:
 //   linear    v(f) = (1 - f) v_s + f v_t, f the frame of the vertex's home component.
-//   skeleton  single or double binding of every vertex to its home meta-bone (binding.h), blended
+//   skeleton  single, double or smooth binding of every vertex to its home meta-bone (binding.h), blended
 //             near component boundaries with the partner meta-bone (blending.h); vertex keyframes
 //             add binding keys at their frames, converted with the skeleton pose there (5.5).
 //             With `fit_twist`, each meta-bone's frames at frame 1 are first rolled about the bone
@@ -87,7 +87,7 @@ class FrameEvaluator {
   std::vector<std::string> warnings_;
   std::vector<Eigen::Vector3d> source_, target_;
   std::vector<int> home_bone_;           // per vertex
-  int stride_ = 0;                       // doubles per vertex binding record: 8 single, 16 double
+  int stride_ = 0;                       // doubles per vertex binding record: 8 single or smooth, 16 double
   std::vector<double> home_;             // per vertex: ratio0, ratio1, local0[3], local1[3] (then secondary)
   std::vector<int> partner_vertex_, partner_bone_;  // blended vertices, ascending vertex
   std::vector<double> partner_;          // per blended vertex: u0, u1, then a binding record
