@@ -700,26 +700,16 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     }
     gizmo_ = 0;
   }
+  if (ImGui::IsItemActive() && gizmo_ >= 1 && gizmo_ <= 3) update_gizmo_preview(vp);
   if (ImGui::IsItemDeactivated() && gizmo_) {
-    glm::dvec3 world, along;
-    glm::dvec2 c;
-    if (gizmo_to_ != gizmo_from_ && gizmo_centre(world, c, along)) {
-      const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(world, 1);
-      const double depth = clip.z / clip.w * 0.5 + 0.5;
-      const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
-      if (gizmo_ == 1) {
-        const glm::dvec2 u = gizmo_from_ - c, v = gizmo_to_ - c;
-        // Screen y runs down: a positive angle here turns clockwise as seen, about the axis to the eye.
-        const double angle = -std::atan2(u.x * v.y - u.y * v.x, glm::dot(u, v));
-        const Eigen::Vector3d axis = to_eigen(glm::normalize(camera_.eye() - world));
-        key_bone(ctx, bone_, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
-      } else if (gizmo_ == 2) {
-        key_bone(ctx, bone_, Eigen::Quaterniond::Identity(), to_eigen(offset));
-      } else {
-        key_bone(ctx, bone_, Eigen::Quaterniond::Identity(), to_eigen(along * glm::dot(offset, along)));
-      }
+    try {
+      if (auto key = gizmo_keyframe(vp)) ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(*key))));
+    } catch (const Error& e) {
+      ctx.error(cat("Keyframe: ", e.what()));
     }
     gizmo_ = 0;
+    gizmo_preview_.clear();
+    preview_to_ = glm::dvec2(-1e30);
   }
   if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
     drag_camera(camera_, button_, last_, local, vp);
@@ -729,6 +719,7 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   if (in.hovered && io.MouseWheel != 0) camera_.zoom(io.MouseWheel);
 
   if (panel_ == FramePanel::kKeyframes) {
+    draw_gizmo_preview(ctx);
     draw_gizmo(ctx);
     draw_vertex_handle(ctx);
   }
@@ -1151,6 +1142,76 @@ void numeric3(FrameContext& ctx, const char* id, std::array<double, 3>& v, const
 }
 
 }  // namespace
+
+std::optional<BoneKeyframe> FrameView::gizmo_keyframe(const glm::dvec2& vp) const {
+  const SkeletonMorph* m = morph();
+  const std::optional<double> f = bone_frame(bone_);
+  glm::dvec3 world, along;
+  glm::dvec2 c;
+  if (!m || !f || gizmo_ < 1 || gizmo_ > 3 || gizmo_to_ == gizmo_from_ || !gizmo_centre(world, c, along)) return std::nullopt;
+  const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(world, 1);
+  const double depth = clip.z / clip.w * 0.5 + 0.5;
+  const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
+  BoneKeyframe key = m->pose_key(bone_, *f);
+  if (gizmo_ == 1) {
+    const glm::dvec2 u = gizmo_from_ - c, v = gizmo_to_ - c;
+    // Screen y runs down: a positive angle here turns clockwise as seen, about the axis to the eye.
+    const double angle = -std::atan2(u.x * v.y - u.y * v.x, glm::dot(u, v));
+    const Eigen::Vector3d axis = to_eigen(glm::normalize(camera_.eye() - world));
+    if (std::abs(angle) > 1e-12) key.rotation = m->rotate_key(bone_, *f, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis))).rotation;
+  } else {
+    const glm::dvec3 move = gizmo_ == 2 ? offset : along * glm::dot(offset, along);
+    if (glm::length(move) > 0) key.translation = m->move_key(bone_, *f, to_eigen(move)).translation;
+  }
+  return key;
+}
+
+void FrameView::update_gizmo_preview(const glm::dvec2& vp) {
+  if (gizmo_to_ == preview_to_) return;
+  preview_to_ = gizmo_to_;
+  gizmo_preview_.clear();
+  const SkeletonMorph* m = morph();
+  if (!m) return;
+  try {
+    const std::optional<BoneKeyframe> key = gizmo_keyframe(vp);
+    if (!key) return;
+    // The project's keyframes with this one set (as SetBoneKeyframeCommand would), posed now.
+    KeyframeSpec keys = keyframes_;
+    if (auto i = find_bone_keyframe(keys, key->bone, key->frame))
+      keys.bones[*i] = *key;
+    else
+      keys.bones.push_back(*key);
+    const SkeletonMorph preview = m->with_keyframes(keys);
+    std::vector<double> frames;
+    mm::bone_frames(preview, tracks_[0].eval->settings, playback_.t, frames);
+    SkeletonPose pose;
+    preview.pose(frames, pose);
+    for (const auto& b : pose.bones) gizmo_preview_.push_back(b.points);
+  } catch (const Error&) {
+    gizmo_preview_.clear();  // the release reports it
+  }
+}
+
+void FrameView::draw_gizmo_preview(FrameContext& ctx) {
+  if (gizmo_preview_.empty()) return;
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const glm::dvec2 vp(std::max(viewport_.size().x, 1.0f), std::max(viewport_.size().y, 1.0f));
+  const ImVec2 o(viewport_.min.x, viewport_.min.y);
+  for (const auto& bone : gizmo_preview_) {
+    std::optional<ImVec2> last;
+    for (const auto& p : bone) {
+      const auto s = camera_.project(to_glm(p), vp);
+      if (!s) {
+        last.reset();
+        continue;
+      }
+      const ImVec2 at(o.x + static_cast<float>(s->x), o.y + static_cast<float>(s->y));
+      if (last) draw->AddLine(*last, at, IM_COL32(255, 230, 120, 230), 2.5f * ctx.ui_scale);
+      draw->AddCircleFilled(at, 3.0f * ctx.ui_scale, IM_COL32(255, 230, 120, 230));
+      last = at;
+    }
+  }
+}
 
 void FrameView::key_bone(FrameContext& ctx, int bone, const Eigen::Quaterniond& turn, const Eigen::Vector3d& move) {
   const SkeletonMorph* m = morph();

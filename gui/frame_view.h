@@ -121,6 +121,9 @@ class FrameView {
   int selected_bone() const { return bone_; }
   void select_bone(int bone);
   int selected_vertex() const { return vertex_; }
+  // While a gizmo drag is under way: the meta-skeleton as its keyframe would pose it (per meta-bone,
+  // the skeletal vertices), drawn over the view; empty otherwise.
+  const std::vector<std::vector<Eigen::Vector3d>>& gizmo_preview() const { return gizmo_preview_; }
   void select_vertex(int meta_vertex);
   // The frame of meta-bone `bone` at the current time (the whole-morph warp, then the bone's own).
   std::optional<double> bone_frame(int bone) const;
@@ -168,6 +171,12 @@ class FrameView {
   // The selected vertex's handle (its viewport position) while it can be keyed by dragging: it
   // coincides with an original vertex and its meta-bone is at an intermediate frame.
   bool vertex_handle(glm::dvec2& screen) const;
+  // The bone keyframe the gizmo drag under way would set (none before the mouse moves); throws
+  // mm::Error as SkeletonMorph's keyframe helpers do.
+  std::optional<BoneKeyframe> gizmo_keyframe(const glm::dvec2& viewport) const;
+  // The meta-skeleton posed with that keyframe, drawn over the view while the drag lasts.
+  void update_gizmo_preview(const glm::dvec2& viewport);
+  void draw_gizmo_preview(FrameContext& ctx);
   void draw_vertex_handle(FrameContext& ctx);
   void pick(const glm::dvec2& local);
   // A keyframe of `bone` at its frame now: its parameters as they are, turned by the world rotation
@@ -232,6 +241,8 @@ class FrameView {
   // 3 the arrow (move along the bone); the drag's start and current mouse position in the viewport.
   int gizmo_ = 0;  // the dragged handle: 1 ring, 2 centre, 3 arrow (the bone gizmo), 4 the selected vertex
   glm::dvec2 gizmo_from_{0}, gizmo_to_{0};
+  glm::dvec2 preview_to_{-1e30};                         // gizmo_to_ of gizmo_preview_
+  std::vector<std::vector<Eigen::Vector3d>> gizmo_preview_;  // per meta-bone: skeletal vertices
   // Time warp being edited (committed as one command when no widget of it is active).
   int warp_target_ = -1;
   TimeWarp warp_edit_;

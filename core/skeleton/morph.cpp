@@ -182,6 +182,10 @@ SkeletonMorph SkeletonMorph::with_end_rolls(std::vector<double> end_rolls) const
   return SkeletonMorph(skeleton_, keyframes_, options_, std::move(end_rolls));
 }
 
+SkeletonMorph SkeletonMorph::with_keyframes(const KeyframeSpec& keyframes) const {
+  return SkeletonMorph(skeleton_, keyframes, options_, end_rolls_);
+}
+
 SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options,
                              std::vector<double> end_rolls)
     : skeleton_(std::move(skeleton)), keyframes_(keyframes), options_(options), end_rolls_(std::move(end_rolls)) {

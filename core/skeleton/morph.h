@@ -84,6 +84,9 @@ class SkeletonMorph {
                 std::vector<double> end_rolls = {});
   // The same morph with other rolls at frame 1 (see parameterize).
   SkeletonMorph with_end_rolls(std::vector<double> end_rolls) const;
+  // The same morph (options, rolls) through other keyframes: the editor's preview of a keyframe
+  // being dragged.
+  SkeletonMorph with_keyframes(const KeyframeSpec& keyframes) const;
   const std::vector<double>& end_rolls() const { return end_rolls_; }
 
   const MetaSkeleton& skeleton() const { return skeleton_; }

@@ -138,11 +138,33 @@ TEST(Keyframes, TheGizmoRingTurnsTheBone) {
   const auto c = v.camera().project({pose.points[0].x(), pose.points[0].y(), pose.points[0].z()}, glm::dvec2(r.size()));
   ASSERT_TRUE(c);
   const glm::dvec2 centre = glm::dvec2(r.min) + *c;
-  d.drag(centre + glm::dvec2(0, -60), centre + glm::dvec2(60, 0), MouseButton::kLeft, 16);
+  // Press on the ring and move a quarter of the way round without releasing: the meta-skeleton is
+  // previewed as the keyframe would pose it (the bone's far end has moved), the project unchanged.
+  const glm::dvec2 from = centre + glm::dvec2(0, -60), to = centre + glm::dvec2(60, 0);
+  d.move(from);
+  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, true));
+  d.frames(1);
+  for (int i = 1; i <= 16; ++i) d.move(from + (to - from) * (i / 16.0));
   d.frames(2);
+  ASSERT_EQ(v.gizmo_preview().size(), v.morph()->bone_count());
+  EXPECT_GT((v.gizmo_preview()[bone].back() - pose.points.back()).norm(), 0.1 * pose.length());
+  EXPECT_LT((v.gizmo_preview()[bone].front() - pose.points.front()).norm(), 1e-9) << "it turns about its first skeletal vertex";
+  EXPECT_TRUE(keyframe_spec(d.doc().project()).bones.empty());
+  d.screenshot("gizmo-preview.png");
+  const std::vector<Eigen::Vector3d> previewed = v.gizmo_preview()[bone];
+  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, false));
+  d.idle();
+  d.frames(2);
+  EXPECT_TRUE(v.gizmo_preview().empty());
   const KeyframeSpec keys = keyframe_spec(d.doc().project());
   ASSERT_EQ(keys.bones.size(), 1u);
   EXPECT_NEAR(keys.bones[0].rotation->angularDistance(*unturned.rotation), M_PI / 2, 0.05);
+  // The keyed pose is the previewed one.
+  wait_for_frame(d);
+  SkeletonPose keyed;
+  v.morph()->pose(0.5, keyed);
+  ASSERT_EQ(keyed.bones[bone].points.size(), previewed.size());
+  for (size_t i = 0; i < previewed.size(); ++i) EXPECT_LT((keyed.bones[bone].points[i] - previewed[i]).norm(), 1e-9) << i;
   d.screenshot("gizmo.png");
 }
 
