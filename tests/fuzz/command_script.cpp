@@ -305,7 +305,7 @@ class Decoder {
     InterpolationSettings st;
     const std::uint8_t a = in_.byte(), b = in_.byte();
     st.method = a & 1 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton;
-    st.binding = a & 2 ? BindingKind::kSingle : BindingKind::kDouble;
+    st.binding = a & 2 ? BindingKind::kSingle : b & 32 ? BindingKind::kSmooth : BindingKind::kDouble;
     st.blend = static_cast<BlendMode>((a >> 2) % 3);
     st.blend_hops = static_cast<int>(b % 8) - 1;
     st.blend_distance = in_.in_range(-0.1, 1.5);
