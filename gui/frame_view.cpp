@@ -302,6 +302,12 @@ void FrameView::sync(FrameContext& ctx) {
   }
   // One frame at a time per track: a newer request would supersede a running one, and during playback
   // no frame would ever finish on a large mesh. The view shows the last finished frame meanwhile.
+  // While a gizmo drag is under way, the mesh as its keyframe would pose it (one preview in flight;
+  // the latest drag position next).
+  if (preview_morph_ && tracks_[0].eval && !tracks_[0].computing && !tracks_[0].in_flight) {
+    request_frame(ctx, 0, preview_morph_);
+    preview_morph_.reset();
+  }
   for (int k = 0; k < (compare_ ? kTracks : 1); ++k) {
     Track& track = tracks_[k];
     if (track.eval && !track.computing && !track.in_flight && (!track.requested_t || *track.requested_t != playback_.t))
@@ -416,22 +422,28 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
       });
 }
 
-void FrameView::request_frame(FrameContext& ctx, int k) {
+void FrameView::request_frame(FrameContext& ctx, int k, std::shared_ptr<const SkeletonMorph> preview) {
   const double t = playback_.t;
   tracks_[k].requested_t = t;
   tracks_[k].in_flight = true;
   ctx.worker->submit(
       k == 0 ? "frame-evaluate" : "frame-compare-evaluate", "Evaluating the frame",
-      [this, k, eval = tracks_[k].eval, t, generation = generation_](Worker::Progress&) -> Worker::Finish {
+      [this, k, eval = tracks_[k].eval, t, preview, generation = generation_](Worker::Progress&) -> Worker::Finish {
         static std::atomic<std::uint64_t> serial{0};
         auto r = std::make_shared<FrameResult>();
         r->serial = ++serial;
         r->t = t;
         r->positions.resize(eval->evaluator->n_vertices());
-        eval->evaluator->evaluate(t, r->positions);
+        eval->evaluator->evaluate(t, r->positions, preview.get());
         r->corners = MeshGpu::corners(eval->meta->stage.result.meta.mesh, r->positions);
         SkeletonPose pose;
-        eval->evaluator->skeleton_pose(t, pose);
+        if (preview) {
+          std::vector<double> frames;
+          eval->evaluator->bone_frames(t, frames);
+          preview->pose(frames, pose);
+        } else {
+          eval->evaluator->skeleton_pose(t, pose);
+        }
         for (const auto& bone : pose.bones) {
           for (size_t i = 0; i + 1 < bone.points.size(); ++i) {
             r->bones.emplace_back(to_glm(bone.points[i]));
@@ -702,14 +714,23 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   }
   if (ImGui::IsItemActive() && gizmo_ >= 1 && gizmo_ <= 3) update_gizmo_preview(vp);
   if (ImGui::IsItemDeactivated() && gizmo_) {
+    bool keyed = false;
     try {
-      if (auto key = gizmo_keyframe(vp)) ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(*key))));
+      if (auto key = gizmo_keyframe(vp)) {
+        ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(*key))));
+        keyed = true;
+      }
     } catch (const Error& e) {
       ctx.error(cat("Keyframe: ", e.what()));
     }
     gizmo_ = 0;
     gizmo_preview_.clear();
     preview_to_ = glm::dvec2(-1e30);
+    preview_morph_.reset();
+    // The frame shown may be a preview: with a keyframe set, the evaluator made for it shows the
+    // frame again; without one, the frame is evaluated again as it was.
+    if (previewed_ && !keyed) tracks_[0].requested_t.reset();
+    previewed_ = false;
   }
   if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
     drag_camera(camera_, button_, last_, local, vp);
@@ -1181,12 +1202,14 @@ void FrameView::update_gizmo_preview(const glm::dvec2& vp) {
       keys.bones[*i] = *key;
     else
       keys.bones.push_back(*key);
-    const SkeletonMorph preview = m->with_keyframes(keys);
+    auto preview = std::make_shared<const SkeletonMorph>(m->with_keyframes(keys));
     std::vector<double> frames;
-    mm::bone_frames(preview, tracks_[0].eval->settings, playback_.t, frames);
+    mm::bone_frames(*preview, tracks_[0].eval->settings, playback_.t, frames);
     SkeletonPose pose;
-    preview.pose(frames, pose);
+    preview->pose(frames, pose);
     for (const auto& b : pose.bones) gizmo_preview_.push_back(b.points);
+    preview_morph_ = std::move(preview);  // the mesh follows on the worker
+    previewed_ = true;
   } catch (const Error&) {
     gizmo_preview_.clear();  // the release reports it
   }

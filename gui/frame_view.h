@@ -154,7 +154,8 @@ class FrameView {
   void sync(FrameContext& ctx);
   void request_meta(FrameContext& ctx, const std::string& key);
   void request_evaluator(FrameContext& ctx, int track);
-  void request_frame(FrameContext& ctx, int track);
+  // `preview`: pose the mesh by that morph instead (FrameEvaluator::evaluate), for a gizmo drag.
+  void request_frame(FrameContext& ctx, int track, std::shared_ptr<const SkeletonMorph> preview = nullptr);
   void render_track(Renderer& renderer, float pixel_scale, int track, const Rect& rect);
   Rect track_rect(int track) const;  // the viewport, or its half when comparing
   void advance(double dt);
@@ -243,6 +244,8 @@ class FrameView {
   glm::dvec2 gizmo_from_{0}, gizmo_to_{0};
   glm::dvec2 preview_to_{-1e30};                         // gizmo_to_ of gizmo_preview_
   std::vector<std::vector<Eigen::Vector3d>> gizmo_preview_;  // per meta-bone: skeletal vertices
+  std::shared_ptr<const SkeletonMorph> preview_morph_;       // the next mesh preview to evaluate
+  bool previewed_ = false;                                   // a preview frame was requested this drag
   // Time warp being edited (committed as one command when no widget of it is active).
   int warp_target_ = -1;
   TimeWarp warp_edit_;

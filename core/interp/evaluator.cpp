@@ -310,7 +310,10 @@ void FrameEvaluator::skeleton_pose(double t, SkeletonPose& out) const {
   morph_.pose(frames, out);
 }
 
-void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
+void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const SkeletonMorph* posed_by) {
+  const SkeletonMorph& morph = posed_by ? *posed_by : morph_;
+  if (morph.bone_count() != morph_.bone_count())
+    throw Error(cat("evaluate: a morph of ", morph.bone_count(), " meta-bones for ", morph_.bone_count()));
   const size_t n = n_vertices();
   if (out.size() != n) throw Error(cat("evaluate: the output holds ", out.size(), " positions for ", n, " vertices"));
   bone_frames(t, frames_);
@@ -319,10 +322,10 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out) {
   if (t <= 0 || t >= 1 || all0 || all1) {
     const bool start = t <= 0 || (all0 && t < 1);
     std::copy(start ? source_.begin() : target_.begin(), start ? source_.end() : target_.end(), out.begin());
-    morph_.pose(start ? 0.0 : 1.0, pose_);
+    morph.pose(start ? 0.0 : 1.0, pose_);
     return;
   }
-  morph_.pose(frames_, pose_);
+  morph.pose(frames_, pose_);
   set_pose_rows();
   pool_->run([&](int part) { evaluate_range(split_[part], split_[part + 1], out); });
   if (keyed_.empty()) return;

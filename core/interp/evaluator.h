@@ -60,7 +60,11 @@ class FrameEvaluator {
   void bone_frames(double t, std::vector<double>& out) const;
 
   // Vertex positions at time t into `out` (n_vertices() entries, by meta-mesh vertex index).
-  void evaluate(double t, std::span<Eigen::Vector3d> out);
+  // `posed_by`, if given, poses the meta-skeleton instead of morph(): a morph of the same
+  // meta-skeleton and end rolls through other bone keyframes (SkeletonMorph::with_keyframes), which
+  // leave the bindings at frames 0 and 1 as they are: the editor's preview of a keyframe being
+  // dragged. (Vertex keyframes keep the bindings made with morph()'s poses at their frames.)
+  void evaluate(double t, std::span<Eigen::Vector3d> out, const SkeletonMorph* posed_by = nullptr);
   // The skeleton pose of the last evaluate() (for drawing the meta-skeleton in the frame view).
   const SkeletonPose& pose() const { return pose_; }
   // The skeleton pose at time t without evaluating the mesh.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <thread>
 
 #include "core/base/error.h"
 #include "core/interp/settings.h"
@@ -150,6 +151,14 @@ TEST(Keyframes, TheGizmoRingTurnsTheBone) {
   EXPECT_GT((v.gizmo_preview()[bone].back() - pose.points.back()).norm(), 0.1 * pose.length());
   EXPECT_LT((v.gizmo_preview()[bone].front() - pose.points.front()).norm(), 1e-9) << "it turns about its first skeletal vertex";
   EXPECT_TRUE(keyframe_spec(d.doc().project()).bones.empty());
+  // The mesh follows on the worker while the button is held.
+  const std::vector<Eigen::Vector3d> unkeyed = v.shown_positions();
+  for (int i = 0; i < 200 && max_distance(v.shown_positions(), unkeyed) < 1e-6; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    d.frames(1);
+  }
+  EXPECT_GT(max_distance(v.shown_positions(), unkeyed), 1e-3) << "the mesh did not follow the drag";
+  const std::vector<Eigen::Vector3d> previewed_mesh = v.shown_positions();
   d.screenshot("gizmo-preview.png");
   const std::vector<Eigen::Vector3d> previewed = v.gizmo_preview()[bone];
   d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, false));
@@ -165,6 +174,7 @@ TEST(Keyframes, TheGizmoRingTurnsTheBone) {
   v.morph()->pose(0.5, keyed);
   ASSERT_EQ(keyed.bones[bone].points.size(), previewed.size());
   for (size_t i = 0; i < previewed.size(); ++i) EXPECT_LT((keyed.bones[bone].points[i] - previewed[i]).norm(), 1e-9) << i;
+  EXPECT_LT(max_distance(v.shown_positions(), previewed_mesh), 1e-9) << "the keyed frame is not the previewed one";
   d.screenshot("gizmo.png");
 }
 

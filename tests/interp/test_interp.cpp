@@ -185,6 +185,27 @@ TEST(FrameEvaluator, SkeletonKeyframeAtHalfIsMetExactly) {
   }
 }
 
+// The editor's preview of a keyframe being dragged: evaluating with the morph through the new
+// keyframe (posed_by) gives the frames of an evaluator made with it, without rebuilding the bindings.
+TEST(FrameEvaluator, PosedByAnotherKeyframeIsTheEvaluatorWithIt) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const int anchor = m.skeleton.traversal.anchor;
+  KeyframeSpec keys;
+  keys.bones.push_back(m.morph().rotate_key(anchor, 0.5, Quaterniond(Eigen::AngleAxisd(0.8, Vector3d::UnitY()))));
+  for (auto s : every_setting()) {
+    if (s.method == InterpolationMethod::kLinear) continue;
+    SCOPED_TRACE(name(s));
+    auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
+    const SkeletonMorph preview = plain.morph().with_keyframes(keys);
+    for (double t : {0.0, 0.3, 0.5, 0.8, 1.0}) {
+      Positions a(plain.n_vertices());
+      plain.evaluate(t, a, &preview);
+      EXPECT_LT(max_distance(a, evaluate(keyed, t)), 1e-9) << t;
+    }
+    EXPECT_GT(max_distance(evaluate(plain, 0.5), evaluate(keyed, 0.5)), 0.1);
+  }
+}
+
 // 5.5: an edited vertex position at frame f becomes binding parameters; the morph meets it there and
 // leaves every other vertex as it was.
 TEST(FrameEvaluator, VertexKeyframeIsMetExactly) {
