@@ -714,12 +714,8 @@ void FrameView::draw_viewport(FrameContext& ctx) {
   }
   if (ImGui::IsItemActive() && gizmo_ >= 1 && gizmo_ <= 3) update_gizmo_preview(vp);
   if (ImGui::IsItemDeactivated() && gizmo_) {
-    bool keyed = false;
     try {
-      if (auto key = gizmo_keyframe(vp)) {
-        ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(*key))));
-        keyed = true;
-      }
+      if (auto key = gizmo_keyframe(vp)) ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(*key))));
     } catch (const Error& e) {
       ctx.error(cat("Keyframe: ", e.what()));
     }
@@ -727,9 +723,10 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     gizmo_preview_.clear();
     preview_to_ = glm::dvec2(-1e30);
     preview_morph_.reset();
-    // The frame shown may be a preview: with a keyframe set, the evaluator made for it shows the
-    // frame again; without one, the frame is evaluated again as it was.
-    if (previewed_ && !keyed) tracks_[0].requested_t.reset();
+    // The frame shown may be a preview: evaluate it again. (With the keyframe set, the evaluator is
+    // remade first, the project having changed; if the drag set none, or the command was refused,
+    // the frame is evaluated as it was.)
+    if (previewed_) tracks_[0].requested_t.reset();
     previewed_ = false;
   }
   if (ImGui::IsItemActive() && button_ >= 0 && local != last_) {
