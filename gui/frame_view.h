@@ -124,6 +124,8 @@ class FrameView {
   // While a gizmo drag is under way: the meta-skeleton as its keyframe would pose it (per meta-bone,
   // the skeletal vertices), drawn over the view; empty otherwise.
   const std::vector<std::vector<Eigen::Vector3d>>& gizmo_preview() const { return gizmo_preview_; }
+  // Whether a frame of the project's track (a preview among them) is still to come from the worker.
+  bool frame_pending() const { return preview_morph_ != nullptr || tracks_[0].in_flight || tracks_[0].computing; }
   void select_vertex(int meta_vertex);
   // The frame of meta-bone `bone` at the current time (the whole-morph warp, then the bone's own).
   std::optional<double> bone_frame(int bone) const;

@@ -142,6 +142,7 @@ TEST(Keyframes, TheGizmoRingTurnsTheBone) {
   // Press on the ring and move a quarter of the way round without releasing: the meta-skeleton is
   // previewed as the keyframe would pose it (the bone's far end has moved), the project unchanged.
   const glm::dvec2 from = centre + glm::dvec2(0, -60), to = centre + glm::dvec2(60, 0);
+  const std::vector<Eigen::Vector3d> unkeyed = v.shown_positions();
   d.move(from);
   d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, true));
   d.frames(1);
@@ -152,8 +153,12 @@ TEST(Keyframes, TheGizmoRingTurnsTheBone) {
   EXPECT_LT((v.gizmo_preview()[bone].front() - pose.points.front()).norm(), 1e-9) << "it turns about its first skeletal vertex";
   EXPECT_TRUE(keyframe_spec(d.doc().project()).bones.empty());
   // The mesh follows on the worker while the button is held.
-  const std::vector<Eigen::Vector3d> unkeyed = v.shown_positions();
-  for (int i = 0; i < 200 && max_distance(v.shown_positions(), unkeyed) < 1e-6; ++i) {
+  // (The worker may first finish what it was doing, e.g. the quality samples: wait as long as
+  // wait_for_frame does.)
+  const auto start = std::chrono::steady_clock::now();
+  // Until the preview of the last drag position is shown.
+  while ((v.frame_pending() || max_distance(v.shown_positions(), unkeyed) < 1e-6) &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(240)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     d.frames(1);
   }
