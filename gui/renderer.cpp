@@ -79,13 +79,8 @@ void MeshGpu::upload_geometry(const TriMesh& mesh) {
 MeshGpu::Corners MeshGpu::corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions) {
   MM_ASSERT(positions.size() == mesh.n_vertices());
   std::vector<Eigen::Vector3d> vertex_normal(mesh.n_vertices(), Eigen::Vector3d::Zero());
-  std::vector<std::array<int, 3>> faces;
-  faces.reserve(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
-    faces.push_back(t);
+  const std::vector<std::array<int, 3>> faces = triangle_indices(mesh);
+  for (const auto& t : faces) {
     // Twice the area times the unit normal.
     const Eigen::Vector3d n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
     for (int v : t) vertex_normal[v] += n;

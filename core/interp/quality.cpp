@@ -12,18 +12,6 @@ namespace mm {
 
 namespace {
 
-std::vector<std::array<int, 3>> faces_of(const TriMesh& mesh) {
-  std::vector<std::array<int, 3>> faces;
-  faces.reserve(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
-    faces.push_back(t);
-  }
-  return faces;
-}
-
 Eigen::Vector3d normal(const std::array<int, 3>& t, std::span<const Eigen::Vector3d> p) {
   return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
 }
@@ -47,13 +35,13 @@ double signed_volume(std::span<const std::array<int, 3>> faces, std::span<const 
 
 int count_flipped(const TriMesh& topology, std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b) {
   MM_ASSERT(a.size() == topology.n_vertices() && b.size() == topology.n_vertices(), "positions per vertex");
-  const auto faces = faces_of(topology);
+  const auto faces = triangle_indices(topology);
   return flips(faces, a, b);
 }
 
 QualityMeter::QualityMeter(const TriMesh& topology, std::span<const Eigen::Vector3d> source,
                            std::span<const Eigen::Vector3d> target)
-    : n_vertices_(topology.n_vertices()), faces_(faces_of(topology)) {
+    : n_vertices_(topology.n_vertices()), faces_(triangle_indices(topology)) {
   if (source.size() != n_vertices_ || target.size() != n_vertices_)
     throw Error(cat("quality: ", n_vertices_, " vertices but ", source.size(), " source and ", target.size(), " target positions"));
   for (auto e : topology.edges()) {

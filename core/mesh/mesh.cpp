@@ -65,6 +65,18 @@ double signed_volume(const TriMesh& mesh) {
   return volume / 6.0;
 }
 
+std::vector<std::array<int, 3>> triangle_indices(const TriMesh& mesh) {
+  std::vector<std::array<int, 3>> triangles;
+  triangles.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    triangles.push_back(t);
+  }
+  return triangles;
+}
+
 double total_area(const TriMesh& mesh) {
   double area = 0;
   for (auto f : mesh.faces()) area += face_area(mesh, f);

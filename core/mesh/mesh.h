@@ -8,6 +8,7 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 namespace mm {
@@ -46,6 +47,8 @@ Eigen::Vector3d face_normal(const TriMesh& mesh, FaceHandle f);  // unit, or zer
 double face_area(const TriMesh& mesh, FaceHandle f);
 Eigen::Vector3d face_centroid(const TriMesh& mesh, FaceHandle f);
 double edge_length(const TriMesh& mesh, EdgeHandle e);
+// The triangles as vertex-index triples in halfedge order, by face index.
+std::vector<std::array<int, 3>> triangle_indices(const TriMesh& mesh);
 
 // Signed volume enclosed by the mesh (positive for a closed, outward-facing surface). Meaningful only
 // for closed meshes; an open mesh gives the volume of the cone from the origin.

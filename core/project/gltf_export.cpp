@@ -17,18 +17,6 @@
 
 namespace mm {
 
-std::vector<std::array<int, 3>> triangle_indices(const TriMesh& mesh) {
-  std::vector<std::array<int, 3>> triangles;
-  triangles.reserve(mesh.n_faces());
-  for (auto f : mesh.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
-    triangles.push_back(t);
-  }
-  return triangles;
-}
-
 namespace {
 
 // Appends `bytes` to the buffer at a 4-byte boundary; returns the offset.

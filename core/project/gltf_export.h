@@ -38,9 +38,6 @@ struct MorphAnimation {
   size_t n_vertices() const { return frames.empty() ? 0 : frames.front().size(); }
 };
 
-// The triangles of a mesh as vertex-index triples, by face index (MorphAnimation::triangles).
-std::vector<std::array<int, 3>> triangle_indices(const TriMesh& mesh);
-
 // The .glb bytes. Throws mm::Error for an animation that cannot be written (fewer than 2 frames,
 // frames of different sizes, a triangle naming a missing vertex, times not increasing).
 std::string glb_bytes(const MorphAnimation& animation);
