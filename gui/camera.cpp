@@ -121,6 +121,13 @@ glm::dvec3 ArcballCamera::unproject(const glm::dvec2& screen, double depth, cons
   return glm::dvec3(world) / world.w;
 }
 
+glm::dvec3 ArcballCamera::drag_offset(const glm::dvec3& world, const glm::dvec2& from, const glm::dvec2& to,
+                                      const glm::dvec2& viewport) const {
+  const glm::dvec4 clip = projection(viewport.x / viewport.y) * view() * glm::dvec4(world, 1);
+  const double depth = clip.z / clip.w * 0.5 + 0.5;
+  return unproject(to, depth, viewport) - unproject(from, depth, viewport);
+}
+
 Ray ArcballCamera::ray(const glm::dvec2& screen, const glm::dvec2& viewport) const {
   const glm::dvec3 near_point = unproject(screen, 0, viewport), far_point = unproject(screen, 1, viewport);
   return {near_point, glm::normalize(far_point - near_point)};

@@ -54,6 +54,10 @@ class ArcballCamera {
   std::optional<glm::dvec2> project(const glm::dvec3& world, const glm::dvec2& viewport) const;
   // Viewport pixels and depth in [0, 1] -> world (gluUnProject).
   glm::dvec3 unproject(const glm::dvec2& screen, double depth, const glm::dvec2& viewport) const;
+  // The world offset that keeps `world` under the mouse through a drag from `from` to `to` (viewport
+  // pixels): the move in the plane parallel to the screen at its depth.
+  glm::dvec3 drag_offset(const glm::dvec3& world, const glm::dvec2& from, const glm::dvec2& to,
+                         const glm::dvec2& viewport) const;
   // The view ray through a pixel, from the near plane.
   Ray ray(const glm::dvec2& screen, const glm::dvec2& viewport) const;
 

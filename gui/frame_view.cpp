@@ -705,10 +705,7 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     glm::dvec2 handle;
     if (gizmo_to_ != gizmo_from_ && vertex_handle(handle)) {
       const glm::dvec3 p = to_glm(shown_positions()[vertex_]);
-      const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(p, 1);
-      const double depth = clip.z / clip.w * 0.5 + 0.5;
-      const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
-      key_vertex(ctx, vertex_, to_eigen(p + offset));
+      key_vertex(ctx, vertex_, to_eigen(p + camera_.drag_offset(p, gizmo_from_, gizmo_to_, vp)));
     }
     gizmo_ = 0;
   }
@@ -1167,20 +1164,22 @@ std::optional<BoneKeyframe> FrameView::gizmo_keyframe(const glm::dvec2& vp) cons
   glm::dvec3 world, along;
   glm::dvec2 c;
   if (!m || !f || gizmo_ < 1 || gizmo_ > 3 || gizmo_to_ == gizmo_from_ || !gizmo_centre(world, c, along)) return std::nullopt;
-  const glm::dvec4 clip = camera_.projection(vp.x / vp.y) * camera_.view() * glm::dvec4(world, 1);
-  const double depth = clip.z / clip.w * 0.5 + 0.5;
-  const glm::dvec3 offset = camera_.unproject(gizmo_to_, depth, vp) - camera_.unproject(gizmo_from_, depth, vp);
-  BoneKeyframe key = m->pose_key(bone_, *f);
   if (gizmo_ == 1) {
     const glm::dvec2 u = gizmo_from_ - c, v = gizmo_to_ - c;
     // Screen y runs down: a positive angle here turns clockwise as seen, about the axis to the eye.
     const double angle = -std::atan2(u.x * v.y - u.y * v.x, glm::dot(u, v));
     const Eigen::Vector3d axis = to_eigen(glm::normalize(camera_.eye() - world));
-    if (std::abs(angle) > 1e-12) key.rotation = m->rotate_key(bone_, *f, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis))).rotation;
-  } else {
-    const glm::dvec3 move = gizmo_ == 2 ? offset : along * glm::dot(offset, along);
-    if (glm::length(move) > 0) key.translation = m->move_key(bone_, *f, to_eigen(move)).translation;
+    return bone_key(bone_, *f, Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
   }
+  const glm::dvec3 offset = camera_.drag_offset(world, gizmo_from_, gizmo_to_, vp);
+  return bone_key(bone_, *f, Eigen::Quaterniond::Identity(), to_eigen(gizmo_ == 2 ? offset : along * glm::dot(offset, along)));
+}
+
+BoneKeyframe FrameView::bone_key(int bone, double f, const Eigen::Quaterniond& turn, const Eigen::Vector3d& move) const {
+  const SkeletonMorph& m = *morph();
+  BoneKeyframe key = m.pose_key(bone, f);
+  if (turn.angularDistance(Eigen::Quaterniond::Identity()) > 1e-12) key.rotation = m.rotate_key(bone, f, turn).rotation;
+  if (move.norm() > 0) key.translation = m.move_key(bone, f, move).translation;
   return key;
 }
 
@@ -1238,10 +1237,7 @@ void FrameView::key_bone(FrameContext& ctx, int bone, const Eigen::Quaterniond& 
   const std::optional<double> f = bone_frame(bone);
   if (!m || !f) return;
   try {
-    BoneKeyframe key = m->pose_key(bone, *f);
-    if (turn.angularDistance(Eigen::Quaterniond::Identity()) > 1e-12) key.rotation = m->rotate_key(bone, *f, turn).rotation;
-    if (move.norm() > 0) key.translation = m->move_key(bone, *f, move).translation;
-    ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(std::move(key))));
+    ctx.push(Action::execute(std::make_unique<SetBoneKeyframeCommand>(bone_key(bone, *f, turn, move))));
   } catch (const Error& e) {
     ctx.error(cat("Keyframe: ", e.what()));
   }

@@ -177,6 +177,9 @@ class FrameView {
   // The bone keyframe the gizmo drag under way would set (none before the mouse moves); throws
   // mm::Error as SkeletonMorph's keyframe helpers do.
   std::optional<BoneKeyframe> gizmo_keyframe(const glm::dvec2& viewport) const;
+  // A keyframe of `bone` at frame f: its parameters there, turned by the world rotation `turn` about
+  // its first skeletal vertex and moved by the world offset `move` (needs morph()).
+  BoneKeyframe bone_key(int bone, double f, const Eigen::Quaterniond& turn, const Eigen::Vector3d& move) const;
   // The meta-skeleton posed with that keyframe, drawn over the view while the drag lasts.
   void update_gizmo_preview(const glm::dvec2& viewport);
   void draw_gizmo_preview(FrameContext& ctx);
