@@ -2,8 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <numeric>
+
+#include "core/base/error.h"
 
 namespace mm {
 
@@ -26,49 +31,131 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   return std::min({segment(a, b), segment(b, c), segment(c, a)});
 }
 
+// A bounding-volume hierarchy of a mesh's triangles: axis-aligned boxes, split at the median of the
+// triangle centroids along the box's longest axis, at most kLeafSize triangles per leaf. Building
+// costs O(n log n); a nearest-triangle query visits O(log n) nodes on a well-shaped surface.
+class TriangleBvh {
+ public:
+  // `slack`: how much farther than the best distance so far a box must be to be skipped (an upper
+  // bound of point_triangle_distance's rounding error, in the mesh's units).
+  TriangleBvh(const TriMesh& mesh, double slack) : slack_(slack) {
+    const int n = static_cast<int>(mesh.n_faces());
+    std::vector<std::array<Eigen::Vector3d, 3>> input(n);
+    std::vector<Eigen::Vector3d> centroid(n);
+    for (auto f : mesh.faces()) {
+      int k = 0;
+      for (auto v : mesh.fv_range(f)) input[f.idx()][k++] = to_eigen(mesh.point(v));
+      centroid[f.idx()] = (input[f.idx()][0] + input[f.idx()][1] + input[f.idx()][2]) / 3;
+    }
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    nodes_.reserve(2 * (static_cast<size_t>(n) / kLeafSize + 1));
+    nodes_.resize(1);
+    build(0, order, 0, n, input, centroid);
+    tris_.reserve(n);
+    for (int t : order) tris_.push_back(input[t]);
+  }
+
+  // The smallest point-triangle distance from p over all triangles, unless it is at most
+  // `enough`: then some distance at most `enough` (the caller only needs to know it is not larger).
+  // `hint` is a triangle (index in leaf order) tried first, updated to the nearest one found.
+  double nearest(const Eigen::Vector3d& p, double enough, int& hint) const {
+    double best = std::numeric_limits<double>::infinity();
+    if (hint >= 0) best = distance(p, hint);
+    if (best <= enough) return best;
+    // A box is skipped only when it is farther than the best distance by more than the rounding
+    // error of point_triangle_distance, so that the minimum found is the minimum over all triangles.
+    std::array<int, 64> stack;
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
+      if (box_distance(node, p) > best + slack_) continue;
+      if (node.count > 0) {
+        for (int t = node.first; t < node.first + node.count; ++t) {
+          const double d = distance(p, t);
+          if (d < best) best = d, hint = t;
+        }
+        if (best <= enough) return best;
+        continue;
+      }
+      // Visit the nearer child first (pushed last).
+      const int a = node.first, b = node.first + 1;
+      const double da = box_distance(nodes_[a], p), db = box_distance(nodes_[b], p);
+      MM_ASSERT(top + 2 <= static_cast<int>(stack.size()), "BVH deeper than its traversal stack");
+      if (da <= db) {
+        stack[top++] = b;
+        stack[top++] = a;
+      } else {
+        stack[top++] = a;
+        stack[top++] = b;
+      }
+    }
+    return best;
+  }
+
+ private:
+  static constexpr int kLeafSize = 4;
+  struct Node {
+    Eigen::Vector3d lo, hi;
+    int first = 0;  // a leaf's first triangle (leaf order); an inner node's first child (the second is first + 1)
+    int count = 0;  // triangles of a leaf; 0 for an inner node
+  };
+
+  double distance(const Eigen::Vector3d& p, int t) const { return point_triangle_distance(p, tris_[t][0], tris_[t][1], tris_[t][2]); }
+
+  static double box_distance(const Node& node, const Eigen::Vector3d& p) {
+    return (node.lo - p).cwiseMax(p - node.hi).cwiseMax(0.0).norm();
+  }
+
+  // Fills nodes_[index] with the box of order[begin, end) (reordering that range) and its subtree.
+  void build(int index, std::vector<int>& order, int begin, int end, const std::vector<std::array<Eigen::Vector3d, 3>>& tris,
+             const std::vector<Eigen::Vector3d>& centroid) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    Eigen::Vector3d clo = lo, chi = hi;
+    for (int i = begin; i < end; ++i) {
+      for (const auto& x : tris[order[i]]) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+      clo = clo.cwiseMin(centroid[order[i]]), chi = chi.cwiseMax(centroid[order[i]]);
+    }
+    nodes_[index].lo = lo;
+    nodes_[index].hi = hi;
+    if (end - begin <= kLeafSize) {
+      nodes_[index].first = begin;
+      nodes_[index].count = end - begin;
+      return;
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                     [&](int a, int b) { return centroid[a][axis] < centroid[b][axis]; });
+    const int children = static_cast<int>(nodes_.size());
+    nodes_.resize(nodes_.size() + 2);  // the two children side by side
+    nodes_[index].first = children;
+    nodes_[index].count = 0;
+    build(children, order, begin, mid, tris, centroid);
+    build(children + 1, order, mid, end, tris, centroid);
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<std::array<Eigen::Vector3d, 3>> tris_;  // in leaf order
+  double slack_;
+};
+
 }  // namespace
 
 double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh) {
   if (points.empty() || mesh.n_faces() == 0) return 0;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (auto v : mesh.vertices()) lo = lo.cwiseMin(to_eigen(mesh.point(v))), hi = hi.cwiseMax(to_eigen(mesh.point(v)));
-  const int n = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(mesh.n_faces()))));
-  const Eigen::Vector3d size = ((hi - lo) / n).cwiseMax(Eigen::Vector3d::Constant(1e-12));
-  auto cell = [&](const Eigen::Vector3d& p, int k) { return std::clamp(static_cast<int>((p[k] - lo[k]) / size[k]), 0, n - 1); };
-  std::vector<std::vector<int>> grid(static_cast<size_t>(n) * n * n);
-  std::vector<std::array<Eigen::Vector3d, 3>> tris;
-  for (auto f : mesh.faces()) {
-    std::array<Eigen::Vector3d, 3> t;
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = to_eigen(mesh.point(v));
-    const int id = static_cast<int>(tris.size());
-    tris.push_back(t);
-    int c0[3], c1[3];
-    for (int a = 0; a < 3; ++a) {
-      c0[a] = std::min({cell(t[0], a), cell(t[1], a), cell(t[2], a)});
-      c1[a] = std::max({cell(t[0], a), cell(t[1], a), cell(t[2], a)});
-    }
-    for (int x = c0[0]; x <= c1[0]; ++x)
-      for (int y = c0[1]; y <= c1[1]; ++y)
-        for (int z = c0[2]; z <= c1[2]; ++z) grid[(static_cast<size_t>(x) * n + y) * n + z].push_back(id);
-  }
+  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  // point_triangle_distance's rounding error is a few ulps of the coordinates' magnitude; 1e-12 of
+  // the extent of points and mesh together is far above it and far below any distance of interest.
+  const double scale = std::max((hi - lo).norm(), std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
+  const TriangleBvh bvh(mesh, 1e-12 * scale);
   double worst = 0;
-  for (const auto& p : points) {
-    double best = std::numeric_limits<double>::infinity();
-    // Search growing shells of cells until the best distance is within the searched radius.
-    const int cx = cell(p, 0), cy = cell(p, 1), cz = cell(p, 2);
-    for (int r = 0; r <= n; ++r) {
-      for (int x = std::max(0, cx - r); x <= std::min(n - 1, cx + r); ++x)
-        for (int y = std::max(0, cy - r); y <= std::min(n - 1, cy + r); ++y)
-          for (int z = std::max(0, cz - r); z <= std::min(n - 1, cz + r); ++z) {
-            if (std::max({std::abs(x - cx), std::abs(y - cy), std::abs(z - cz)}) != r) continue;
-            for (int t : grid[(static_cast<size_t>(x) * n + y) * n + z])
-              best = std::min(best, point_triangle_distance(p, tris[t][0], tris[t][1], tris[t][2]));
-          }
-      if (best <= r * size.minCoeff()) break;
-    }
-    worst = std::max(worst, best);
-  }
+  int hint = -1;  // consecutive points are usually near each other: start from the last nearest triangle
+  for (const auto& p : points) worst = std::max(worst, bvh.nearest(p, worst, hint));
   return worst;
 }
 

@@ -9,8 +9,10 @@
 
 namespace mm {
 
-// Largest distance from `points` to the triangles of `mesh`, found through a uniform grid of the
-// triangles' bounding boxes (exact point-triangle distances in double precision).
+// Largest distance from `points` to the triangles of `mesh` (the same units as the positions): for
+// every point the smallest point-triangle distance (double precision) over all triangles, found
+// through a bounding-volume hierarchy of the triangles, so the cost grows as (points + triangles)
+// times log(triangles). 0 when either is empty.
 double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh);
 
 struct MetaMeshCheck {
