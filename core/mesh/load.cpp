@@ -12,6 +12,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cerrno>
 #include <cstdint>
@@ -19,7 +20,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <iomanip>
 #include <limits>
 #include <map>
 #include <optional>
@@ -81,8 +81,19 @@ ObjLines scan_obj_lines(std::string_view text, const std::string& name) {
       if (static_cast<std::int64_t>(lines.vertex_line.size()) >= limits::kMaxVertices)
         refuse_vertex_count(cat(name, ":", number, ": "), std::nullopt);
       lines.vertex_line.push_back(number);
-      std::string rest(line.substr(i + 1));
-      const char* cursor = rest.c_str();
+      // strtod needs a terminated string: the rest of the line, copied into a buffer on the stack
+      // when it fits (one allocation per vertex line was a tenth of the loading time).
+      const std::string_view rest_view = line.substr(i + 1);
+      char buffer[256];
+      std::string long_rest;
+      const char* cursor = buffer;
+      if (rest_view.size() < sizeof buffer) {
+        std::memcpy(buffer, rest_view.data(), rest_view.size());
+        buffer[rest_view.size()] = '\0';
+      } else {
+        long_rest.assign(rest_view);
+        cursor = long_rest.c_str();
+      }
       for (int k = 0; k < 3; ++k) {
         char* after = nullptr;
         const double value = std::strtod(cursor, &after);
@@ -109,13 +120,20 @@ ObjLines scan_obj_lines(std::string_view text, const std::string& name) {
   return lines;
 }
 
-PolygonSoup read_obj(std::string_view text, const std::string& name, const std::string& stem) {
+// `whole` is `text` as a std::string when the caller has one (tinyobjloader parses only strings),
+// saving a copy of the file.
+PolygonSoup read_obj(std::string_view text, const std::string* whole, const std::string& name, const std::string& stem) {
   const ObjLines lines = scan_obj_lines(text, name);
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;  // ear clipping of our own, see triangulate.cpp
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromString(std::string(text), std::string(), config)) {
+  std::string copy;
+  if (!whole) {
+    copy.assign(text);
+    whole = &copy;
+  }
+  if (!reader.ParseFromString(*whole, std::string(), config)) {
     std::string message = reader.Error();
     while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) message.pop_back();
     throw Error(cat(name, ": not a readable OBJ file: ", message.empty() ? "unknown parse error" : message));
@@ -138,17 +156,13 @@ PolygonSoup read_obj(std::string_view text, const std::string& name, const std::
     const std::string group = shape.name.empty() ? (any_named ? std::string("ungrouped") : stem) : shape.name;
     auto [it, inserted] = group_of.emplace(group, static_cast<int>(soup.group_names.size()));
     if (inserted) soup.group_names.push_back(group);
-    size_t offset = 0;
-    for (auto count : shape.mesh.num_face_vertices) {
-      std::vector<int> poly;
-      poly.reserve(count);
-      for (unsigned k = 0; k < count; ++k) poly.push_back(shape.mesh.indices[offset + k].vertex_index);
-      offset += count;
-      soup.polygons.push_back(std::move(poly));
-      soup.polygon_group.push_back(it->second);
-    }
+    soup.corners.reserve(soup.corners.size() + shape.mesh.indices.size());
+    soup.polygon_start.reserve(soup.polygon_start.size() + shape.mesh.num_face_vertices.size());
+    for (const auto& index : shape.mesh.indices) soup.corners.push_back(index.vertex_index);
+    for (auto count : shape.mesh.num_face_vertices) soup.polygon_start.push_back(soup.polygon_start.back() + count);
+    soup.polygon_group.insert(soup.polygon_group.end(), shape.mesh.num_face_vertices.size(), it->second);
   }
-  if (lines.face_line.size() == soup.polygons.size()) soup.polygon_line = lines.face_line;
+  if (lines.face_line.size() == soup.n_polygons()) soup.polygon_line = lines.face_line;
   return soup;
 }
 
@@ -250,7 +264,7 @@ PolygonSoup read_off(std::string_view text, const std::string& name, const std::
     soup.positions.push_back(p);
     soup.position_line.push_back(l.number);
   }
-  soup.polygons.reserve(static_cast<size_t>(n_faces));
+  soup.polygon_start.reserve(static_cast<size_t>(n_faces) + 1);
   for (std::int64_t f = 0; f < n_faces; ++f) {
     const Line& l = lines[next++];
     const auto t = tokens(l.text);
@@ -267,7 +281,7 @@ PolygonSoup read_off(std::string_view text, const std::string& name, const std::
       // fit an int so that the message still makes sense.
       poly.push_back(static_cast<int>(std::clamp<std::int64_t>(v, -1, std::numeric_limits<int>::max() - 1)));
     }
-    soup.polygons.push_back(std::move(poly));
+    soup.add_polygon(poly);
     soup.polygon_line.push_back(l.number);
     soup.polygon_group.push_back(0);
   }
@@ -290,15 +304,14 @@ class SoupImporter : public OpenMesh::IO::BaseImporter {
   OpenMesh::VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0, 0, 0)); }
   OpenMesh::HalfedgeHandle add_edge(OpenMesh::VertexHandle, OpenMesh::VertexHandle) override { return OpenMesh::HalfedgeHandle(); }
   OpenMesh::FaceHandle add_face(const VHandles& indices) override {
-    if (static_cast<std::int64_t>(soup_.polygons.size()) >= limits::kMaxTriangles)
+    if (static_cast<std::int64_t>(soup_.n_polygons()) >= limits::kMaxTriangles)
       refuse_face_count(name_ + ": ", std::nullopt);
     if (static_cast<std::int64_t>(indices.size()) > limits::kMaxPolygonCorners)
       refuse_polygon(name_ + ": ", static_cast<std::int64_t>(indices.size()));
-    std::vector<int> poly;
-    for (auto v : indices) poly.push_back(v.idx());
-    soup_.polygons.push_back(std::move(poly));
+    for (auto v : indices) soup_.corners.push_back(v.idx());
+    soup_.polygon_start.push_back(soup_.corners.size());
     soup_.polygon_group.push_back(0);
-    return OpenMesh::FaceHandle(static_cast<int>(soup_.polygons.size()) - 1);
+    return OpenMesh::FaceHandle(static_cast<int>(soup_.n_polygons()) - 1);
   }
   OpenMesh::FaceHandle add_face(OpenMesh::HalfedgeHandle) override { return OpenMesh::FaceHandle(); }
   void set_point(OpenMesh::VertexHandle v, const OpenMesh::Vec3f& p) override {
@@ -337,7 +350,7 @@ class SoupImporter : public OpenMesh::IO::BaseImporter {
   void set_status(OpenMesh::FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
   void add_texture_information(int, std::string) override {}
   size_t n_vertices() const override { return soup_.positions.size(); }
-  size_t n_faces() const override { return soup_.polygons.size(); }
+  size_t n_faces() const override { return soup_.n_polygons(); }
   size_t n_edges() const override { return 0; }
 
  private:
@@ -570,7 +583,7 @@ PolygonSoup read_ply(std::string_view contents, const std::string& name, const s
         soup.position_line.push_back(line);
       }
       if (faces) {
-        soup.polygons.push_back(std::move(polygon));
+        soup.add_polygon(polygon);
         soup.polygon_line.push_back(line);
         soup.polygon_group.push_back(0);
       }
@@ -637,7 +650,10 @@ MeshFormat mesh_format_from_path(const std::filesystem::path& path) {
                   "`; Metamorph reads .obj, .off, .ply and .stl files"));
 }
 
-LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, const std::string& display_name) {
+namespace {
+
+LoadedMesh load_contents(std::string_view contents, const std::string* whole, MeshFormat format,
+                         const std::string& display_name) {
   if (contents.size() > kMaxFileBytes)
     throw Error(cat(display_name, ": the mesh is ", contents.size() >> 20, " MiB; Metamorph reads meshes up to ",
                     kMaxFileBytes >> 20, " MiB (see docs/limits.md). Decimate the mesh first"));
@@ -645,7 +661,7 @@ LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, c
   if (stem.empty()) stem = "mesh";
   PolygonSoup soup;
   switch (format) {
-    case MeshFormat::kObj: soup = read_obj(contents, display_name, stem); break;
+    case MeshFormat::kObj: soup = read_obj(contents, whole, display_name, stem); break;
     case MeshFormat::kOff: soup = read_off(contents, display_name, stem); break;
     case MeshFormat::kPly: soup = read_ply(contents, display_name, stem); break;
     case MeshFormat::kStl: soup = read_stl(contents, display_name, stem); break;
@@ -653,6 +669,12 @@ LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, c
   LoadedMesh mesh = validate_and_build(std::move(soup), display_name);
   mesh.path = display_name;
   return mesh;
+}
+
+}  // namespace
+
+LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, const std::string& display_name) {
+  return load_contents(contents, nullptr, format, display_name);
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& path) {
@@ -667,48 +689,114 @@ LoadedMesh load_mesh(const std::filesystem::path& path) {
                     " MiB (see docs/limits.md). Decimate the mesh first"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(cat(path.string(), ": cannot be opened for reading (check the permissions)"));
-  std::string contents((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // One read of the announced size (a character at a time through istreambuf_iterator was a seventh
+  // of the loading time), then whatever follows if the file grew meanwhile.
+  std::string contents;
+  if (!ec) {
+    contents.resize(size);
+    in.read(contents.data(), static_cast<std::streamsize>(size));
+    contents.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (!in.bad()) {
+    in.clear();
+    contents.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw Error(cat(path.string(), ": read error"));
-  LoadedMesh mesh = load_mesh_from_memory(contents, format, name);
+  LoadedMesh mesh = load_contents(contents, &contents, format, name);
   mesh.path = path.string();
   return mesh;
 }
 
-std::string obj_text(const TriMesh& mesh, const std::vector<std::string>& group_names, const std::vector<int>& face_group,
-                     const std::string& header_comment) {
-  std::ostringstream out;
-  out << std::setprecision(17);
-  if (!header_comment.empty()) {
-    std::istringstream lines(header_comment);
-    std::string line;
-    while (std::getline(lines, line)) out << "# " << line << "\n";
+namespace {
+
+// OBJ text written in pieces of about 64 KiB to `sink` (a callable taking a std::string_view), so a
+// large frame never exists as one string. Numbers as `%.17g` (std::to_chars, the same digits as the
+// stream with setprecision(17) this replaced, without its per-number cost).
+template <typename Sink>
+void write_obj_text(Sink&& sink, const TriMesh& mesh, const std::vector<std::string>& group_names,
+                    const std::vector<int>& face_group, const std::string& header_comment) {
+  std::string buffer;
+  buffer.reserve(1 << 17);
+  auto flush_if_full = [&] {
+    if (buffer.size() >= (1 << 16)) {
+      sink(std::string_view(buffer));
+      buffer.clear();
+    }
+  };
+  char number[64];
+  auto append_double = [&](double x) {
+    const auto r = std::to_chars(number, number + sizeof number, x, std::chars_format::general, 17);
+    buffer.append(number, r.ptr);
+  };
+  auto append_int = [&](int x) {
+    const auto r = std::to_chars(number, number + sizeof number, x);
+    buffer.append(number, r.ptr);
+  };
+  // Every line of the comment (as std::getline splits it) as "# line".
+  for (size_t pos = 0; pos < header_comment.size();) {
+    size_t end = header_comment.find('\n', pos);
+    if (end == std::string::npos) end = header_comment.size();
+    buffer.append("# ").append(header_comment, pos, end - pos).append("\n");
+    pos = end + 1;
   }
   for (auto v : mesh.vertices()) {
     const auto& p = mesh.point(v);
-    out << "v " << p[0] << " " << p[1] << " " << p[2] << "\n";
+    buffer.append("v ");
+    append_double(p[0]);
+    buffer.push_back(' ');
+    append_double(p[1]);
+    buffer.push_back(' ');
+    append_double(p[2]);
+    buffer.push_back('\n');
+    flush_if_full();
   }
-  std::vector<std::vector<int>> by_group(group_names.size() + 1);
+  // Faces by group (faces without a valid group last, as "ungrouped"), each group in face order:
+  // a counting sort instead of a list per group.
+  const size_t n_groups = group_names.size() + 1;
+  std::vector<size_t> start(n_groups + 1, 0);
+  std::vector<int> group_of(mesh.n_faces());
   for (auto f : mesh.faces()) {
     const int g = f.idx() < static_cast<int>(face_group.size()) ? face_group[f.idx()] : -1;
-    by_group[g >= 0 && g < static_cast<int>(group_names.size()) ? g : group_names.size()].push_back(f.idx());
+    group_of[f.idx()] = g >= 0 && g < static_cast<int>(group_names.size()) ? g : static_cast<int>(group_names.size());
+    ++start[group_of[f.idx()] + 1];
   }
-  for (size_t g = 0; g < by_group.size(); ++g) {
-    if (by_group[g].empty()) continue;
-    out << "g " << (g < group_names.size() ? group_names[g] : std::string("ungrouped")) << "\n";
-    for (int fi : by_group[g]) {
-      out << "f";
-      for (auto v : mesh.fv_range(mesh.face_handle(fi))) out << " " << v.idx() + 1;
-      out << "\n";
+  for (size_t g = 0; g < n_groups; ++g) start[g + 1] += start[g];
+  std::vector<int> order(mesh.n_faces());
+  {
+    std::vector<size_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < group_of.size(); ++f) order[fill[group_of[f]]++] = static_cast<int>(f);
+  }
+  for (size_t g = 0; g < n_groups; ++g) {
+    if (start[g] == start[g + 1]) continue;
+    buffer.append("g ").append(g < group_names.size() ? group_names[g] : std::string("ungrouped")).append("\n");
+    for (size_t i = start[g]; i < start[g + 1]; ++i) {
+      buffer.push_back('f');
+      for (auto v : mesh.fv_range(mesh.face_handle(order[i]))) {
+        buffer.push_back(' ');
+        append_int(v.idx() + 1);
+      }
+      buffer.push_back('\n');
+      flush_if_full();
     }
   }
-  return out.str();
+  if (!buffer.empty()) sink(std::string_view(buffer));
+}
+
+}  // namespace
+
+std::string obj_text(const TriMesh& mesh, const std::vector<std::string>& group_names, const std::vector<int>& face_group,
+                     const std::string& header_comment) {
+  std::string text;
+  write_obj_text([&](std::string_view piece) { text.append(piece); }, mesh, group_names, face_group, header_comment);
+  return text;
 }
 
 void write_obj(const std::filesystem::path& path, const TriMesh& mesh, const std::vector<std::string>& group_names,
                const std::vector<int>& face_group, const std::string& header_comment) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw Error(cat(path.string(), ": cannot be opened for writing"));
-  out << obj_text(mesh, group_names, face_group, header_comment);
+  write_obj_text([&](std::string_view piece) { out.write(piece.data(), static_cast<std::streamsize>(piece.size())); }, mesh,
+                 group_names, face_group, header_comment);
   if (!out) throw Error(cat(path.string(), ": write failed (disk full?)"));
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -13,10 +15,25 @@ namespace mm {
 struct PolygonSoup {
   std::vector<Eigen::Vector3d> positions;  // index = file vertex index (0-based)
   std::vector<int> position_line;          // 1-based line of each vertex in the file, 0 if unknown
-  std::vector<std::vector<int>> polygons;  // vertex indices (0-based), as many as the face has
-  std::vector<int> polygon_line;           // 1-based line of each polygon, 0 if unknown
-  std::vector<int> polygon_group;          // index into group_names
+  // The polygons' vertex indices (0-based, as many as each face has), one polygon after the other:
+  // polygon f is corners[polygon_start[f], polygon_start[f + 1]). Flat, so that a million faces are
+  // not a million allocations.
+  std::vector<int> corners;
+  std::vector<size_t> polygon_start = {0};  // n_polygons() + 1 entries
+  std::vector<int> polygon_line;            // 1-based line of each polygon, 0 if unknown
+  std::vector<int> polygon_group;           // index into group_names
   std::vector<std::string> group_names;
+
+  size_t n_polygons() const { return polygon_start.size() - 1; }
+  std::span<const int> polygon(size_t f) const {
+    return {corners.data() + polygon_start[f], polygon_start[f + 1] - polygon_start[f]};
+  }
+  // Appends a polygon (its corners' vertex indices); the caller appends its line and group.
+  template <typename Range>
+  void add_polygon(const Range& vertex_indices) {
+    corners.insert(corners.end(), std::begin(vertex_indices), std::end(vertex_indices));
+    polygon_start.push_back(corners.size());
+  }
 };
 
 // Triangulates a simple polygon (given as positions in boundary order) by ear clipping in the plane

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 
 #include "core/base/error.h"
 #include "core/mesh/limits.h"
@@ -48,22 +47,70 @@ std::string list_some(const std::vector<T>& items, F&& describe, size_t limit = 
   return out;
 }
 
-// Incidence of one undirected edge: the triangles that use it and in which direction.
-struct EdgeUse {
-  int tri;
-  bool forward;  // the triangle traverses the edge from the smaller to the larger vertex index
+// Open addressing on a flat table: slot -1 is empty. Used to weld vertices at equal positions
+// without a node per vertex.
+size_t position_hash(const Eigen::Vector3d& p) {
+  size_t h = 0;
+  for (int k = 0; k < 3; ++k) h = h * 1000003u ^ std::hash<double>()(p[k] == 0.0 ? 0.0 : p[k]);  // -0 == 0
+  return h * 0x9E3779B97F4A7C15ull;
+}
+
+// The undirected edges of a triangle list, each with the triangles that use it, as flat arrays:
+// half-edge h = 3 t + k goes from corner k to corner k + 1 of triangle t. Edges are numbered in the
+// order of their key (smaller vertex, larger vertex); an edge's uses are in half-edge order.
+struct EdgeTable {
+  std::vector<int> edge_of;     // per half-edge: its edge
+  std::vector<int> use_start;   // per edge + 1: uses[use_start[e], use_start[e + 1]) are its half-edges
+  std::vector<int> uses;        // half-edges, grouped by edge
+  std::vector<std::array<int, 2>> ends;  // per edge: smaller and larger vertex index
+
+  int n_edges() const { return static_cast<int>(ends.size()); }
+  int n_uses(int e) const { return use_start[e + 1] - use_start[e]; }
+  // The other half-edge of an edge with exactly two uses, else -1.
+  int mate(int h) const {
+    const int e = edge_of[h];
+    if (n_uses(e) != 2) return -1;
+    return uses[use_start[e]] == h ? uses[use_start[e] + 1] : uses[use_start[e]];
+  }
 };
 
-std::unordered_map<uint64_t, std::vector<EdgeUse>> edge_uses(const std::vector<Triangle>& tris) {
-  std::unordered_map<uint64_t, std::vector<EdgeUse>> uses;
-  uses.reserve(tris.size() * 2);
-  for (int t = 0; t < static_cast<int>(tris.size()); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[t].v[k], b = tris[t].v[(k + 1) % 3];
-      uses[edge_key(a, b)].push_back({t, a < b});
+// Linear in the number of triangles: half-edges are bucketed by their smaller vertex (a counting
+// sort, so each bucket keeps half-edge order), then each bucket is ordered by the larger vertex.
+EdgeTable edge_table(const std::vector<Triangle>& tris, int n_vertices) {
+  const int n_half = 3 * static_cast<int>(tris.size());
+  auto lo = [&](int h) { return std::min(tris[h / 3].v[h % 3], tris[h / 3].v[(h % 3 + 1) % 3]); };
+  auto hi = [&](int h) { return std::max(tris[h / 3].v[h % 3], tris[h / 3].v[(h % 3 + 1) % 3]); };
+  std::vector<int> bucket_start(static_cast<size_t>(n_vertices) + 1, 0);
+  for (int h = 0; h < n_half; ++h) ++bucket_start[lo(h) + 1];
+  for (int v = 0; v < n_vertices; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<int> sorted(n_half);
+  {
+    std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
+    for (int h = 0; h < n_half; ++h) sorted[fill[lo(h)]++] = h;
+  }
+  EdgeTable table;
+  table.edge_of.resize(n_half);
+  table.uses.reserve(n_half);
+  table.use_start.reserve(n_half / 2 + 2);
+  table.ends.reserve(n_half / 2 + 1);
+  std::vector<std::pair<int, int>> bucket;  // larger vertex, half-edge
+  for (int v = 0; v < n_vertices; ++v) {
+    const int b0 = bucket_start[v], b1 = bucket_start[v + 1];
+    if (b0 == b1) continue;
+    bucket.clear();
+    for (int i = b0; i < b1; ++i) bucket.emplace_back(hi(sorted[i]), sorted[i]);
+    std::sort(bucket.begin(), bucket.end());  // by larger vertex, then half-edge
+    for (size_t i = 0; i < bucket.size(); ++i) {
+      if (i == 0 || bucket[i].first != bucket[i - 1].first) {
+        table.use_start.push_back(static_cast<int>(table.uses.size()));
+        table.ends.push_back({v, bucket[i].first});
+      }
+      table.edge_of[bucket[i].second] = table.n_edges() - 1;
+      table.uses.push_back(bucket[i].second);
     }
   }
-  return uses;
+  table.use_start.push_back(static_cast<int>(table.uses.size()));
+  return table;
 }
 
 }  // namespace
@@ -73,22 +120,23 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
   out.display_name = name;
   out.file_vertex_count = static_cast<int>(soup.positions.size());
   const int n_file = out.file_vertex_count;
+  const size_t n_polygons = soup.n_polygons();
   if (soup.position_line.size() != soup.positions.size()) soup.position_line.assign(soup.positions.size(), 0);
-  if (soup.polygon_line.size() != soup.polygons.size()) soup.polygon_line.assign(soup.polygons.size(), 0);
-  if (soup.polygon_group.size() != soup.polygons.size()) soup.polygon_group.assign(soup.polygons.size(), 0);
+  if (soup.polygon_line.size() != n_polygons) soup.polygon_line.assign(n_polygons, 0);
+  if (soup.polygon_group.size() != n_polygons) soup.polygon_group.assign(n_polygons, 0);
   if (soup.group_names.empty()) soup.group_names.push_back("mesh");
 
   // Limits (docs/limits.md). The readers check them while reading; this guards every soup.
   if (static_cast<std::int64_t>(soup.positions.size()) > limits::kMaxVertices)
     throw Error(cat(name, ": the mesh has ", soup.positions.size(), " vertices; Metamorph reads meshes of up to ",
                     limits::kMaxVertices, " vertices (see docs/limits.md). Decimate the mesh first"));
-  if (static_cast<std::int64_t>(soup.polygons.size()) > limits::kMaxTriangles)
-    throw Error(cat(name, ": the mesh has ", soup.polygons.size(), " faces; Metamorph reads meshes of up to ",
+  if (static_cast<std::int64_t>(n_polygons) > limits::kMaxTriangles)
+    throw Error(cat(name, ": the mesh has ", n_polygons, " faces; Metamorph reads meshes of up to ",
                     limits::kMaxTriangles, " triangles (see docs/limits.md). Decimate the mesh first"));
+  std::int64_t triangles = 0;
   {
-    std::int64_t triangles = 0;
-    for (size_t f = 0; f < soup.polygons.size(); ++f) {
-      const auto corners = static_cast<std::int64_t>(soup.polygons[f].size());
+    for (size_t f = 0; f < n_polygons; ++f) {
+      const auto corners = static_cast<std::int64_t>(soup.polygon(f).size());
       if (corners > limits::kMaxPolygonCorners)
         throw Error(cat(at_line(name, soup.polygon_line[f]), "face ", f + 1, " has ", corners,
                         " corners; Metamorph triangulates polygons of up to ", limits::kMaxPolygonCorners,
@@ -110,7 +158,7 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
                       " components per mesh (see docs/limits.md). Merge groups in your modelling tool"));
   }
 
-  if (soup.polygons.empty())
+  if (n_polygons == 0)
     throw Error(cat(name, ": the file has no faces (", n_file,
                     " vertices, 0 faces); Metamorph morphs surfaces, so the mesh needs triangles or polygons"));
 
@@ -124,11 +172,12 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
 
   // Indices in range, polygons with at least three corners, triangulation by ear clipping.
   std::vector<Triangle> tris;
-  tris.reserve(soup.polygons.size() * 2);
+  tris.reserve(static_cast<size_t>(triangles));
   int triangulated = 0, largest_polygon = 3;
   std::vector<int> short_polygon_lines;
-  for (size_t f = 0; f < soup.polygons.size(); ++f) {
-    const auto& poly = soup.polygons[f];
+  std::vector<Eigen::Vector3d> corners;
+  for (size_t f = 0; f < n_polygons; ++f) {
+    const auto poly = soup.polygon(f);
     for (int v : poly) {
       if (v < 0 || v >= n_file)
         throw Error(cat(at_line(name, soup.polygon_line[f]), "face ", f + 1, " refers to vertex ", v + 1, ", but the file has ",
@@ -142,7 +191,7 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
       tris.push_back({{poly[0], poly[1], poly[2]}, soup.polygon_line[f], soup.polygon_group[f]});
       continue;
     }
-    std::vector<Eigen::Vector3d> corners;
+    corners.clear();
     for (int v : poly) corners.push_back(soup.positions[v]);
     for (const auto& t : triangulate_polygon(corners))
       tris.push_back({{poly[t[0]], poly[t[1]], poly[t[2]]}, soup.polygon_line[f], soup.polygon_group[f]});
@@ -153,33 +202,34 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
     out.repairs.push_back({"triangulated", triangulated,
                            cat("triangulated ", triangulated, " polygons with up to ", largest_polygon,
                                " sides by ear clipping")});
+  // The polygons are not needed any more.
+  std::vector<int>().swap(soup.corners);
+  std::vector<size_t>().swap(soup.polygon_start);
 
   // Weld vertices at exactly the same position onto the smallest index.
   std::vector<int> rep(n_file);
   {
-    struct Hash {
-      size_t operator()(const Eigen::Vector3d& p) const {
-        size_t h = 0;
-        for (int k = 0; k < 3; ++k) h = h * 1000003u ^ std::hash<double>()(p[k] == 0.0 ? 0.0 : p[k]);
-        return h;
-      }
-    };
-    struct Equal {
-      bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const { return a == b; }
-    };
     std::vector<char> used(n_file, 0);
     for (const auto& t : tris)
       for (int v : t.v) used[v] = 1;
-    std::unordered_map<Eigen::Vector3d, int, Hash, Equal> first;
-    first.reserve(n_file);
+    size_t slots = 16;
+    while (slots < 2 * static_cast<size_t>(n_file)) slots *= 2;
+    std::vector<int> table(slots, -1);  // open addressing, linear probing; the first vertex at a position
     std::vector<std::pair<int, int>> welded;
     for (int i = 0; i < n_file; ++i) {
       rep[i] = i;
       if (!used[i]) continue;
-      auto [it, inserted] = first.emplace(soup.positions[i], i);
-      if (!inserted) {
-        rep[i] = it->second;
-        welded.emplace_back(i, it->second);
+      const Eigen::Vector3d& p = soup.positions[i];
+      for (size_t s = position_hash(p) & (slots - 1);; s = (s + 1) & (slots - 1)) {
+        if (table[s] < 0) {
+          table[s] = i;
+          break;
+        }
+        if (soup.positions[table[s]] == p) {
+          rep[i] = table[s];
+          welded.emplace_back(i, table[s]);
+          break;
+        }
       }
     }
     if (!welded.empty()) {
@@ -195,85 +245,103 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
   // Degenerate faces (a vertex repeated) and polygons with fewer than three corners.
   {
     std::vector<int> lines = short_polygon_lines;
-    std::vector<Triangle> kept;
-    kept.reserve(tris.size());
+    size_t kept = 0;
     for (const auto& t : tris) {
       if (t.v[0] == t.v[1] || t.v[1] == t.v[2] || t.v[0] == t.v[2])
         lines.push_back(t.line);
       else
-        kept.push_back(t);
+        tris[kept++] = t;
     }
+    tris.resize(kept);
     if (!lines.empty()) {
       out.repairs.push_back({"removed_degenerate_faces", static_cast<int>(lines.size()),
                              cat("removed ", lines.size(), " degenerate faces (fewer than three distinct vertices; ",
                                  list_some(lines, [](int l) { return l > 0 ? cat("line ", l) : std::string("face"); }), ")")});
     }
-    tris.swap(kept);
   }
   if (tris.empty()) throw Error(cat(name, ": every face is degenerate; there is no surface left to morph"));
 
-  // Duplicate faces: the same three vertices, in any order; the first one stays.
+  // Duplicate faces: the same three vertices, in any order; the first one stays. Triangles are
+  // bucketed by their smallest vertex (counting sort, triangle order kept), and each bucket is
+  // ordered by the other two vertices.
   {
-    std::unordered_map<uint64_t, std::vector<int>> by_min_edge;
-    std::vector<Triangle> kept;
-    std::vector<int> lines;
-    for (const auto& t : tris) {
-      std::array<int, 3> s = t.v;
+    const int n = static_cast<int>(tris.size());
+    auto sorted_of = [&](int t) {
+      std::array<int, 3> s = tris[t].v;
       std::sort(s.begin(), s.end());
-      auto& bucket = by_min_edge[edge_key(s[0], s[1])];
-      bool duplicate = false;
-      for (int k : bucket) {
-        std::array<int, 3> o = kept[k].v;
-        std::sort(o.begin(), o.end());
-        if (o == s) duplicate = true;
-      }
-      if (duplicate) {
-        lines.push_back(t.line);
-        continue;
-      }
-      bucket.push_back(static_cast<int>(kept.size()));
-      kept.push_back(t);
+      return s;
+    };
+    std::vector<int> start(static_cast<size_t>(n_file) + 1, 0);
+    for (const auto& t : tris) ++start[std::min({t.v[0], t.v[1], t.v[2]}) + 1];
+    for (int v = 0; v < n_file; ++v) start[v + 1] += start[v];
+    std::vector<int> order(n);
+    {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (int t = 0; t < n; ++t) order[fill[std::min({tris[t].v[0], tris[t].v[1], tris[t].v[2]})]++] = t;
     }
-    if (!lines.empty())
+    std::vector<char> duplicate(n, 0);
+    bool any = false;
+    std::vector<std::array<int, 3>> bucket;  // the other two vertices, triangle
+    for (int v = 0; v < n_file; ++v) {
+      if (start[v + 1] - start[v] < 2) continue;
+      bucket.clear();
+      for (int i = start[v]; i < start[v + 1]; ++i) {
+        const auto s = sorted_of(order[i]);
+        bucket.push_back({s[1], s[2], order[i]});
+      }
+      std::sort(bucket.begin(), bucket.end());
+      for (size_t i = 1; i < bucket.size(); ++i)
+        if (bucket[i][0] == bucket[i - 1][0] && bucket[i][1] == bucket[i - 1][1]) duplicate[bucket[i][2]] = 1, any = true;
+    }
+    if (any) {
+      std::vector<int> lines;
+      size_t kept = 0;
+      for (int t = 0; t < n; ++t) {
+        if (duplicate[t])
+          lines.push_back(tris[t].line);
+        else
+          tris[kept++] = tris[t];
+      }
+      tris.resize(kept);
       out.repairs.push_back({"removed_duplicate_faces", static_cast<int>(lines.size()),
                              cat("removed ", lines.size(), " duplicate faces (",
                                  list_some(lines, [](int l) { return l > 0 ? cat("line ", l) : std::string("face"); }), ")")});
-    tris.swap(kept);
+    }
   }
 
   // Edges with three or more faces cannot be part of a surface.
-  auto uses = edge_uses(tris);
+  const EdgeTable edges = edge_table(tris, n_file);
   {
-    std::vector<std::pair<uint64_t, const std::vector<EdgeUse>*>> bad;
-    for (const auto& [key, list] : uses)
-      if (list.size() >= 3) bad.emplace_back(key, &list);
-    if (!bad.empty()) {
-      std::sort(bad.begin(), bad.end());
-      const auto& [key, list] = bad.front();
+    int bad = 0, first_bad = -1;
+    for (int e = 0; e < edges.n_edges(); ++e)
+      if (edges.n_uses(e) >= 3) {
+        if (first_bad < 0) first_bad = e;
+        ++bad;
+      }
+    if (bad > 0) {
+      const int e = first_bad;
       std::string faces;
-      for (size_t i = 0; i < list->size() && i < 4; ++i)
-        faces += cat(i ? ", " : "", tris[(*list)[i].tri].line > 0 ? cat("line ", tris[(*list)[i].tri].line) : cat("face"));
-      throw Error(cat(name, ": the edge between vertices ", (key >> 32) + 1, " and ", (key & 0xffffffffu) + 1, " has ",
-                      list->size(), " faces (", faces, "); a surface edge has at most two. ", bad.size(),
+      for (int i = 0; i < edges.n_uses(e) && i < 4; ++i) {
+        const int line = tris[edges.uses[edges.use_start[e] + i] / 3].line;
+        faces += cat(i ? ", " : "", line > 0 ? cat("line ", line) : cat("face"));
+      }
+      throw Error(cat(name, ": the edge between vertices ", edges.ends[e][0] + 1, " and ", edges.ends[e][1] + 1, " has ",
+                      edges.n_uses(e), " faces (", faces, "); a surface edge has at most two. ", bad,
                       " such edge(s) in all. Separate the sheets that meet there or delete the extra faces"));
     }
   }
+  const int n_tris = static_cast<int>(tris.size());
+  // Whether half-edge h runs from the smaller to the larger vertex index.
+  auto forward = [&](int h) { return tris[h / 3].v[h % 3] < tris[h / 3].v[(h % 3 + 1) % 3]; };
 
   // Consistent orientation: walk over edges, flipping neighbours so that each shared edge is
   // traversed in opposite directions. Within each connected part the majority orientation wins.
+  // The flips are applied after the pinched vertices are found (which does not depend on them).
+  std::vector<int> flip(n_tris, -1);  // -1 unvisited, 0 keep, 1 flip
+  int total_flipped = 0;
   {
-    const int n = static_cast<int>(tris.size());
-    std::vector<int> flip(n, -1);  // -1 unvisited, 0 keep, 1 flip
-    std::vector<std::vector<std::pair<int, bool>>> adjacent(n);  // neighbour, same direction?
-    for (const auto& [key, list] : uses) {
-      if (list.size() != 2) continue;
-      const bool same = list[0].forward == list[1].forward;
-      adjacent[list[0].tri].emplace_back(list[1].tri, same);
-      adjacent[list[1].tri].emplace_back(list[0].tri, same);
-    }
-    int total_flipped = 0;
     std::vector<int> stack, part;
-    for (int s = 0; s < n; ++s) {
+    for (int s = 0; s < n_tris; ++s) {
       if (flip[s] >= 0) continue;
       flip[s] = 0;
       stack.assign(1, s);
@@ -282,16 +350,21 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
         const int t = stack.back();
         stack.pop_back();
         part.push_back(t);
-        for (auto [u, same] : adjacent[t]) {
+        for (int k = 0; k < 3; ++k) {
+          const int h = 3 * t + k, m = edges.mate(h);
+          if (m < 0) continue;
+          const int u = m / 3;
+          const bool same = forward(h) == forward(m);
           const int want = flip[t] ^ (same ? 1 : 0);
           if (flip[u] < 0) {
             flip[u] = want;
             stack.push_back(u);
           } else if (flip[u] != want) {
+            // The edge's vertices in the order triangle t lists them.
+            const auto& ends = edges.ends[edges.edge_of[h]];
             int a = -1, b = -1;
             for (int i = 0; i < 3; ++i)
-              for (int j = 0; j < 3; ++j)
-                if (tris[t].v[i] == tris[u].v[j]) (a < 0 ? a : b) = tris[t].v[i];
+              if (tris[t].v[i] == ends[0] || tris[t].v[i] == ends[1]) (a < 0 ? a : b) = tris[t].v[i];
             throw Error(cat(at_line(name, tris[t].line), "the surface is not orientable (like a Moebius strip) near the edge between vertices ",
                             a + 1, " and ", b + 1, "; Metamorph needs an orientable surface, so cut the mesh there"));
           }
@@ -305,62 +378,93 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
       }
       total_flipped += flipped;
     }
-    if (total_flipped > 0) {
-      for (int t = 0; t < n; ++t)
-        if (flip[t]) std::swap(tris[t].v[1], tris[t].v[2]);
-      out.repairs.push_back({"reoriented_faces", total_flipped,
-                             cat("reoriented ", total_flipped, " faces to agree with their neighbours")});
+  }
+  if (total_flipped > 0)
+    out.repairs.push_back({"reoriented_faces", total_flipped,
+                           cat("reoriented ", total_flipped, " faces to agree with their neighbours")});
+
+  // One connected surface: triangles sharing an edge are in one piece.
+  {
+    UnionFind pieces(n_tris);
+    for (int h = 0; h < 3 * n_tris; ++h)
+      if (const int m = edges.mate(h); m > h) pieces.unite(h / 3, m / 3);
+    std::vector<int> size_of(n_tris, 0);
+    for (int t = 0; t < n_tris; ++t) ++size_of[pieces.find(t)];
+    std::vector<int> sizes;
+    for (int t = 0; t < n_tris; ++t)
+      if (size_of[t] > 0) sizes.push_back(size_of[t]);
+    if (sizes.size() > 1) {
+      std::sort(sizes.rbegin(), sizes.rend());
+      throw Error(cat(name, ": the mesh has ", sizes.size(), " disconnected pieces (",
+                      list_some(sizes, [](int s) { return cat(s, " triangles"); }, 8),
+                      "); a morph needs one connected surface. Join the pieces or delete the ones you do not need"));
     }
   }
 
   // Vertices used by the faces, and pinched (non-manifold) vertices: the faces around a vertex must
-  // form one fan; each further fan gets its own copy of the vertex.
+  // form one fan; each further fan gets its own copy of the vertex. (On the triangles as they are
+  // before the flips above; corners are swapped together with the flips below.)
   std::vector<int> vertex_origin;  // new vertex -> file index
   std::vector<Eigen::Vector3d> vertex_position;
   {
-    std::vector<std::vector<int>> vertex_tris(n_file);
-    for (int t = 0; t < static_cast<int>(tris.size()); ++t)
-      for (int v : tris[t].v) vertex_tris[v].push_back(t);
-    std::vector<int> remap_single(n_file, -1);
+    // The triangles around each file vertex, in triangle order (counting sort of the corners).
+    std::vector<int> around_start(static_cast<size_t>(n_file) + 1, 0);
+    for (const auto& t : tris)
+      for (int v : t.v) ++around_start[v + 1];
+    for (int v = 0; v < n_file; ++v) around_start[v + 1] += around_start[v];
+    std::vector<int> around(3 * static_cast<size_t>(n_tris));
+    {
+      std::vector<int> fill(around_start.begin(), around_start.end() - 1);
+      for (int t = 0; t < n_tris; ++t)
+        for (int v : tris[t].v) around[fill[v]++] = t;
+    }
+    vertex_origin.reserve(n_file);
+    vertex_position.reserve(n_file);
     int unused = 0;
     std::vector<std::pair<int, int>> pinched;  // file index, fans
     // corner_vertex[t][k]: the new vertex of corner k of triangle t.
-    std::vector<std::array<int, 3>> corner_vertex(tris.size(), {-1, -1, -1});
+    std::vector<std::array<int, 3>> corner_vertex(n_tris, {-1, -1, -1});
+    std::vector<int> local_of(n_tris, -1);  // position of a triangle in the current vertex's list
+    UnionFind fans(0);
+    std::vector<int> fan_vertex;  // per local root: the new vertex, -1 before it is made
     for (int v = 0; v < n_file; ++v) {
-      const auto& around = vertex_tris[v];
-      if (around.empty()) {
+      const int a0 = around_start[v], count = around_start[v + 1] - a0;
+      if (count == 0) {
         if (rep[v] == v) ++unused;
         continue;
       }
-      // Fans: triangles around v joined when they share an edge (v, w).
-      UnionFind fans(around.size());
-      std::unordered_map<int, int> by_other;  // other endpoint w -> first local triangle using (v, w)
-      for (size_t i = 0; i < around.size(); ++i) {
-        const auto& t = tris[around[i]].v;
+      for (int i = 0; i < count; ++i) local_of[around[a0 + i]] = i;
+      // Fans: triangles around v joined when they share an edge (v, w), which then has two uses
+      // (three or more were refused above).
+      fans.parent.resize(count);
+      std::iota(fans.parent.begin(), fans.parent.end(), 0);
+      for (int i = 0; i < count; ++i) {
+        const int t = around[a0 + i];
         for (int k = 0; k < 3; ++k) {
-          if (t[k] != v) continue;
-          for (int w : {t[(k + 1) % 3], t[(k + 2) % 3]}) {
-            auto [it, inserted] = by_other.emplace(w, static_cast<int>(i));
-            if (!inserted) fans.unite(static_cast<int>(i), it->second);
-          }
+          if (tris[t].v[k] != v && tris[t].v[(k + 1) % 3] != v) continue;  // the edge opposite v
+          if (const int m = edges.mate(3 * t + k); m >= 0) fans.unite(i, local_of[m / 3]);
         }
       }
-      std::unordered_map<int, int> fan_vertex;
-      for (size_t i = 0; i < around.size(); ++i) {
-        const int root = fans.find(static_cast<int>(i));
-        auto it = fan_vertex.find(root);
-        if (it == fan_vertex.end()) {
-          it = fan_vertex.emplace(root, static_cast<int>(vertex_origin.size())).first;
+      fan_vertex.assign(count, -1);
+      int n_fans = 0;
+      for (int i = 0; i < count; ++i) {
+        const int root = fans.find(i);
+        if (fan_vertex[root] < 0) {
+          fan_vertex[root] = static_cast<int>(vertex_origin.size());
           vertex_origin.push_back(v);
           vertex_position.push_back(soup.positions[v]);
+          ++n_fans;
         }
-        const auto& t = tris[around[i]].v;
+        const int t = around[a0 + i];
         for (int k = 0; k < 3; ++k)
-          if (t[k] == v) corner_vertex[around[i]][k] = it->second;
+          if (tris[t].v[k] == v) corner_vertex[t][k] = fan_vertex[root];
       }
-      if (fan_vertex.size() > 1) pinched.emplace_back(v, static_cast<int>(fan_vertex.size()));
+      if (n_fans > 1) pinched.emplace_back(v, n_fans);
     }
-    for (size_t t = 0; t < tris.size(); ++t) tris[t].v = corner_vertex[t];
+    for (int t = 0; t < n_tris; ++t) {
+      tris[t].v = corner_vertex[t];
+      if (flip[t]) std::swap(tris[t].v[1], tris[t].v[2]);
+    }
     if (unused > 0)
       out.repairs.push_back({"removed_unused_vertices", unused, cat("removed ", unused, " vertices that no face uses")});
     if (!pinched.empty()) {
@@ -377,35 +481,14 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
     }
   }
 
-  // One connected surface.
-  {
-    const int n = static_cast<int>(tris.size());
-    UnionFind pieces(n);
-    std::unordered_map<uint64_t, int> first_use;
-    for (int t = 0; t < n; ++t)
-      for (int k = 0; k < 3; ++k) {
-        auto [it, inserted] = first_use.emplace(edge_key(tris[t].v[k], tris[t].v[(k + 1) % 3]), t);
-        if (!inserted) pieces.unite(t, it->second);
-      }
-    std::unordered_map<int, int> size_of;
-    for (int t = 0; t < n; ++t) ++size_of[pieces.find(t)];
-    if (size_of.size() > 1) {
-      std::vector<int> sizes;
-      for (auto [root, size] : size_of) sizes.push_back(size);
-      std::sort(sizes.rbegin(), sizes.rend());
-      throw Error(cat(name, ": the mesh has ", sizes.size(), " disconnected pieces (",
-                      list_some(sizes, [](int s) { return cat(s, " triangles"); }, 8),
-                      "); a morph needs one connected surface. Join the pieces or delete the ones you do not need"));
-    }
-  }
-
   out.vertex_of_file_index.assign(n_file, -1);
   for (int v = static_cast<int>(vertex_origin.size()) - 1; v >= 0; --v) out.vertex_of_file_index[vertex_origin[v]] = v;
   for (int i = 0; i < n_file; ++i)
     if (rep[i] != i) out.vertex_of_file_index[i] = out.vertex_of_file_index[rep[i]];
 
   // A closed surface must face outward (positive enclosed volume).
-  const bool closed = std::all_of(uses.begin(), uses.end(), [](const auto& u) { return u.second.size() == 2; });
+  bool closed = true;
+  for (int e = 0; e < edges.n_edges() && closed; ++e) closed = edges.n_uses(e) == 2;
   if (closed) {
     double volume = 0;
     for (const auto& t : tris)
@@ -425,6 +508,7 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
     auto v = mesh->add_vertex(to_om(vertex_position[i]));
     mesh->property(fidx, v) = vertex_origin[i];
   }
+  out.face_group.reserve(tris.size());
   for (const auto& t : tris) {
     auto f = mesh->add_face(mesh->vertex_handle(t.v[0]), mesh->vertex_handle(t.v[1]), mesh->vertex_handle(t.v[2]));
     MM_ASSERT(f.is_valid(), "validated triangle could not be added (", name, " line ", t.line, ")");
@@ -441,10 +525,21 @@ LoadedMesh validate_and_build(PolygonSoup soup, const std::string& name) {
                               list_some(lines, [](int l) { return l > 0 ? cat("line ", l) : std::string("face"); }),
                               "); they are kept, but may distort the morph"));
   }
-  out.topology = topology_summary(*mesh);
+  // The topology of the validated mesh: one face-connected piece (refused otherwise above) in which
+  // every vertex is used, so topology_summary's sums over pieces are the plain counts, without its
+  // walk over the faces.
+  auto loops = closed ? std::vector<std::vector<HalfedgeHandle>>() : boundary_loops(*mesh);
+  {
+    TopologySummary& topo = out.topology;
+    topo.vertices = static_cast<int>(mesh->n_vertices());
+    topo.edges = static_cast<int>(mesh->n_edges());
+    topo.faces = static_cast<int>(mesh->n_faces());
+    topo.euler_characteristic = topo.vertices - topo.edges + topo.faces;
+    topo.pieces = 1;
+    topo.boundary_loops = static_cast<int>(loops.size());
+    topo.genus = (2 - topo.euler_characteristic - topo.boundary_loops) / 2;
+  }
   if (!out.topology.closed()) {
-    std::string lengths;
-    auto loops = boundary_loops(*mesh);
     std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
     out.notes.push_back(cat("the mesh is open: ", loops.size(), " boundary loop(s) of ",
                             list_some(loops, [](const auto& l) { return cat(l.size()); }), " edges"));
