@@ -31,29 +31,53 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   return std::min({segment(a, b), segment(b, c), segment(c, a)});
 }
 
-// A bounding-volume hierarchy of a mesh's triangles: axis-aligned boxes, split at the median of the
-// triangle centroids along the box's longest axis, at most kLeafSize triangles per leaf. Building
-// costs O(n log n); a nearest-triangle query visits O(log n) nodes on a well-shaped surface.
+// The Morton code of p in the box [lo, lo + (2^21 - 1) / scale]: 21 bits per axis, interleaved, so
+// that sorting by it puts nearby points next to each other.
+std::uint64_t morton_code(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Array3d& scale) {
+  std::uint64_t code = 0;
+  for (int a = 0; a < 3; ++a) {
+    const auto q = static_cast<std::uint64_t>(std::clamp((p[a] - lo[a]) * scale[a], 0.0, double((1 << 21) - 1)));
+    for (int bit = 0; bit < 21; ++bit) code |= ((q >> bit) & 1u) << (3 * bit + a);
+  }
+  return code;
+}
+
+Eigen::Array3d morton_scale(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  return double((1 << 21) - 1) / (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-300)).array();
+}
+
+// A bounding-volume hierarchy of a mesh's triangles: axis-aligned boxes over the triangles sorted
+// by the Morton code of their centroids, each range split at its middle, at most kLeafSize
+// triangles per leaf. Building costs one sort, O(n log n); a nearest-triangle query visits
+// O(log n) nodes on a well-shaped surface. It keeps the triangles' vertex indices (not copies of their corners) and reads the
+// positions from the mesh, which must outlive it: fresh memory costs more than the build on these
+// machines (shared/MEASURED.md), so the tree holds 20 bytes per triangle besides its nodes.
 class TriangleBvh {
  public:
   // `slack`: how much farther than the best distance so far a box must be to be skipped (an upper
   // bound of point_triangle_distance's rounding error, in the mesh's units).
-  TriangleBvh(const TriMesh& mesh, double slack) : slack_(slack) {
+  TriangleBvh(const TriMesh& mesh, double slack) : points_(mesh.points()), slack_(slack) {
     const int n = static_cast<int>(mesh.n_faces());
-    std::vector<std::array<Eigen::Vector3d, 3>> input(n);
-    std::vector<Eigen::Vector3d> centroid(n);
+    std::vector<std::array<int, 3>> corners(n);
     for (auto f : mesh.faces()) {
       int k = 0;
-      for (auto v : mesh.fv_range(f)) input[f.idx()][k++] = to_eigen(mesh.point(v));
-      centroid[f.idx()] = (input[f.idx()][0] + input[f.idx()][1] + input[f.idx()][2]) / 3;
+      for (auto v : mesh.fv_range(f)) corners[f.idx()][k++] = v.idx();
     }
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
+    // Triangles in Morton order of their centroids (21 bits per axis, in the box of the vertices):
+    // splitting every range at its middle then gives spatially coherent halves without a pass over
+    // each level.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (size_t v = 0; v < mesh.n_vertices(); ++v) lo = lo.cwiseMin(point(static_cast<int>(v))), hi = hi.cwiseMax(point(static_cast<int>(v)));
+    const Eigen::Array3d scale = morton_scale(lo, hi);
+    std::vector<std::pair<std::uint64_t, int>> prims(n);  // Morton code, face
+    for (int f = 0; f < n; ++f)
+      prims[f] = {morton_code((point(corners[f][0]) + point(corners[f][1]) + point(corners[f][2])) / 3, lo, scale), f};
+    std::sort(prims.begin(), prims.end());
     nodes_.reserve(2 * (static_cast<size_t>(n) / kLeafSize + 1));
     nodes_.resize(1);
-    build(0, order, 0, n, input, centroid);
     tris_.reserve(n);
-    for (int t : order) tris_.push_back(input[t]);
+    for (const auto& p : prims) tris_.push_back(corners[p.second]);
+    build(0, 0, n);
   }
 
   // The smallest point-triangle distance from p over all triangles, unless it is at most
@@ -70,10 +94,16 @@ class TriangleBvh {
     stack[top++] = 0;
     while (top > 0) {
       const Node& node = nodes_[stack[--top]];
-      if (box_distance(node, p) > best + slack_) continue;
+      if (box_distance2(node, p) > square(best + slack_)) continue;
       if (node.count > 0) {
         for (int t = node.first; t < node.first + node.count; ++t) {
-          const double d = distance(p, t);
+          // A triangle is no nearer than its plane: skip it (without the edge distances) when the
+          // plane is farther than the best distance, with the same slack as the boxes.
+          const Eigen::Vector3d a = point(tris_[t][0]), b = point(tris_[t][1]), c = point(tris_[t][2]);
+          const Eigen::Vector3d n = (b - a).cross(c - a);
+          const double h = n.dot(p - a);
+          if (h * h > square(best + slack_) * n.squaredNorm()) continue;
+          const double d = point_triangle_distance(p, a, b, c);
           if (d < best) best = d, hint = t;
         }
         if (best <= enough) return best;
@@ -81,7 +111,7 @@ class TriangleBvh {
       }
       // Visit the nearer child first (pushed last).
       const int a = node.first, b = node.first + 1;
-      const double da = box_distance(nodes_[a], p), db = box_distance(nodes_[b], p);
+      const double da = box_distance2(nodes_[a], p), db = box_distance2(nodes_[b], p);
       MM_ASSERT(top + 2 <= static_cast<int>(stack.size()), "BVH deeper than its traversal stack");
       if (da <= db) {
         stack[top++] = b;
@@ -102,43 +132,39 @@ class TriangleBvh {
     int count = 0;  // triangles of a leaf; 0 for an inner node
   };
 
-  double distance(const Eigen::Vector3d& p, int t) const { return point_triangle_distance(p, tris_[t][0], tris_[t][1], tris_[t][2]); }
-
-  static double box_distance(const Node& node, const Eigen::Vector3d& p) {
-    return (node.lo - p).cwiseMax(p - node.hi).cwiseMax(0.0).norm();
+  Eigen::Vector3d point(int v) const { return to_eigen(points_[v]); }
+  double distance(const Eigen::Vector3d& p, int t) const {
+    return point_triangle_distance(p, point(tris_[t][0]), point(tris_[t][1]), point(tris_[t][2]));
   }
 
-  // Fills nodes_[index] with the box of order[begin, end) (reordering that range) and its subtree.
-  void build(int index, std::vector<int>& order, int begin, int end, const std::vector<std::array<Eigen::Vector3d, 3>>& tris,
-             const std::vector<Eigen::Vector3d>& centroid) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    Eigen::Vector3d clo = lo, chi = hi;
-    for (int i = begin; i < end; ++i) {
-      for (const auto& x : tris[order[i]]) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-      clo = clo.cwiseMin(centroid[order[i]]), chi = chi.cwiseMax(centroid[order[i]]);
-    }
-    nodes_[index].lo = lo;
-    nodes_[index].hi = hi;
+  // The squared distance from p to a node's box (compared with squares of distances: no root).
+  static double box_distance2(const Node& node, const Eigen::Vector3d& p) {
+    return (node.lo - p).cwiseMax(p - node.hi).cwiseMax(0.0).squaredNorm();
+  }
+  static double square(double x) { return x * x; }
+
+  // Fills nodes_[index] with the subtree of the triangles [begin, end) (leaf order, already
+  // sorted): a leaf's box is its triangles', an inner node's the union of its children's.
+  void build(int index, int begin, int end) {
     if (end - begin <= kLeafSize) {
-      nodes_[index].first = begin;
-      nodes_[index].count = end - begin;
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (int t = begin; t < end; ++t)
+        for (int v : tris_[t]) lo = lo.cwiseMin(point(v)), hi = hi.cwiseMax(point(v));
+      nodes_[index] = {lo, hi, begin, end - begin};
       return;
     }
-    int axis = 0;
-    (chi - clo).maxCoeff(&axis);
     const int mid = begin + (end - begin) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](int a, int b) { return centroid[a][axis] < centroid[b][axis]; });
     const int children = static_cast<int>(nodes_.size());
     nodes_.resize(nodes_.size() + 2);  // the two children side by side
-    nodes_[index].first = children;
-    nodes_[index].count = 0;
-    build(children, order, begin, mid, tris, centroid);
-    build(children + 1, order, mid, end, tris, centroid);
+    build(children, begin, mid);
+    build(children + 1, mid, end);
+    nodes_[index] = {nodes_[children].lo.cwiseMin(nodes_[children + 1].lo),
+                     nodes_[children].hi.cwiseMax(nodes_[children + 1].hi), children, 0};
   }
 
+  const TriMesh::Point* points_;
   std::vector<Node> nodes_;
-  std::vector<std::array<Eigen::Vector3d, 3>> tris_;  // in leaf order
+  std::vector<std::array<int, 3>> tris_;  // vertex indices, in leaf order
   double slack_;
 };
 
@@ -153,9 +179,15 @@ double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const
   // the extent of points and mesh together is far above it and far below any distance of interest.
   const double scale = std::max((hi - lo).norm(), std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
   const TriangleBvh bvh(mesh, 1e-12 * scale);
+  // The points in Morton order: consecutive queries walk the same part of the tree (cache) and the
+  // last nearest triangle is a good first guess. The maximum does not depend on the order.
+  const Eigen::Array3d morton = morton_scale(lo, hi);
+  std::vector<std::pair<std::uint64_t, int>> order(points.size());
+  for (size_t i = 0; i < points.size(); ++i) order[i] = {morton_code(points[i], lo, morton), static_cast<int>(i)};
+  std::sort(order.begin(), order.end());
   double worst = 0;
-  int hint = -1;  // consecutive points are usually near each other: start from the last nearest triangle
-  for (const auto& p : points) worst = std::max(worst, bvh.nearest(p, worst, hint));
+  int hint = -1;
+  for (const auto& [code, i] : order) worst = std::max(worst, bvh.nearest(points[i], worst, hint));
   return worst;
 }
 
