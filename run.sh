@@ -8,6 +8,15 @@ cd "$(dirname "$0")"
 export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
+# The cow-triceratops demo's meshes are third-party files kept outside the repository (issue 22):
+# copy them from ../shared/assets, checked by SHA-256, where that folder exists.
+if [ -d ../shared/assets ]; then
+  build/app/metamorph-cli demo-assets --from ../shared/assets --out assets >/dev/null
+else
+  echo "note: ../shared/assets not found, so the cow-triceratops demo's meshes (cow.obj, triceratops.obj) are not" \
+       "in assets/; their public sources are in assets/README.md, and" \
+       "'build/app/metamorph-cli demo-assets --from DIR --out assets' puts them in place." >&2
+fi
 
 project=assets/T-U.mmproj
 if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ] && [ -x build/app/metamorph ]; then

@@ -13,6 +13,15 @@ export CCACHE_DIR=${CCACHE_DIR:-$HOME/.cache/ccache}
 echo "== build (Release) =="
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
+# The cow-triceratops demo's meshes are third-party files kept outside the repository (issue 22):
+# copy them from ../shared/assets, checked by SHA-256, where that folder exists.
+if [ -d ../shared/assets ]; then
+  build/app/metamorph-cli demo-assets --from ../shared/assets --out assets >/dev/null
+else
+  echo "note: ../shared/assets not found, so the cow-triceratops demo's meshes (cow.obj, triceratops.obj) are not" \
+       "in assets/; their public sources are in assets/README.md, and" \
+       "'build/app/metamorph-cli demo-assets --from DIR --out assets' puts them in place. Tests that need them are skipped." >&2
+fi
 
 echo "== tests (Release; GUI tests under Xvfb) =="
 xvfb-run -a -s "-screen 0 1600x1000x24" ctest --preset release -j "$jobs"

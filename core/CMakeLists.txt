@@ -9,6 +9,9 @@ target_link_libraries(metamorph_core
 # glTF export (core/project/gltf_export.cpp) and PNG frames (core/project/frame_image.cpp).
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(metamorph_core PRIVATE TinyGLTF::TinyGLTF stb)
+# SHA-256 of the third-party demo meshes (core/project/demo_meshes.cpp).
+find_package(OpenSSL REQUIRED)
+target_link_libraries(metamorph_core PRIVATE OpenSSL::Crypto)
 # OpenMesh checks property names by string on every access without NDEBUG (MEASURED.md): keep it
 # defined for Release builds only, which CMake does by default.
 target_compile_definitions(metamorph_core PUBLIC _USE_MATH_DEFINES)

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/demo_meshes.h"
+
 namespace mm::test {
 
 inline std::filesystem::path source_dir() { return MM_SOURCE_DIR; }

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "core/base/error.h"
+#include "core/project/demo_meshes.h"
 
 namespace mm {
 
@@ -89,10 +90,16 @@ Document::~Document() = default;
 
 Document Document::from_project(Project project, const std::filesystem::path& base_dir, const std::string& name) {
   const auto base = std::filesystem::absolute(base_dir).lexically_normal();
+  auto mesh_path = [&](Side side) {
+    std::filesystem::path path(project.mesh(side).mesh);
+    return path.is_relative() ? (base / path).lexically_normal() : path;
+  };
+  // A missing third-party demo mesh (issue 22) is explained, both sides at once.
+  if (auto why = missing_demo_meshes_message({mesh_path(Side::kSource), mesh_path(Side::kTarget)}))
+    throw Error(cat(name, ": ", *why));
   auto load_side = [&](Side side) {
     const auto& spec = project.mesh(side);
-    std::filesystem::path path(spec.mesh);
-    if (path.is_relative()) path = base / path;
+    const std::filesystem::path path = mesh_path(side);
     MeshModel model = [&] {
       try {
         return MeshModel::load(path);

@@ -79,6 +79,7 @@ TEST(Components, UGroupsAndConnection) {
 }
 
 TEST(Components, CowTriceratopsDemoDecomposition) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto& cow = doc.model(Side::kSource).decomposition;
   const auto& tri = doc.model(Side::kTarget).decomposition;

@@ -74,6 +74,7 @@ TEST(CutByPlane, CutsTheTopOfAnArmOfTheU) {
 }
 
 TEST(CutByPlane, SeedChoosesWhichCrossingIsCut) {
+  MM_REQUIRE_DEMO_MESHES();
   auto m = MeshModel::load(test::asset("cow.obj"));
   auto& d = m.decomposition;
   // One horizontal plane crosses all four legs; the seed picks the front left one.

@@ -192,7 +192,11 @@ void run_global(const std::uint8_t* data, size_t size) {
 void run_commands(const std::uint8_t* data, size_t size) {
   if (size == 0) return;
   static std::map<int, std::unique_ptr<Document>> documents;
-  const int which = data[0] % 4 == 3 ? 1 : data[0] % 4 == 2 ? 2 : 0;  // T-U twice as often
+  int which = data[0] % 4 == 3 ? 1 : data[0] % 4 == 2 ? 2 : 0;  // T-U twice as often
+  // Without the third-party cow-triceratops meshes (not in the repository, issue 22) T-U stands in.
+  static const bool cow_present = std::filesystem::exists(assets_dir() / "cow.obj") &&
+                                  std::filesystem::exists(assets_dir() / "triceratops.obj");
+  if (which == 1 && !cow_present) which = 0;
   auto& doc = documents[which];
   if (!doc)
     doc = std::make_unique<Document>(

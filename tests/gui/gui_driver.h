@@ -10,6 +10,7 @@
 #include <string>
 
 #include "gui/app.h"
+#include "tests/demo_meshes.h"
 #include "gui/object_view.h"
 
 namespace mm::gui::test {

@@ -278,6 +278,7 @@ TEST(ComponentView, PatchMapsOfATUPairHaveNoFlippedTriangles) {
 }
 
 TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("component-view-ct");
   d.open(asset("cow-triceratops.mmproj"));
   d.app().set_view(ViewKind::kComponent);
@@ -307,6 +308,7 @@ TEST(ComponentView, CowTriceratopsHeadLayoutScreenshot) {
 // list is recomputed with it (a user pair, and the assumed pairs made for it, thesis 4.2.3), and undo
 // restores the project.
 TEST(ComponentView, ALinePairAddedThroughTheUI) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("component-view-line");
   d.open(asset("cow-triceratops.mmproj"));
   d.app().set_view(ViewKind::kComponent);

@@ -30,6 +30,7 @@ void publish(const Driver& d, const std::string& file) {
 }
 
 TEST(Docs, ObjectViewScreenshots) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("docs");
   d.open(asset("T-U.mmproj"));
   d.view().display().names = true;
@@ -108,6 +109,7 @@ TEST(Docs, ObjectViewScreenshots) {
 
 // The frame view (docs/user-guide.md, "The frame view"): the T-U morph halfway, mesh and meta-skeleton.
 TEST(Docs, FrameViewScreenshot) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("docs-frame");
   d.open(asset("T-U.mmproj"));
   d.app().set_view(ViewKind::kFrame);

@@ -109,6 +109,7 @@ TEST(UndoRedo, SplitRoundTrips) {
 }
 
 TEST(UndoRedo, PassRoundTrips) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("undo-redo-pass");
   d.open(asset("cow-triceratops.mmproj"));
   d.click_widget("tool/pass");

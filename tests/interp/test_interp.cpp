@@ -138,6 +138,7 @@ TEST(Binding, SmoothFramesAreContinuousAcrossJoints) {
 // Fig 5.11: a mesh morphed into a copy of itself turned by 75 degrees about the vertical axis. The
 // skeleton-guided morph turns it (volume kept), the linear one squashes it (cos^2 37.5 = 0.63).
 TEST(FrameEvaluator, OrientationExperimentOfFig511) {
+  MM_REQUIRE_DEMO_MESHES();
   const Document doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto m = test::rotated_copy(doc.model(Side::kSource).decomposition, 75);
   ASSERT_EQ(m.skeleton.bones.size(), 15u);

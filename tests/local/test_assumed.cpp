@@ -117,6 +117,7 @@ TEST(AssumedPairs, RecomputedWhenTheUserAddsAPair) {
 // On the cow: a user vertex pair on the neck boundary replaces the assumed nearest-feature pair
 // there, in both the body and the head pair (carried across, 4.2.2), and the opposite pair follows.
 TEST(AssumedPairs, UserVertexOnASharedBoundary) {
+  MM_REQUIRE_DEMO_MESHES();
   auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto before = test::stage_of(doc);
   const auto& body_before = test::pair_named(doc, before, "body");
@@ -268,6 +269,7 @@ TEST(AssumedPairs, PrincipalAxesForAPairWithoutFeatures) {
 // instead of merged back; patch partitioning needs the slit of docs/local.md, which the meta-mesh
 // stage makes: to_layout_input says so.
 TEST(MixedPairs, TeatBoundaryWithABodyVertex) {
+  MM_REQUIRE_DEMO_MESHES();
   auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto teat = test::boundary_between(doc, Side::kSource, "body", "teat-front-left");
   std::vector<int> picks(teat.begin(), teat.end());

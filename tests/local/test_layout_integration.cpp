@@ -84,11 +84,13 @@ TEST(LayoutHandOver, EveryTUPairPartitions) {
 }
 
 TEST(LayoutHandOver, EveryCowTriceratopsPairPartitions) {
+  MM_REQUIRE_DEMO_MESHES();
   expect_all_layouts("cow-triceratops.mmproj", 9);
 }
 
 // Invariant (5): a loop pair listed in two component pairs carries identical vertex pairs in both.
 TEST(LayoutHandOver, SharedBoundariesCarryTheSameVertexPairs) {
+  MM_REQUIRE_DEMO_MESHES();
   for (const char* project : {"T-U.mmproj", "cow-triceratops.mmproj"}) {
     const auto doc = Document::open(test::asset(project));
     const auto stage = local::compute_local(doc, compute_global(doc));

@@ -112,6 +112,7 @@ TEST(ThesisLocal, TUWithTheUserLinePairsOfFig68) {
 // is paired except the cow's teats' (no counterpart: potential features, merged back), every paired
 // loop gets two vertex pairs, and the tails, legs and ears (with the triceratops's horns) get tips.
 TEST(ThesisLocal, CowTriceratopsWithHeadsAndBodiesPaired) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   ASSERT_EQ(doc.project().constraints.size(), 2u);
   ASSERT_TRUE(doc.project().features.empty());

@@ -35,6 +35,7 @@ std::vector<int> first(const std::set<int>& s, size_t n) {
 }  // namespace
 
 TEST(FeatureValidation, RefusedWithAClearMessage) {
+  MM_REQUIRE_DEMO_MESHES();
   auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const int cow_head = test::interior_vertex(doc, Side::kSource, "head", 10);
   const int cow_body = test::interior_vertex(doc, Side::kSource, "body", 10);
@@ -93,6 +94,7 @@ TEST(FeatureValidation, RefusedWithAClearMessage) {
 // A project file may hold pairs that no longer fit (a later decomposition edit, a hand-edited file):
 // the stage reports them instead of failing, and the CLI keeps working.
 TEST(FeatureValidation, BrokenPairsInAFileAreInactive) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc0 = Document::open(test::asset("cow-triceratops.mmproj"));
   const int cow_head = test::interior_vertex(doc0, Side::kSource, "head", 10);
   const int tri_body = test::interior_vertex(doc0, Side::kTarget, "body", 10);

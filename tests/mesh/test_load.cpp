@@ -179,6 +179,7 @@ TEST(LoadFormats, ConcavePolygonsAreEarClipped) {
 
 // The meshes of shared/assets, with the repairs their README promises.
 TEST(LoadAssets, Cow) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto m = load_mesh(test::asset("cow.obj"));
   EXPECT_EQ(m.file_vertex_count, 2903);
   EXPECT_EQ(m.mesh->n_vertices(), 2904u);
@@ -192,6 +193,7 @@ TEST(LoadAssets, Cow) {
 }
 
 TEST(LoadAssets, TriceratopsIsEarClipped) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto m = load_mesh(test::asset("triceratops.obj"));
   EXPECT_EQ(m.mesh->n_vertices(), 2832u);
   EXPECT_EQ(m.mesh->n_faces(), 5660u);
@@ -224,6 +226,7 @@ TEST(LoadAssets, EveryCleanSharedMeshLoadsWithoutRepairs) {
 }
 
 TEST(LoadFileIndex, EveryVertexKeepsItsFileIndex) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto m = load_mesh(test::asset("triceratops.obj"));
   for (auto v : m.mesh->vertices()) {
     const int i = file_index(*m.mesh, v);

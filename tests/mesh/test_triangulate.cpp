@@ -50,6 +50,7 @@ TEST(Triangulate, CombShapedPolygonHasNoFlips) {
 }
 
 TEST(Triangulate, EveryTriceratopsPolygonWithoutFlips) {
+  MM_REQUIRE_DEMO_MESHES();
   std::ifstream in(test::asset("triceratops.obj"));
   std::vector<Eigen::Vector3d> v;
   std::string line;

@@ -2,6 +2,8 @@
 // Figures in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <optional>
+
 #include "core/mesh/load.h"
 #include "core/mesh/shapes.h"
 #include "core/project/morph.h"
@@ -53,7 +55,14 @@ void BM_LayoutLargePair(benchmark::State& state) {
 BENCHMARK(BM_LayoutLargePair)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_Pipeline(benchmark::State& state, const char* project) {
-  const auto doc = Document::open(std::string(MM_SOURCE_DIR) + "/assets/" + project);
+  std::optional<Document> opened;
+  try {
+    opened.emplace(Document::open(std::string(MM_SOURCE_DIR) + "/assets/" + project));
+  } catch (const Error& e) {  // cow-triceratops without its third-party meshes (issue 22)
+    state.SkipWithError(e.what());
+    return;
+  }
+  const Document& doc = *opened;
   MorphStage stage;
   for (auto _ : state) stage = compute_morph(doc);
   const auto& s = doc.model(Side::kSource).decomposition.mesh();

@@ -49,6 +49,7 @@ TEST(MorphPipeline, TU) {
 }
 
 TEST(MorphPipeline, CowTriceratops) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto stage = compute_morph(doc);
   expect_exact_meta_mesh(doc, stage, false);
@@ -56,6 +57,7 @@ TEST(MorphPipeline, CowTriceratops) {
 }
 
 TEST(MorphPipeline, ResampleKeepsTheSourceConnectivity) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto stage = compute_morph(doc, {}, MetaMeshMode::kResample);
   const auto& source = doc.model(Side::kSource).decomposition.mesh();

@@ -88,11 +88,13 @@ TEST(LayoutDemos, TUWithAndWithoutUserFeatures) {
 }
 
 TEST(LayoutDemos, CowTriceratopsWithAndWithoutUserFeatures) {
+  MM_REQUIRE_DEMO_MESHES();
   expect_all_pairs_compatible(Document::open(test::asset("cow-triceratops.mmproj")));
   expect_all_pairs_compatible(without_user_features("cow-triceratops.mmproj"));
 }
 
 TEST(LayoutDemos, RandomExtraVertexPairsOnDemoComponents) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto global = compute_global(doc);
   const auto local = local::compute_local(doc, global);

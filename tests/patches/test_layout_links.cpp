@@ -48,6 +48,7 @@ struct BodyPair {
 }  // namespace
 
 TEST(LayoutLinks, LinkBetweenFeatureVerticesTheTreesDidNotJoin) {
+  MM_REQUIRE_DEMO_MESHES();
   BodyPair b;
   ASSERT_EQ(layout_problem(b.plain), "");
   const int n = static_cast<int>(b.plain.source.nodes.size());
@@ -81,6 +82,7 @@ TEST(LayoutLinks, LinkBetweenFeatureVerticesTheTreesDidNotJoin) {
 }
 
 TEST(LayoutLinks, LinkReroutedThroughAPickedVertex) {
+  MM_REQUIRE_DEMO_MESHES();
   BodyPair b;
   // An inter-link of the automatic layout with at least three vertices, and a free vertex beside its
   // middle vertex (not on any side, not on the boundary).
@@ -116,6 +118,7 @@ TEST(LayoutLinks, LinkReroutedThroughAPickedVertex) {
 }
 
 TEST(LayoutLinks, RefusedWithTheReasonWhenRequiredSkippedOtherwise) {
+  MM_REQUIRE_DEMO_MESHES();
   BodyPair b;
   // A link from a vertex that is no feature vertex.
   VertexHandle plain_vertex;
@@ -151,6 +154,7 @@ TEST(LayoutLinks, RefusedWithTheReasonWhenRequiredSkippedOtherwise) {
 }
 
 TEST(LayoutLinkCommands, AddUndoRedoSaveAndRefuse) {
+  MM_REQUIRE_DEMO_MESHES();
   BodyPair b;
   const int n = static_cast<int>(b.plain.source.nodes.size());
   int x = -1, y = -1;

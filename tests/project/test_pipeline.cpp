@@ -34,6 +34,7 @@ TEST(GlobalStage, TUCentralHasNoCounterpart) {
 }
 
 TEST(GlobalStage, CowTriceratopsWithBodiesAndHeadsPaired) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
   const auto p = pairs(doc, compute_global(doc));
   // Legs pair side by side and front to back; the tails pair; the teats and the cow's horns have no

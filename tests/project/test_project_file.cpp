@@ -36,6 +36,7 @@ std::string with_meshes(const std::string& rest) {
 }  // namespace
 
 TEST(ProjectFile, DemosRoundTripExactly) {
+  MM_REQUIRE_DEMO_MESHES();
   for (const char* demo : {"T-U.mmproj", "cow-triceratops.mmproj"}) {
     SCOPED_TRACE(demo);
     auto doc = Document::open(test::asset(demo));
@@ -59,6 +60,7 @@ TEST(ProjectFile, DemosRoundTripExactly) {
 }
 
 TEST(ProjectFile, JsonConversionIsLossless) {
+  MM_REQUIRE_DEMO_MESHES();
   Project p = read_project_file(test::asset("cow-triceratops.mmproj"));
   p.features.push_back({{FeatureType::kLine, {1, 2, 3}}, {FeatureType::kLoop, {4, 5, 6, 7}}});
   p.source.colours["head"] = {0.25f, 0.5f, 1.0f};

@@ -87,6 +87,7 @@ TEST(UndoRedoProperty, TUDemo) {
 }
 
 TEST(UndoRedoProperty, CowTriceratopsDemo) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto stats = run_cases(ScriptDocument::kCowTriceratops, "CowTriceratopsDemo", 8, 40);
   expect_mixed(stats, {"undo", "add_constraint", "set_colour", "cut", "merge", "rename"});
 }
