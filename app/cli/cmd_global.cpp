@@ -18,6 +18,7 @@
 #include "core/global/constraint_tree.h"
 #include "core/global/correspondence.h"
 #include "core/global/report.h"
+#include "core/project/json_reader.h"
 
 namespace mm::cli {
 
@@ -165,7 +166,7 @@ std::string run_global(const std::string& path) {
   try {
     doc = json::parse(in);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
-    throw Error(cat(path, ": not valid JSON (", e.what(), ")"));
+    throw Error(json_error_text(e, path));
   } catch (const std::ios_base::failure&) {
     // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.
     throw Error(cat(path, ": cannot be read (", std::strerror(errno), "); give a JSON file"));

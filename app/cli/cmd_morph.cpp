@@ -99,7 +99,7 @@ void run(const Options& o) {
       mm::MorphAnimation animation;
       animation.triangles = mm::triangle_indices(meta.mesh);
       animation.face_group = meta.face_component;
-      animation.group_names = stage.node_names;
+      animation.group_names = stage.group_names;
       for (size_t g = 0; g < stage.node_names.size(); ++g) animation.group_colours.push_back(group_colour(g));
       for (int i = 0; i < o.frames; ++i) {
         const double f = static_cast<double>(i) / (o.frames - 1);
@@ -129,7 +129,7 @@ void run(const Options& o) {
       const double f = static_cast<double>(i) / (o.frames - 1);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.obj", i);
-      mm::write_obj(temp / name, frames.mesh(f), stage.node_names, meta.face_component,
+      mm::write_obj(temp / name, frames.mesh(f), stage.group_names, meta.face_component,
                     mm::cat("Metamorph frame ", i, " of ", o.frames, " (t = ", f, ", method ", method, ")"));
       written.push_back(name);
       progress_bar("frames", i + 1, o.frames);
@@ -141,6 +141,9 @@ void run(const Options& o) {
     report["interpolation"] = frames.report();
     report["mode"] = o.mode;
     report["format"] = o.format;
+    // Everything degraded, in one list (the correspondence's, then the frames'): never silent.
+    for (const auto& w : frames.frame_warnings()) report["warnings"].push_back(w);
+    for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
     mm::write_file_atomically(temp / "report.json", report.dump(2) + "\n");
     written.push_back("report.json");
     for (const auto& name : written) std::filesystem::rename(temp / name, out / name);

@@ -26,6 +26,8 @@ const char* rule_name(PairRule rule) {
       return "step 5";
     case PairRule::kLastInLeaf:
       return "step 8";
+    case PairRule::kRefused:
+      return "refused by the local stage";
   }
   return "?";
 }
@@ -122,6 +124,7 @@ class Completion {
       }
     }
     original_leaves_ = static_cast<int>(leaves_.size());
+    for (const Leaf& leaf : leaves_) user_pair_.push_back(leaf.members[0].size() == 1 && leaf.members[1].size() == 1);
     dirty34_.assign(original_leaves_, 1);
     dirty5_.assign(original_leaves_, 1);
     cache34_.assign(original_leaves_, std::nullopt);
@@ -154,10 +157,16 @@ class Completion {
       fallback(crowded);
     }
     // Step 8: the last source and target component of a leaf form a pair; a lone one is null.
+    // Ours (issue 21): unless the user's constraint paired exactly these two, only when their
+    // neighbours do not contradict the pair, that is when they share a neighbouring leaf (or neither
+    // has one, as two one-component meshes): the thesis pairs them
+    // regardless, which after the tail of the triceratops was cut in two paired a cow's teat (next to
+    // the body) with the tail's tip (next to the rest of the tail). Such a pair is two null
+    // components instead.
     for (int w = 0; w < original_leaves_; ++w) {
       const std::vector<int> s = unpaired(w, Side::kSource), t = unpaired(w, Side::kTarget);
       MM_ASSERT(s.size() <= 1 && t.size() <= 1, "Algorithm 4.3 stopped with a crowded leaf");
-      if (s.size() == 1 && t.size() == 1) {
+      if (s.size() == 1 && t.size() == 1 && (user_pair_[w] || neighbours_agree(s[0], t[0]))) {
         set_pair(s[0], t[0], PairRule::kLastInLeaf);
       } else {
         for (int c : s) set_null(Side::kSource, c, PairRule::kLastInLeaf);
@@ -235,6 +244,18 @@ class Completion {
   }
 
   // Table 4.1 on the working leaves.
+  // Whether source x and target y share a neighbouring leaf, or neither has one (Step 8).
+  bool neighbours_agree(int x, int y) const {
+    const std::vector<int>&a = nl_[0][x], &b = nl_[1][y];
+    if (a.empty() && b.empty()) return true;
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+      if (a[i] == b[j]) return true;
+      a[i] < b[j] ? ++i : ++j;
+    }
+    return false;
+  }
+
   void update_neighbourhood(Side side, int c) {
     const int k = side_index(side);
     std::vector<int>& nl = nl_[k][c];
@@ -517,6 +538,7 @@ class Completion {
 
   const ConstraintTree& tree_;
   const bool reference_;
+  std::vector<char> user_pair_;  // per original leaf: it held one source and one target component
   std::array<std::vector<std::vector<int>>, 2> adj_;
   std::array<std::vector<int>, 2> leaf_;  // working leaf of each component slot, -1 if dead
   std::array<std::vector<int>, 2> state_;
@@ -675,6 +697,80 @@ CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
     graph.edges.push_back(std::move(edge));
   }
   return graph;
+}
+
+CommonGraph with_pairs_nulled(const ConstraintTree& tree, const CommonGraph& common, const std::vector<int>& nodes) {
+  struct Keyed {
+    std::pair<int, int> key;
+    ComponentPair pair;
+  };
+  std::vector<Keyed> out;
+  // Per side and component slot: the node it was in (-1: none) and whether it is null now.
+  std::array<std::vector<int>, 2> node_of;
+  std::array<std::vector<char>, 2> null_now, refused;
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const int k = side_index(side);
+    node_of[k].assign(tree.graph(side).component_slots(), -1);
+    null_now[k].assign(tree.graph(side).component_slots(), 0);
+    refused[k].assign(tree.graph(side).component_slots(), 0);
+  }
+  for (size_t n = 0; n < common.nodes.size(); ++n) {
+    const ComponentPair& node = common.nodes[n];
+    const bool nulled = std::find(nodes.begin(), nodes.end(), static_cast<int>(n)) != nodes.end();
+    MM_ASSERT(!nulled || !node.null(), "node ", n, " is null already");
+    for (Side side : {Side::kSource, Side::kTarget}) {
+      const int k = side_index(side);
+      for (ComponentId c : side == Side::kSource ? node.source : node.target) {
+        const int slot = tree.graph(side).component_slot(c);
+        node_of[k][slot] = static_cast<int>(n);
+        null_now[k][slot] = node.null() || nulled;
+        refused[k][slot] = nulled;
+      }
+    }
+    if (!node.null() && !nulled) {
+      const int first = tree.graph(Side::kSource).component_slot(node.source.front());
+      out.push_back({{0, first}, node});
+    }
+  }
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const int k = side_index(side);
+    const ConnectivityGraph& g = tree.graph(side);
+    const auto adj = adjacency(g);
+    std::vector<int> root(g.component_slots());
+    std::iota(root.begin(), root.end(), 0);
+    auto find = [&](int x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    for (int s = 0; s < g.component_slots(); ++s)
+      if (null_now[k][s])
+        for (int y : adj[s])
+          if (null_now[k][y]) {
+            const int a = find(s), b = find(y);
+            if (a != b) root[std::max(a, b)] = std::min(a, b);
+          }
+    std::map<int, ComponentPair> classes;
+    std::map<int, bool> any_refused;
+    for (int s = 0; s < g.component_slots(); ++s) {
+      if (!null_now[k][s]) continue;
+      ComponentPair& node = classes[find(s)];
+      (side == Side::kSource ? node.source : node.target).push_back(g.component_at(s).id);
+      node.rule = common.nodes[node_of[k][s]].rule;
+      any_refused[find(s)] = any_refused[find(s)] || refused[k][s];
+    }
+    for (auto& [first, node] : classes) {
+      if (any_refused[first])
+        node.rule = PairRule::kRefused;
+      else if (node.source.size() + node.target.size() > 1)
+        node.rule = PairRule::kHeuristic2;
+      out.push_back({{k, first}, std::move(node)});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Keyed& a, const Keyed& b) { return a.key < b.key; });
+  std::vector<ComponentPair> components;
+  for (Keyed& n : out) components.push_back(std::move(n.pair));
+  const std::vector<ConnectionPair> connections = compute_connection_correspondence(tree, components);
+  return calculate_common_connectivity_graph(tree, components, connections);
 }
 
 CommonGraph complete_correspondence(const ConstraintTree& tree) {

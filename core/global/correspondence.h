@@ -43,6 +43,7 @@ enum class PairRule : std::uint8_t {
   kHeuristic5,  // a common neighbouring leaf, the other neighbouring leaves hold one component each
   kFallback,    // Step 5: no heuristic applied; nulled to make progress
   kLastInLeaf,  // Step 8: the one source and one target component left in a leaf
+  kRefused,     // ours: a pair the local stage refused, nulled for the morph (with_pairs_nulled)
 };
 const char* rule_name(PairRule rule);
 
@@ -95,6 +96,12 @@ CommonGraph calculate_common_connectivity_graph(const ConstraintTree& tree,
 
 // All of 4.1.6 at once.
 CommonGraph complete_correspondence(const ConstraintTree& tree);
+
+// Ours (issue 21): G_st with the non-null nodes `nodes` (indices into common.nodes) split into null
+// components, for a morph whose local stage refused those pairs: adjacent null components are merged
+// as Heuristic 2 does, the connection correspondence and the edges are derived again, nodes ordered
+// as in CommonGraph. Null nodes holding a refused component get PairRule::kRefused.
+CommonGraph with_pairs_nulled(const ConstraintTree& tree, const CommonGraph& common, const std::vector<int>& nodes);
 
 namespace detail {
 // Algorithm 4.3 with Heuristics 3-5 evaluated by trying every pair of every leaf at every step,

@@ -1,5 +1,7 @@
 #include "core/interp/frames.h"
 
+#include <cmath>
+
 #include "core/base/error.h"
 #include "core/interp/stage.h"
 
@@ -41,21 +43,46 @@ nlohmann::ordered_json MorphFrames::report() const {
   const auto& s = evaluator_.settings();
   nlohmann::ordered_json j;
   j["method"] = method_name(s.method);
-  j["binding"] = binding_name(s.binding);
-  j["blend"] = blend_name(s.blend);
-  j["fit_twist"] = s.fit_twist;
-  j["warnings"] = evaluator_.warnings();
+  // Binding and blending belong to the skeleton-guided method only.
+  const bool skeleton = s.method == InterpolationMethod::kSkeleton;
+  j["binding"] = skeleton ? nlohmann::ordered_json(binding_name(s.binding)) : nlohmann::ordered_json();
+  j["blend"] = skeleton ? nlohmann::ordered_json(blend_name(s.blend)) : nlohmann::ordered_json();
+  j["fit_twist"] = skeleton ? nlohmann::ordered_json(s.fit_twist) : nlohmann::ordered_json();
+  j["warnings"] = frame_warnings();
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   for (const auto& [t, q] : measured_)
     frames.push_back({{"t", t},
                       {"f", evaluator_.frame(t)},
                       {"volume", q.volume},
+                      {"volume_blend", q.volume_blend},
+                      {"volume_kept", q.volume_blend != 0 ? q.volume / q.volume_blend : 1.0},
                       {"area", q.area},
                       {"mean_edge_deviation", q.mean_edge_deviation},
                       {"max_edge_deviation", q.max_edge_deviation},
-                      {"normal_flips", q.normal_flips}});
+                      {"flipped_faces", q.flipped},
+                      {"folds", q.folds},
+                      {"step_flips", q.normal_flips}});
   j["frames"] = frames;
   return j;
+}
+
+std::vector<std::string> MorphFrames::frame_warnings() const {
+  std::vector<std::string> out = evaluator_.warnings();
+  for (size_t i = 0; i < measured_.size(); ++i) {
+    const auto& [t, q] = measured_[i];
+    std::vector<std::string> what;
+    if (q.volume_blend > 0 && q.volume < kMinVolumeKept * q.volume_blend)
+      what.push_back(cat("keeps ", static_cast<int>(std::lround(100 * q.volume / q.volume_blend)),
+                         " % of the blend of the end volumes (the body collapses)"));
+    if (q.folds > 0) what.push_back(cat(q.folds, " fold", q.folds == 1 ? "" : "s", " that neither input has"));
+    if (q.flipped > 0)
+      what.push_back(cat(q.flipped, " triangle", q.flipped == 1 ? "" : "s", " facing away from both ends"));
+    if (what.empty()) continue;
+    std::string text = cat("frame at t = ", t, ": ");
+    for (size_t k = 0; k < what.size(); ++k) text += (k ? "; " : "") + what[k];
+    out.push_back(text + "; try another method or binding, or add keyframes or feature pairs there");
+  }
+  return out;
 }
 
 InterpolationSettings settings_with_overrides(InterpolationSettings s, const std::string& method, const std::string& binding,

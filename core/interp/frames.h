@@ -1,7 +1,7 @@
 // The frames of a morph for writers (`metamorph-cli morph`, exporters): positions at a time by the
-// project's interpolation method, each frame measured for report.json (issue 7: volume, area, mean
-// and max relative edge-length deviation from the linear blend of edge lengths, triangles whose
-// normal flips relative to the previous frame).
+// project's interpolation method, each frame measured for report.json (issues 7, 17, 21: volume
+// against the blend of the end volumes, area, edge-length deviation from the blend of the end
+// lengths, triangles facing away from both ends, folds) with a warning for each frame that fails.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -32,9 +32,15 @@ class MorphFrames {
   TriMesh mesh(double t);
 
   const FrameEvaluator& evaluator() const { return evaluator_; }
-  // {"method", "binding", "blend", "fit_twist", "warnings": [...], "frames": [{"t", "f", "volume",
-  // "area", "mean_edge_deviation", "max_edge_deviation", "normal_flips"}, ...]} in call order.
+  // {"method", "binding", "blend", "fit_twist" (null for the linear method), "warnings": [...],
+  // "frames": [{"t", "f", "volume", "volume_blend", "volume_kept", "area", "mean_edge_deviation",
+  // "max_edge_deviation", "flipped_faces", "folds", "step_flips"}, ...]} in call order (FrameQuality
+  // defines each figure; docs/interpolation.md).
   nlohmann::ordered_json report() const;
+  // The evaluator's warnings, then one per measured frame that keeps less than kMinVolumeKept of
+  // the blend of the end volumes, folds, or has triangles facing away from both ends.
+  std::vector<std::string> frame_warnings() const;
+  static constexpr double kMinVolumeKept = 0.7;
 
  private:
   const MetaMesh* meta_;

@@ -44,12 +44,25 @@ QualityMeter::QualityMeter(const TriMesh& topology, std::span<const Eigen::Vecto
     : n_vertices_(topology.n_vertices()), faces_(triangle_indices(topology)) {
   if (source.size() != n_vertices_ || target.size() != n_vertices_)
     throw Error(cat("quality: ", n_vertices_, " vertices but ", source.size(), " source and ", target.size(), " target positions"));
+  source_volume_ = signed_volume(faces_, source);
+  target_volume_ = signed_volume(faces_, target);
+  for (const auto& t : faces_) {
+    source_normal_.push_back(normal(t, source).normalized());  // Eigen leaves a zero vector zero
+    target_normal_.push_back(normal(t, target).normalized());
+  }
+  const double calm = 0.0;  // cos 90 degrees
   for (auto e : topology.edges()) {
     auto h = topology.halfedge_handle(e, 0);
     const int a = topology.from_vertex_handle(h).idx(), b = topology.to_vertex_handle(h).idx();
     edges_.push_back({a, b});
     source_length_.push_back((source[b] - source[a]).norm());
     target_length_.push_back((target[b] - target[a]).norm());
+    if (topology.is_boundary(e)) continue;
+    const int f = topology.face_handle(h).idx(), g = topology.opposite_face_handle(h).idx();
+    if (source_normal_[f].dot(source_normal_[g]) >= calm && target_normal_[f].dot(target_normal_[g]) >= calm &&
+        source_normal_[f].squaredNorm() > 0 && source_normal_[g].squaredNorm() > 0 &&
+        target_normal_[f].squaredNorm() > 0 && target_normal_[g].squaredNorm() > 0)
+      calm_edges_.push_back({f, g});
   }
 }
 
@@ -57,7 +70,20 @@ FrameQuality QualityMeter::measure(std::span<const Eigen::Vector3d> p, double f,
   if (p.size() != n_vertices_) throw Error(cat("quality: ", p.size(), " positions for ", n_vertices_, " vertices"));
   FrameQuality q;
   q.volume = signed_volume(faces_, p);
-  for (const auto& t : faces_) q.area += 0.5 * normal(t, p).norm();
+  q.volume_blend = (1.0 - f) * source_volume_ + f * target_volume_;
+  std::vector<Eigen::Vector3d> n(faces_.size());
+  for (size_t i = 0; i < faces_.size(); ++i) {
+    const Eigen::Vector3d raw = normal(faces_[i], p);
+    const double length = raw.norm();
+    q.area += 0.5 * length;
+    n[i] = length > 0 ? Eigen::Vector3d(raw / length) : Eigen::Vector3d::Zero();
+    if (length > 0 && source_normal_[i].squaredNorm() > 0 && target_normal_[i].squaredNorm() > 0 &&
+        n[i].dot(source_normal_[i]) < 0 && n[i].dot(target_normal_[i]) < 0)
+      ++q.flipped;
+  }
+  const double fold = std::cos(150.0 * M_PI / 180.0);
+  for (const auto& [a, b] : calm_edges_)
+    if (n[a].squaredNorm() > 0 && n[b].squaredNorm() > 0 && n[a].dot(n[b]) < fold) ++q.folds;
   double sum = 0;
   size_t counted = 0;
   for (size_t i = 0; i < edges_.size(); ++i) {

@@ -1,6 +1,7 @@
 // Per-frame quality figures of a morph (issue 7, `report.json` of `metamorph-cli morph`): enclosed
-// volume, area, how far edge lengths stray from the linear blend of their source and target lengths,
-// and how many triangles turn over from one frame to the next.
+// volume against the blend of the end volumes, area, how far edge lengths stray from the linear blend
+// of their source and target lengths, triangles facing away from both ends, folds that neither end
+// has, and (for tests comparing methods) triangles turned over since the previous frame.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,13 +15,24 @@ namespace mm {
 
 struct FrameQuality {
   double volume = 0;  // signed volume enclosed (positive for a closed outward surface)
+  // (1 - f) V_s + f V_t: the linear blend of the end volumes, which a good frame keeps (issue 17).
+  double volume_blend = 0;
   double area = 0;
   // Over edges: |l(f) - L(f)| / L(f) with L(f) = (1 - f) l_s + f l_t, the linear blend of the edge's
   // source and target lengths (edges with L(f) = 0 are skipped).
   double mean_edge_deviation = 0;
   double max_edge_deviation = 0;
+  // Triangles facing away from both ends: their normal makes more than 90 degrees with their normal
+  // at t = 0 and with their normal at t = 1. A triangle turning from one end's normal to the other's
+  // along the shorter arc never counts, so the figure does not depend on how the frames are sampled
+  // (issue 21). Triangles of zero area in the frame or at an end are not counted.
+  int flipped = 0;
+  // Interior edges whose two triangles are more than 150 degrees apart (normals) while at both ends
+  // they are at most 90 degrees apart: a fold that neither input has (issue 17).
+  int folds = 0;
   // Triangles whose normal points against their normal at the previous frame (0 without one);
-  // triangles of zero area at either frame are not counted.
+  // triangles of zero area at either frame are not counted. Depends on the sampling: for comparing
+  // methods at a fixed sampling (tests), not for report.json.
   int normal_flips = 0;
 };
 
@@ -40,6 +52,9 @@ class QualityMeter {
   std::vector<std::array<int, 3>> faces_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<double> source_length_, target_length_;
+  double source_volume_ = 0, target_volume_ = 0;
+  std::vector<Eigen::Vector3d> source_normal_, target_normal_;  // per face, unit (zero for a degenerate face)
+  std::vector<std::array<int, 2>> calm_edges_;                  // face pairs of the interior edges calm at both ends
 };
 
 // Signed volume and area of a triangle list over positions.

@@ -22,7 +22,13 @@ MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, con
     r.node = job.node;
     r.name = job.input.name;
     auto t0 = std::chrono::steady_clock::now();
-    const auto layouts = build_compatible_layouts(job.input);
+    const auto layouts = [&] {
+      try {
+        return build_compatible_layouts(job.input);
+      } catch (const Error& e) {
+        throw PairBuildError(job.node, e.what());
+      }
+    }();
     r.layout_ms = ms_since(t0);
     r.patches = static_cast<int>(layouts.source.patches.size());
     r.source_refinement = layouts.source.region.added_vertices();

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/error.h"
 #include "core/base/side.h"
 #include "core/param/meta_mesh_builder.h"
 #include "core/patches/layout.h"
@@ -41,8 +42,16 @@ struct MetaMeshResult {
   double patches_ms = 0, param_ms = 0, merge_ms = 0;
 };
 
+// A component pair whose compatible layouts (4.2.4) could not be built: the message names the pair
+// and why; `node` is its PairJob::node (compute_morph nulls that pair and builds again, issue 21).
+class PairBuildError : public Error {
+ public:
+  PairBuildError(int node, const std::string& message) : Error(message), node(node) {}
+  int node;
+};
+
 // Builds the meta-mesh. `progress(done, total)` is called after each pair (may be empty). Throws
-// mm::Error naming the component pair that failed and why.
+// mm::Error naming the component pair that failed and why (PairBuildError when its layouts failed).
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
                                const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress = {},
                                MetaMeshMode mode = MetaMeshMode::kOverlay);

@@ -7,6 +7,32 @@
 
 namespace mm {
 
+std::string json_error_text(const nlohmann::json::exception& e, const std::string& file) {
+  std::string what = e.what();
+  // "[json.exception.parse_error.101] parse error at line 3, column 5: syntax error while parsing
+  // object - unexpected end of input; expected string literal"
+  if (const auto tag = what.find("] "); what.rfind("[json.exception.", 0) == 0 && tag != std::string::npos)
+    what = what.substr(tag + 2);
+  std::string where;
+  if (const auto at = what.find(" at line "); at != std::string::npos) {
+    const auto colon = what.find(':', at);
+    where = what.substr(at + 1, colon == std::string::npos ? std::string::npos : colon - at - 1);
+  }
+  if (what.find("unexpected end of input") != std::string::npos)
+    return cat(file, ": not valid JSON: the text ends too early", where.empty() ? "" : cat(" (", where, ")"),
+               ": the file is empty, truncated or was not saved completely; restore it from a backup or its "
+               ".autosave file");
+  if (dynamic_cast<const nlohmann::json::parse_error*>(&e)) {
+    std::string detail = what;
+    if (const auto dash = what.rfind(" - "); dash != std::string::npos) detail = what.substr(dash + 3);
+    return cat(file, ": not valid JSON", where.empty() ? "" : cat(" ", where), ": ", detail,
+               "; fix the text there or restore the file from a backup");
+  }
+  if (dynamic_cast<const nlohmann::json::out_of_range*>(&e))
+    return cat(file, ": a number is too large (", what, "); numbers must fit a double");
+  return cat(file, ": not valid JSON (", what, ")");
+}
+
 namespace {
 const char* type_name(const nlohmann::json& j) {
   if (j.is_null()) return "null";

@@ -11,6 +11,11 @@
 
 namespace mm {
 
+// A JSON library exception in plain words, without the library's "[json.exception...]" tag: where
+// the text stops making sense, and for a file that ends too early, that it is truncated (issue 21).
+// `file` names the input, e.g. "T-U.mmproj".
+std::string json_error_text(const nlohmann::json::exception& e, const std::string& file);
+
 class JsonReader {
  public:
   JsonReader(const nlohmann::json& value, std::string file, std::string path = {})

@@ -1,6 +1,9 @@
 #include "core/project/morph.h"
 
+#include <cctype>
 #include <chrono>
+#include <optional>
+#include <set>
 
 #include "core/base/error.h"
 #include "core/local/layout_input.h"
@@ -13,35 +16,132 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 }  // namespace
 
+std::string group_name(const std::string& node_name) {
+  std::string name = node_name;
+  auto replace_all = [&](const std::string& from, const std::string& to) {
+    for (size_t at = name.find(from); at != std::string::npos; at = name.find(from, at + to.size()))
+      name.replace(at, from.size(), to);
+  };
+  replace_all(" \u2194 ", "__");
+  replace_all("(none)", "none");
+  std::string out;
+  for (unsigned char c : name) {
+    if (c >= 0x80 && c < 0xC0) continue;  // a UTF-8 continuation byte: one '_' per character
+    const bool plain = c < 128 && std::isalnum(c);
+    out += plain || c == '+' || c == '-' || c == '.' || c == '_' ? static_cast<char>(c) : '_';
+  }
+  return out.empty() ? "_" : out;
+}
+
+namespace {
+
+// The groups' names, unique (a suffix "_2", "_3" where two nodes' names fold to the same text).
+std::vector<std::string> group_names(const std::vector<std::string>& node_names) {
+  std::vector<std::string> out;
+  std::set<std::string> used;
+  for (const auto& n : node_names) {
+    std::string g = group_name(n);
+    for (int k = 2; used.count(g); ++k) g = cat(group_name(n), "_", k);
+    used.insert(g);
+    out.push_back(g);
+  }
+  return out;
+}
+
+// The first pair of the local stage with a boundary that blocks its layout, and why.
+std::optional<std::pair<int, std::string>> refused_pair(const local::LocalStage& local) {
+  for (const auto& p : local.pairs)
+    for (const auto& pot : p.potential)
+      if (pot.blocks_layout) return std::pair{p.node, pot.note};
+  return std::nullopt;
+}
+
+std::string refusal_warning(const std::string& pair, const std::string& why) {
+  return cat("the pair ", pair, " was refused (", why, "), so its components have no counterpart in this morph (null "
+             "components); to morph them into each other, pair that boundary with a feature in the component view or "
+             "change the constraints in the object view");
+}
+
+}  // namespace
+
 MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress,
                          MetaMeshMode mode) {
-  MorphStage stage;
-  auto t = std::chrono::steady_clock::now();
-  stage.global = compute_global(doc);
-  stage.timings.global = ms_since(t);
-  t = std::chrono::steady_clock::now();
-  stage.local = local::compute_local(doc, stage.global);
-  stage.timings.local = ms_since(t);
-  for (const auto& node : stage.global.common.nodes) stage.node_names.push_back(local::node_name(doc, node));
+  const auto t = std::chrono::steady_clock::now();
+  GlobalStage global = compute_global(doc);
+  const double global_ms = ms_since(t);
+  MorphStage stage = compute_morph(doc, std::move(global), progress, mode);
+  stage.timings.global = global_ms;
+  return stage;
+}
 
-  std::vector<PairJob> pairs;
-  for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
-  std::vector<NullJob> nulls;
-  for (const auto& n : stage.local.nulls) {
-    if (n.merged_into >= 0) continue;  // merged back into a neighbour: part of that pair's region
-    NullJob job{n.node, n.side, {}, stage.node_names[n.node]};
-    const auto& d = doc.model(n.side).decomposition;
-    for (auto c : n.components) {
-      const auto faces = d.faces_of(c);
-      job.faces.insert(job.faces.end(), faces.begin(), faces.end());
+MorphStage compute_morph(const Document& doc, GlobalStage global,
+                         const std::function<void(const std::string&, int, int)>& progress, MetaMeshMode mode) {
+  MorphStage stage;
+  stage.global = std::move(global);
+  auto t = std::chrono::steady_clock::now();
+  // Each round nulls one refused pair, so there are at most as many rounds as pairs.
+  while (true) {
+    t = std::chrono::steady_clock::now();
+    stage.local = local::compute_local(doc, stage.global);
+    stage.timings.local += ms_since(t);
+    stage.node_names.clear();
+    for (const auto& node : stage.global.common.nodes) stage.node_names.push_back(local::node_name(doc, node));
+    if (auto refused = refused_pair(stage.local)) {
+      stage.warnings.push_back(refusal_warning(stage.node_names[refused->first], refused->second));
+      stage.global.common = global::with_pairs_nulled(stage.global.tree, stage.global.common, {refused->first});
+      continue;
     }
-    nulls.push_back(std::move(job));
+    std::vector<PairJob> pairs;
+    for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
+    std::vector<NullJob> nulls;
+    for (const auto& n : stage.local.nulls) {
+      if (n.merged_into >= 0) continue;  // merged back into a neighbour: part of that pair's region
+      NullJob job{n.node, n.side, {}, stage.node_names[n.node]};
+      const auto& d = doc.model(n.side).decomposition;
+      for (auto c : n.components) {
+        const auto faces = d.faces_of(c);
+        job.faces.insert(job.faces.end(), faces.begin(), faces.end());
+      }
+      nulls.push_back(std::move(job));
+    }
+    try {
+      stage.result = build_meta_mesh(doc.model(Side::kSource).decomposition.mesh(),
+                                     doc.model(Side::kTarget).decomposition.mesh(), pairs, nulls,
+                                     [&](int done, int total) {
+                                       if (progress) progress("meta-mesh", done, total);
+                                     },
+                                     mode);
+    } catch (const PairBuildError& e) {
+      // The layouts of one pair failed: null it like a refused pair, unless it was the last pair
+      // (nothing would be left to morph, and the error says more than a warning could).
+      int non_null = 0;
+      for (const auto& node : stage.global.common.nodes) non_null += !node.null();
+      if (non_null <= 1) throw;
+      stage.warnings.push_back(refusal_warning(stage.node_names[e.node], e.what()));
+      stage.global.common = global::with_pairs_nulled(stage.global.tree, stage.global.common, {e.node});
+      continue;
+    } catch (const Error& e) {
+      if (stage.warnings.empty()) throw;
+      // The null components that replaced a refused pair could not be glued in either: say so,
+      // with the refusal that led there, instead of the bare gluing error.
+      throw Error(cat(e.what(), "; this happened after ", stage.warnings.front(),
+                      ". Pairing that boundary is the fix here"));
+    }
+    break;
   }
-  stage.result = build_meta_mesh(doc.model(Side::kSource).decomposition.mesh(), doc.model(Side::kTarget).decomposition.mesh(),
-                                 pairs, nulls, [&](int done, int total) {
-                                   if (progress) progress("meta-mesh", done, total);
-                                 },
-                                 mode);
+  stage.group_names = group_names(stage.node_names);
+  // A correspondence that is a guess (issue 18, item 5): nothing paired by the user, or one
+  // component pair with fewer than three feature pairs.
+  int non_null = 0;
+  for (const auto& node : stage.global.common.nodes) non_null += !node.null();
+  const int user_features = stage.local.count(local::Origin::kUser);
+  if (doc.project().constraints.empty() || (non_null == 1 && user_features < 3))
+    stage.warnings.push_back(cat(
+        "this correspondence is a guess: ",
+        doc.project().constraints.empty() ? "no components are paired by you" : "one component pair",
+        user_features < 3 ? cat(" and ", user_features, " feature pair", user_features == 1 ? "" : "s") : std::string(),
+        "; cut both meshes into corresponding parts and pair them (object view), and pair at least three features at "
+        "matching points such as the tips of limbs (component view)"));
   stage.timings.patches = stage.result.patches_ms;
   stage.timings.param = stage.result.param_ms;
   stage.timings.merge = stage.result.merge_ms;
@@ -78,6 +178,7 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
                      {"layout_ms", p.layout_ms},
                      {"param_ms", p.param_ms}});
   j["pairs"] = pairs;
+  j["warnings"] = stage.warnings;
   const auto& t = stage.timings;
   j["timings_ms"] = {{"load", t.load},       {"global", t.global}, {"local", t.local}, {"patches", t.patches},
                      {"param", t.param},     {"merge", t.merge},   {"frames", t.frames}};

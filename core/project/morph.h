@@ -24,12 +24,28 @@ struct MorphStage {
   local::LocalStage local;
   MetaMeshResult result;
   MorphTimings timings;
-  std::vector<std::string> node_names;  // per G_st node, "source ↔ target" names
+  std::vector<std::string> node_names;   // per G_st node, "source ↔ target" names
+  std::vector<std::string> group_names;  // per G_st node, for OBJ and glTF groups: ASCII, no spaces ("left__left")
+  // What the user must know about this morph (report.json "warnings", stderr, the editor): pairs the
+  // local stage refused, nulled for the morph (issue 21), and a correspondence that is a guess.
+  std::vector<std::string> warnings;
 };
 
+// An OBJ/glTF group name for a G_st node name: "left ↔ left" -> "left__left", "central ↔ (none)" ->
+// "central__none"; other characters that are not ASCII letters, digits, '+', '-', '.' or '_' become '_'.
+std::string group_name(const std::string& node_name);
+
 // Runs every stage. `progress(stage, done, total)` reports the meta-mesh stage per component pair.
-// Throws mm::Error naming the stage and the component pair that failed.
+// A component pair that the local stage refuses (a boundary without counterpart that blocks its
+// patch layout) or whose compatible layouts cannot be built does not block the morph (ours, issue
+// 21): its components become null components for this morph (global::with_pairs_nulled) and a
+// warning names the pair, the reason and the fix. Throws mm::Error naming the stage and the
+// component pair for any other failure.
 MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress = {},
+                         MetaMeshMode mode = MetaMeshMode::kOverlay);
+// The same from a given global stage (tests give one with pairs nulled).
+MorphStage compute_morph(const Document& doc, GlobalStage global,
+                         const std::function<void(const std::string&, int, int)>& progress = {},
                          MetaMeshMode mode = MetaMeshMode::kOverlay);
 
 // report.json of `metamorph-cli morph` (issue 6): meta_mesh, param, fidelity, features, components

@@ -286,7 +286,7 @@ Project read_project_file(const std::filesystem::path& path) {
   try {
     j = json::parse(in);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
-    throw Error(cat(path.filename().string(), ": not valid JSON: ", e.what()));
+    throw Error(json_error_text(e, path.filename().string()));
   } catch (const std::ios_base::failure&) {
     // libstdc++ throws from the stream buffer when read(2) fails, e.g. on a folder.
     std::error_code ec;

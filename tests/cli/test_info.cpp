@@ -33,6 +33,7 @@ TEST(CliInfo, MeshReport) {
 }
 
 TEST(CliInfo, RepairsOfTheCow) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto r = test::run(test::cli() + " info " + test::quoted(test::asset("cow.obj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
@@ -42,6 +43,7 @@ TEST(CliInfo, RepairsOfTheCow) {
 }
 
 TEST(CliInfo, ProjectReport) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto r = test::run(test::cli() + " info " + test::quoted(test::asset("cow-triceratops.mmproj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
@@ -72,6 +74,7 @@ TEST(CliInfo, MissingArgumentAndHelp) {
 }
 
 TEST(CliDecompose, WritesOneGroupPerComponent) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto dir = test::scratch_dir("cli-decompose");
   const auto r = test::run(test::cli() + " decompose " + test::quoted(test::asset("cow-triceratops.mmproj")) + " --out " + test::quoted(dir));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -204,12 +207,13 @@ TEST(CliMorph, SmoothBinding) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto report = json::parse(test::read_text(dir / "report.json"));
     EXPECT_EQ(report["interpolation"]["binding"], binding);
-    for (const auto& f : report["interpolation"]["frames"]) flips[binding] += f["normal_flips"].get<int>();
+    for (const auto& f : report["interpolation"]["frames"]) flips[binding] += f["step_flips"].get<int>();
   }
   EXPECT_LT(flips["smooth"], flips["double"]);
 }
 
 TEST(CliCorrespond, LayoutsOfEveryPair) {
+  MM_REQUIRE_DEMO_MESHES();
   const auto r = test::run(test::cli() + " correspond " + test::quoted(test::asset("cow-triceratops.mmproj")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
