@@ -118,7 +118,14 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
   if (skeleton && settings_.fit_twist) fit_twist(mesh);
   if (skeleton) precompute_skeleton(mesh, keyframes);
   split_work();
-  precompute_keyed(mesh, keyframes);
+  if (settings_.method == InterpolationMethod::kGradient) {
+    gradient_ = std::make_unique<GradientMorph>(mesh);
+    if (!keyframes.empty() || component_warps_)
+      warnings_.push_back("the gradient method follows the whole morph's time warp only: keyframes and per-component "
+                          "time warps pose the meta-skeleton but not the mesh (use the skeleton method for them)");
+  } else {
+    precompute_keyed(mesh, keyframes);
+  }
   for (const auto& w : morph_.warnings()) warnings_.push_back(w);
 }
 
@@ -326,6 +333,10 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
     return;
   }
   morph.pose(frames_, pose_);
+  if (gradient_) {
+    gradient_->evaluate(frame(t), out);
+    return;
+  }
   set_pose_rows();
   pool_->run([&](int part) { evaluate_range(split_[part], split_[part + 1], out); });
   if (keyed_.empty()) return;

@@ -18,6 +18,10 @@
 //             frame 1 (a least-squares rotation in the plane across the bone), so that a component
 //             the correspondence twists about its bone turns rigidly instead of passing through its
 //             bone; morph() is then that rolled skeleton morph.
+//   gradient  every triangle turned and stretched from its source to its target shape, the mesh
+//             stitched by one prefactored least-squares solve per frame (gradient.h; ours, issue
+//             17). It follows the whole morph's time warp; per-component warps, bone keyframes and
+//             vertex keyframes pose only the meta-skeleton that is drawn (a warning says so).
 // Per-vertex data is kept in vertex order, each vertex's binding parameters contiguous, so a frame
 // streams through memory once; the loop runs on `threads` threads (std::thread, started once).
 #pragma once
@@ -30,6 +34,7 @@
 
 #include "core/interp/binding.h"
 #include "core/interp/blending.h"
+#include "core/interp/gradient.h"
 #include "core/interp/parallel.h"
 #include "core/interp/settings.h"
 #include "core/param/meta_mesh.h"
@@ -88,6 +93,7 @@ class FrameEvaluator {
 
   InterpolationSettings settings_;
   SkeletonMorph morph_;
+  std::unique_ptr<GradientMorph> gradient_;  // the gradient method's prefactored system
   std::vector<std::string> warnings_;
   std::vector<Eigen::Vector3d> source_, target_;
   std::vector<int> home_bone_;           // per vertex

@@ -91,8 +91,11 @@ InterpolationSettings settings_with_overrides(InterpolationSettings s, const std
     s.method = InterpolationMethod::kSkeleton;
   } else if (method == "linear") {
     s.method = InterpolationMethod::kLinear;
+  } else if (method == "gradient") {
+    s.method = InterpolationMethod::kGradient;
   } else if (!method.empty()) {
-    throw Error(cat("unknown --method `", method, "`; use skeleton (skeleton-guided, thesis 5.4) or linear"));
+    throw Error(cat("unknown --method `", method,
+                    "`; use skeleton (skeleton-guided, thesis 5.4), gradient (every triangle turned and stretched, one solve per frame) or linear"));
   }
   if (binding == "single") {
     s.binding = BindingKind::kSingle;

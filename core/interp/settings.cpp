@@ -11,7 +11,17 @@ namespace mm {
 
 using nlohmann::json;
 
-const char* method_name(InterpolationMethod m) { return m == InterpolationMethod::kSkeleton ? "skeleton" : "linear"; }
+const char* method_name(InterpolationMethod m) {
+  switch (m) {
+    case InterpolationMethod::kSkeleton:
+      return "skeleton";
+    case InterpolationMethod::kLinear:
+      return "linear";
+    case InterpolationMethod::kGradient:
+      return "gradient";
+  }
+  return "?";
+}
 const char* binding_name(BindingKind b) {
   switch (b) {
     case BindingKind::kSingle: return "single";
@@ -122,7 +132,7 @@ InterpolationSettings interpolation_settings_from_json(const json& section, cons
   r.keys({"method", "binding", "blend", "blend_hops", "blend_distance", "translation", "rotation", "fit_twist", "time_warp",
           "component_time_warps"});
   if (auto v = r.optional("method"))
-    s.method = choose<InterpolationMethod>(*v, {{"skeleton", InterpolationMethod::kSkeleton}, {"linear", InterpolationMethod::kLinear}});
+    s.method = choose<InterpolationMethod>(*v, {{"skeleton", InterpolationMethod::kSkeleton}, {"linear", InterpolationMethod::kLinear}, {"gradient", InterpolationMethod::kGradient}});
   if (auto v = r.optional("binding"))
     s.binding = choose<BindingKind>(*v, {{"single", BindingKind::kSingle}, {"double", BindingKind::kDouble}, {"smooth", BindingKind::kSmooth}});
   if (auto v = r.optional("blend"))

@@ -2,7 +2,7 @@
 // section, and time warps.
 //
 //   "interpolation": {
-//     "method": "skeleton",            // or "linear" (the baseline)
+//     "method": "skeleton",            // or "linear" (the baseline) or "gradient" (gradient.h)
 //     "binding": "double",             // or "single" (5.4.2, 5.4.3)
 //     "blend": "distance",             // or "topology" or "none" (5.4.4)
 //     "blend_hops": 3,                 // topology: edges from the boundary to full weight
@@ -30,7 +30,7 @@ namespace mm {
 
 struct Project;
 
-enum class InterpolationMethod { kSkeleton, kLinear };
+enum class InterpolationMethod { kSkeleton, kLinear, kGradient };
 enum class BlendMode { kNone, kTopology, kDistance };
 
 // A time warp f(t) (thesis 5.5: q(t) = p(f(t))) from [0, 1] onto [0, 1] with f(0) = 0, f(1) = 1.

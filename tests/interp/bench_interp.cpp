@@ -4,11 +4,13 @@
 // same run for the machine's bandwidth. Figures in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <vector>
 
+#include "core/interp/gradient.h"
 #include "tests/interp/morphs.h"
 
 using namespace mm;
@@ -64,6 +66,29 @@ void BM_FrameEvaluationSmooth(benchmark::State& state) {
 BENCHMARK(BM_FrameEvaluationSmooth)
     ->ArgsProduct({{1000000}, {1, 2}})
     ->ArgNames({"vertices", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The gradient-domain method (issue 17): one right-hand side and three back-substitutions per frame
+// after the one-off factorisation, which the `factorise_ms` counter reports.
+void BM_FrameEvaluationGradient(benchmark::State& state) {
+  const auto& morph = morph_of(static_cast<int>(state.range(0)));
+  const auto start = std::chrono::steady_clock::now();
+  GradientMorph gradient(morph.mesh);
+  const double factorise_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::vector<Eigen::Vector3d> out(gradient.n_vertices());
+  double t = 0.1;
+  for (auto _ : state) {
+    gradient.evaluate(t, out);
+    benchmark::DoNotOptimize(out.data());
+    t = t > 0.85 ? 0.1 : t + 0.05;
+  }
+  state.counters["vertices"] = static_cast<double>(gradient.n_vertices());
+  state.counters["factorise_ms"] = factorise_ms;
+}
+BENCHMARK(BM_FrameEvaluationGradient)
+    ->ArgsProduct({{10000, 100000}})
+    ->ArgNames({"vertices"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -1,0 +1,68 @@
+// Gradient-domain interpolation (ours, issue 17), after Alexa et al. 2000 (as-rigid-as-possible shape
+// interpolation) and Xu et al. 2005 (Poisson shape interpolation): every triangle of the meta-mesh
+// turns and stretches from its source to its target shape on its own, and one sparse least-squares
+// solve per frame stitches the triangles back into a mesh.
+//
+// Per triangle f, A_f is the linear map that takes the source triangle onto the target triangle
+// (its two edges and its normal scaled to the square root of the area, as in deformation
+// transfer). Polar decomposition A_f = R_f S_f (R_f a rotation, S_f symmetric). At frame t the
+// triangle's edges are asked to be
+//     A_f(t) = C_c(t) · slerp(I, C_c^T R_f, t) · ((1 - t) I + t S_f)
+// applied to its source edges, with C_c the best rotation of the vertices of its meta-component c
+// (Kabsch, source onto target) and C_c(t) = slerp(I, C_c, t): each triangle's own rotation is taken
+// relative to its component's, so the triangles of a component turn together and never the long way
+// round one by one. A triangle degenerate at either end asks for the linear blend of its edges.
+// The positions minimise Σ_f Σ_edges w_e |(x_j - x_i) - A_f(t) (s_j - s_i)|² with w_e = 1 / L_e²
+// (L_e the mean of the edge's end lengths, bounded below by 1e-3 of the mean edge length), so every
+// edge counts by its relative error and the overlay's short edges do not crumple. The matrix is the
+// same at every frame: it is factorised once (Eigen's SimplicialLDLT, vertex 0 held), and a frame
+// costs one right-hand side and a back-substitution per coordinate (the three on two threads). The
+// result is translated so that its vertex centroid follows the linear blend of the end centroids.
+// At t = 0 and t = 1 the request is the source and target shape exactly; FrameEvaluator returns the
+// end positions bit for bit there.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/param/meta_mesh.h"
+
+namespace mm {
+
+class GradientMorph {
+ public:
+  // Precomputes the per-triangle decompositions and factorises the system. Throws mm::Error if the
+  // meta-mesh's per-vertex arrays do not match it or the system cannot be factorised.
+  explicit GradientMorph(const MetaMesh& mesh);
+  ~GradientMorph();
+  GradientMorph(GradientMorph&&) noexcept;
+  GradientMorph& operator=(GradientMorph&&) noexcept;
+
+  size_t n_vertices() const { return n_; }
+  // Positions at frame t in [0, 1] into `out` (n_vertices() entries).
+  void evaluate(double t, std::span<Eigen::Vector3d> out) const;
+  // Triangles whose request blends edges linearly (degenerate at an end, e.g. null components).
+  size_t linear_triangles() const { return linear_triangles_; }
+
+ private:
+  struct Solver;
+  size_t n_ = 0;
+  std::vector<std::array<int, 3>> faces_;
+  std::vector<int> face_component_;
+  std::vector<Eigen::Vector3d> source_, target_;
+  Eigen::Vector3d source_centroid_, target_centroid_;
+  // Per face: the relative rotation C_c^T R_f as a quaternion, the stretch S_f, and whether it is linear.
+  std::vector<Eigen::Quaterniond> relative_;
+  std::vector<Eigen::Matrix3d> stretch_;
+  std::vector<char> linear_;
+  std::vector<Eigen::Quaterniond> component_rotation_;  // C_c per meta-component
+  // Per face and edge k (from corner k to corner k + 1): the weight w_e.
+  std::vector<std::array<double, 3>> weight_;
+  size_t linear_triangles_ = 0;
+  std::unique_ptr<Solver> solver_;
+};
+
+}  // namespace mm
