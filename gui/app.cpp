@@ -2,6 +2,7 @@
 
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGui::ClosePopupsExceptModals (Esc closes menus)
 #include <imgui_stdlib.h>
 
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include "gui/object_view.h"
 #include "gui/renderer.h"
 #include "gui/settings.h"
+#include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
@@ -28,6 +30,11 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kSystemFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// The characters the UI font is rasterised with (pairs of first, last; zero-terminated): Latin and
+// Latin-1, Greek, general punctuation (dashes, quotes, ellipsis), arrows ("tail \u2194 tail-1" in the
+// messages of the local stage) and mathematical operators. DejaVu Sans has them all; Dear ImGui's
+// built-in font, the fallback, has Latin-1 only, which is why the UI's own strings are plain ASCII.
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
 
 std::string file_time(fs::file_time_type t) {
   const auto sys = std::chrono::file_clock::to_sys(t);
@@ -146,7 +153,8 @@ void App::setup_imgui_style(float scale, float pixel_scale) {
   std::error_code ec;
   const float raster = scale * pixel_scale;
   if (options_.load_system_font && fs::exists(kSystemFont, ec))
-    font = io.Fonts->AddFontFromFileTTF(kSystemFont, std::round(15 * raster));
+    font = io.Fonts->AddFontFromFileTTF(kSystemFont, std::round(15 * raster), nullptr, kGlyphRanges);
+  system_font_ = font != nullptr;
   if (!font) {
     ImFontConfig config;
     config.SizePixels = std::round(13 * raster);
@@ -173,6 +181,11 @@ void App::setup_imgui_style(float scale, float pixel_scale) {
   ImGui::GetStyle() = style;
   font_scale_ = scale;
   font_pixel_scale_ = pixel_scale;
+}
+
+bool App::font_has(unsigned codepoint) const {
+  const ImGuiIO& io = ImGui::GetIO();
+  return !io.Fonts->Fonts.empty() && io.Fonts->Fonts[0]->FindGlyphNoFallback(static_cast<ImWchar>(codepoint));
 }
 
 void App::message(const std::string& text) {
@@ -507,6 +520,9 @@ void App::step() {
   ImGui::NewFrame();
   probes_.clear();
   draw_ui();
+  popup_open_ = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId);
+  const ImGuiWindow* tooltip = ImGui::FindWindowByName("##Tooltip_00");
+  tooltip_shown_ = tooltip && tooltip->Active;
   ImGui::Render();
 
   // The apply point: the frame's requests, then the worker's finished results.
@@ -662,6 +678,12 @@ void App::draw_ui() {
     }
     if (pressed('Q')) request_quit();
   }
+  if (ImGui::IsKeyPressed(key::kF1, false) && !ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) help_ = !help_;
+  // Esc closes an open menu, combo or context popup (a modal dialog handles Esc itself). This runs
+  // after the views, which ignore keys while a popup is open, so the Esc that closes a menu does not
+  // also clear the selection or cancel a tool.
+  if (ImGui::IsKeyPressed(key::kEscape, false) && ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId))
+    ImGui::ClosePopupsExceptModals();
 }
 
 void App::draw_menu_bar() {
@@ -714,7 +736,13 @@ void App::draw_menu_bar() {
     if (ImGui::MenuItem("Frame view", nullptr, view_ == ViewKind::kFrame)) view_ = ViewKind::kFrame;
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Help")) {
+  const bool help_menu = ImGui::BeginMenu("Help");
+  probes_["menu/help-menu"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                   {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  if (help_menu) {
+    if (ImGui::MenuItem("User guide and shortcuts", "F1")) help_ = true;
+    probes_["menu/help"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     if (ImGui::MenuItem("About Metamorph")) about_ = true;
     ImGui::EndMenu();
   }
@@ -738,7 +766,7 @@ void App::draw_status_bar(const Rect& rect) {
     fraction = activities.front().fraction;
     if (activities.size() > 1) right += cat(" (+", activities.size() - 1, ")");
   } else if (doc_) {
-    right = cat(doc_->project().constraints.size(), " constraints", unsaved() ? "  |  unsaved changes" : "");
+    right = cat(count(static_cast<long long>(doc_->project().constraints.size()), "constraint"), unsaved() ? "  |  unsaved changes" : "");
   }
   const float right_width = ImGui::CalcTextSize(right.c_str()).x + (activities.empty() ? 0 : 90 * ui_scale_);
   // Left: the last message on one line, shortened to fit; the whole of it in a tooltip.
@@ -947,6 +975,7 @@ void App::draw_dialogs() {
     ImGui::EndPopup();
   }
 
+  draw_help();
   if (about_) {
     ImGui::OpenPopup("About Metamorph");
     about_ = false;
@@ -960,6 +989,104 @@ void App::draw_dialogs() {
     if (ImGui::Button("Close") || ImGui::IsKeyPressed(key::kEscape, false)) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
+}
+
+// The Help window: the essentials of docs/user-guide.md and the keyboard shortcuts (the guide's
+// table; keep both the same).
+void App::draw_help() {
+  if (!help_) return;
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  const float em = ImGui::GetFontSize();
+  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(em * 44, em * 34), ImGuiCond_Appearing);
+  if (!ImGui::Begin("Help: Metamorph", &help_, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse)) {
+    ImGui::End();
+    return;
+  }
+  probes_["help/window"] = Rect{{ImGui::GetWindowPos().x, ImGui::GetWindowPos().y},
+                                {ImGui::GetWindowPos().x + ImGui::GetWindowSize().x,
+                                 ImGui::GetWindowPos().y + ImGui::GetWindowSize().y}};
+  const ImVec4 heading(0.95f, 0.85f, 0.55f, 1);
+  auto section = [&](const char* title, std::initializer_list<const char*> lines) {
+    ImGui::Spacing();
+    ImGui::TextColored(heading, "%s", title);
+    for (const char* line : lines) {
+      ImGui::Bullet();
+      ImGui::TextWrapped("%s", line);
+    }
+  };
+  if (ImGui::BeginTabBar("##help-tabs")) {
+    if (ImGui::BeginTabItem("Essentials")) {
+      ImGui::BeginChild("##essentials");
+      ImGui::TextWrapped(
+          "Metamorph morphs a source mesh into a target mesh component by component. You cut both meshes into "
+          "components, pair the components that matter, and the system deduces the rest of the correspondence and "
+          "the morph. The full guide is docs/user-guide.md.");
+      section("Views (View menu)",
+              {"Object view: both meshes side by side; tools on the left, the correspondence on the right.",
+               "Component view: one component pair at a time, its feature pairs and patch layout (double-click a "
+               "component to open it).",
+               "Frame view: the morph itself: playback, method, keyframes, time warps, quality plots, export."});
+      section("Looking around",
+              {"Drag with the left button (Select tool) or the right button: rotate. Middle button or "
+               "Shift + right button: pan. Wheel: zoom.",
+               "F or Frame all: fit the meshes in their views. Rest the mouse on a mesh for its component, face "
+               "and vertex."});
+      section("Pairing components",
+              {"Click a component to select it, Shift-click to add more; its candidates on the other mesh blink.",
+               "Enter (or Pair) makes the constraint 'the selected source group corresponds to the selected target "
+               "group'. Each constraint has its own Undo.",
+               "The 'how' column of the complete correspondence: yours (a pair you set), deduced from your pairs, "
+               "null (H1, no counterpart), assumed (H3-H5) or fallback: the system's assumptions. Hover a cell "
+               "for its meaning."});
+      section("Cutting into components",
+              {"Cut by plane: drag a line across the view; the plane through it, perpendicular to the screen, "
+               "cuts the component at the crossing under the line. Check the preview, then Enter (Esc cancels).",
+               "Assign component: click vertices counter-clockwise around a region, then Enter or click the first "
+               "vertex again.",
+               "Pass triangles, Merge, Split, Rename, Colour: in the Tools panel with a selection."});
+      section("Skeletons and the morph",
+              {"Show bones (Correspondence panel) draws the bones; drag a skeletal vertex to move it.",
+               "Preview morph shows the meta-skeleton at frame f in the source view, before any local work.",
+               "In the frame view, choose a meta-bone and a frame, turn or move it and Set keyframe, or drag the "
+               "gizmo over the bone."});
+      section("Files", {"Every change is one undo step (Ctrl+Z). Ctrl+S saves; unsaved work is autosaved and "
+                        "offered again after a crash."});
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Shortcuts")) {
+      static const char* const kShortcuts[][2] = {
+          {"Ctrl+N, Ctrl+O, Ctrl+S, Ctrl+Shift+S, Ctrl+Q", "new, open, save, save as, quit"},
+          {"Ctrl+Z; Ctrl+Y or Ctrl+Shift+Z", "undo; redo"},
+          {"Enter", "pair the selection; apply the cut preview; apply the picked path; component view: pair the "
+                    "picks, add the link"},
+          {"Esc", "close a menu; cancel the tool's work in progress, else clear the selection; cancel a dialog; "
+                  "component view: clear the picks"},
+          {"Backspace", "remove the last picked vertex (component view: on the side picked last)"},
+          {"F", "frame both meshes (frame view: the morph)"},
+          {"Space; Left, Right; Home, End", "frame view: play or pause; previous, next frame; first, last frame"},
+          {"Ctrl+click", "frame view: pick the vertex and the meta-bone under the mouse"},
+          {"F1", "this window"},
+      };
+      if (ImGui::BeginTable("##shortcuts", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
+        ImGui::TableSetupColumn("Key", ImGuiTableColumnFlags_WidthFixed, em * 15);
+        ImGui::TableSetupColumn("Does", ImGuiTableColumnFlags_WidthStretch);
+        ImGui::TableHeadersRow();
+        for (const auto& row : kShortcuts) {
+          ImGui::TableNextRow();
+          ImGui::TableNextColumn();
+          ImGui::TextWrapped("%s", row[0]);
+          ImGui::TableNextColumn();
+          ImGui::TextWrapped("%s", row[1]);
+        }
+        ImGui::EndTable();
+      }
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
 }
 
 }  // namespace mm::gui

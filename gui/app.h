@@ -124,6 +124,15 @@ class App {
   // Writes the autosave now (if there is unsaved work).
   void autosave_now();
   const FileDialog& file_dialog() const { return *file_dialog_; }
+  bool help_open() const { return help_; }
+  // In the last frame: a menu, popup or dialog was open; a tooltip was shown.
+  bool popup_open() const { return popup_open_; }
+  bool tooltip_shown() const { return tooltip_shown_; }
+  // Whether the UI font draws `codepoint` itself (not as its fallback "?"); call make_current first
+  // when several Apps exist.
+  bool font_has(unsigned codepoint) const;
+  // The UI font is DejaVu Sans (else Dear ImGui's built-in font, Latin-1 only).
+  bool system_font() const { return system_font_; }
   const std::vector<std::filesystem::path>& recent_projects() const;
 
  private:
@@ -132,6 +141,7 @@ class App {
   void draw_menu_bar();
   void draw_status_bar(const Rect& rect);
   void draw_dialogs();
+  void draw_help();
   void apply_actions();
   void install(std::unique_ptr<Document> doc, std::string message);
   void start_open(const std::filesystem::path& project);
@@ -189,6 +199,8 @@ class App {
   bool new_dialog_ = false;
   std::string new_source_, new_target_;
   bool about_ = false;
+  bool help_ = false;  // the Help window (Help > User guide and shortcuts, F1)
+  bool popup_open_ = false, tooltip_shown_ = false, system_font_ = false;
 };
 
 }  // namespace mm::gui

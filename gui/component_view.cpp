@@ -22,6 +22,7 @@
 #include "core/project/pipeline.h"
 #include "gui/canvas.h"
 #include "gui/renderer.h"
+#include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
@@ -1009,7 +1010,8 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
   } else {
     for (int which : {kSourceSide, kTargetSide}) {
       const int f = m->flipped[which];
-      ImGui::Text("%s: %zu triangles,", which == kSourceSide ? "Source" : "Target", m->triangles[which].size());
+      ImGui::Text("%s: %s,", which == kSourceSide ? "Source" : "Target",
+                  count(static_cast<long long>(m->triangles[which].size()), "triangle").c_str());
       ImGui::SameLine(0, 4);
       ImGui::TextColored(f == 0 ? ImVec4(0.55f, 0.9f, 0.55f, 1) : ImVec4(1.0f, 0.5f, 0.42f, 1), "%d flipped", f);
       if (!m->mean_value[which]) {
@@ -1018,9 +1020,10 @@ void ComponentView::draw_patch_maps(FrameContext& ctx) {
       }
     }
     if (m->crossings_capped)
-      ImGui::Text("%zu intersection points (the first %zu drawn)", m->crossing_count, m->crossings.size());
+      ImGui::Text("%s (the first %zu drawn)", count(static_cast<long long>(m->crossing_count), "intersection point").c_str(),
+                  m->crossings.size());
     else
-      ImGui::Text("%zu intersection points", m->crossing_count);
+      ImGui::Text("%s", count(static_cast<long long>(m->crossing_count), "intersection point").c_str());
     if (!current) ImGui::TextDisabled("Updating...");
   }
   if (ImGui::IsMouseHoveringRect(at, ImVec2(at.x + w, at.y + w))) {
@@ -1040,7 +1043,8 @@ std::string ComponentView::feature_text(int s, const std::vector<VertexHandle>& 
   if (!stage_ || path.empty()) return "-";
   const TriMesh& mesh = stage_->mesh(s);
   if (type == FeatureType::kVertex) return cat("vertex ", file_index(mesh, path.front()));
-  return cat(feature_type_name(type), " of ", path.size(), " vertices from ", file_index(mesh, path.front()));
+  return cat(feature_type_name(type), " of ", count(static_cast<long long>(path.size()), "vertex", "vertices"), " from ",
+             file_index(mesh, path.front()));
 }
 
 // ---- UI ----
@@ -1260,7 +1264,7 @@ void ComponentView::draw_pair_list(FrameContext& ctx, const Rect& rect) {
     ImGui::TextColored(im_colour(kAssumedColour), "%d", st.assumed);
     ImGui::SameLine();
     if (st.compatible)
-      ImGui::TextColored(ImVec4(0.55f, 0.9f, 0.55f, 1), "compatible, %d patches", st.patches);
+      ImGui::TextColored(ImVec4(0.55f, 0.9f, 0.55f, 1), "compatible, %s", count(st.patches, "patch", "patches").c_str());
     else
       ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.42f, 1), "refused");
     ImGui::EndGroup();
@@ -1299,8 +1303,10 @@ void ComponentView::draw_panel(FrameContext& ctx, const Rect& rect) {
   ImGui::TextColored(ImVec4(0.95f, 0.85f, 0.55f, 1), "%s", shown(st.name).c_str());
   ImGui::Text("Features: %d user, %d implied, %d assumed", st.user, st.implied, st.assumed);
   if (st.compatible)
-    ImGui::TextWrapped("Layout: %d patches, %d links, %d refinement vertices, %.0f ms", st.patches, st.links,
-                       st.refinement_vertices, st.seconds * 1000);
+    ImGui::TextWrapped("Layout: %s, %s, %s, %.0f ms", count(st.patches, "patch", "patches").c_str(),
+                       count(st.links, "link").c_str(),
+                       count(st.refinement_vertices, "refinement vertex", "refinement vertices").c_str(),
+                       st.seconds * 1000);
   else
     error_text(cat("Layout refused: ", shown(st.refused)));
   ImGui::Checkbox("Patches", &show_patches_);
@@ -1387,8 +1393,9 @@ void ComponentView::draw_potential(FrameContext& ctx) {
       if (const Component* x = dec.find(c)) across += (across.empty() ? "" : ", ") + x->name;
     ImGui::PushID(static_cast<int>(i));
     ImGui::Bullet();
-    ImGui::TextWrapped("%s boundary with %s, %zu vertices%s", s == kSourceSide ? "Source" : "Target",
-                       across.empty() ? "(open)" : across.c_str(), pot.loop.size(),
+    ImGui::TextWrapped("%s boundary with %s, %s%s", s == kSourceSide ? "Source" : "Target",
+                       across.empty() ? "(open)" : across.c_str(),
+                       count(static_cast<long long>(pot.loop.size()), "vertex", "vertices").c_str(),
                        pot.blocks_layout ? " - blocks the layout" : "");
     help(cat("Pair it: pick it (button) and a feature on the other side, then Pair. Leave it: ", shown(pot.note)));
     if (ImGui::SmallButton("Pick this boundary") && pot.loop.size() >= 3) {

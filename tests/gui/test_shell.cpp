@@ -271,4 +271,48 @@ TEST(Shell, TheUiScalesForHiDpi) {
 }
 
 }  // namespace
+// The UI font has the characters of the core's messages ("tail \u2194 tail-1", "`a`\u2013`b`"), which
+// showed as "?" with the default ranges (issue 21, item 2).
+TEST(Shell, TheFontHasTheCharactersOfTheMessages) {
+  Driver d("shell-font");
+  d.frames(2);
+  d.app().make_current();
+  if (!d.app().system_font())
+    GTEST_SKIP() << "DejaVu Sans (fonts-dejavu-core) is not installed; the built-in font has Latin-1 only";
+  for (unsigned c : {0x2194u, 0x2192u, 0x2013u, 0x2014u, 0x2026u, 0x00D7u, 0x2264u, 0x03B1u})
+    EXPECT_TRUE(d.app().font_has(c)) << "U+" << std::hex << c;
+}
+
+// Help > User guide and shortcuts (or F1) opens the Help window; Esc closes an open menu without
+// clearing the selection (issue 21, item 7).
+TEST(Shell, HelpWindowAndEscClosesAMenu) {
+  Driver d("shell-help");
+  d.open(asset("T-U.mmproj"));
+  d.click(d.where(0, "left"));
+  ASSERT_EQ(d.view().side(0).selection.size(), 1u);
+  d.click_widget("menu/help-menu");
+  d.frames(2);
+  ASSERT_TRUE(d.app().popup_open()) << "the Help menu did not open";
+  d.key(key::kEscape);
+  d.frames(2);
+  EXPECT_FALSE(d.app().popup_open()) << "Esc left the menu open";
+  EXPECT_EQ(d.view().side(0).selection.size(), 1u) << "the Esc that closed the menu also cleared the selection";
+
+  d.click_widget("menu/help-menu");
+  d.frames(2);
+  ASSERT_TRUE(d.has_widget("menu/help"));
+  d.click_widget("menu/help");
+  d.frames(2);
+  EXPECT_TRUE(d.app().help_open());
+  ASSERT_TRUE(d.has_widget("help/window"));
+  d.screenshot("help.png");
+  d.key(key::kF1);
+  d.frames(2);
+  EXPECT_FALSE(d.app().help_open());
+  EXPECT_FALSE(d.has_widget("help/window"));
+  d.key(key::kF1);
+  d.frames(2);
+  EXPECT_TRUE(d.has_widget("help/window"));
+}
+
 }  // namespace mm::gui::test

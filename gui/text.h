@@ -1,0 +1,25 @@
+// Small text helpers of the UI.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace mm::gui {
+
+// "1 component", "2 components", "0 components"; `plural` defaults to `singular` + "s"
+// ("1 vertex", "3 vertices" need it: count(n, "vertex", "vertices")).
+inline std::string count(long long n, std::string_view singular, std::string_view plural = {}) {
+  std::string out = std::to_string(n);
+  out += ' ';
+  if (n == 1) {
+    out += singular;
+  } else if (plural.empty()) {
+    out += singular;
+    out += 's';
+  } else {
+    out += plural;
+  }
+  return out;
+}
+
+}  // namespace mm::gui
