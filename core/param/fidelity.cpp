@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/base/error.h"
 
@@ -56,7 +57,7 @@ class TriangleBvh {
  public:
   // `slack`: how much farther than the best distance so far a box must be to be skipped (an upper
   // bound of point_triangle_distance's rounding error, in the mesh's units).
-  TriangleBvh(const TriMesh& mesh, double slack) : points_(mesh.points()), slack_(slack) {
+  TriangleBvh(const TriMesh& mesh, const double* positions, double slack) : points_(positions), slack_(slack) {
     const int n = static_cast<int>(mesh.n_faces());
     std::vector<std::array<int, 3>> corners(n);
     for (auto f : mesh.faces()) {
@@ -83,9 +84,10 @@ class TriangleBvh {
   // The smallest point-triangle distance from p over all triangles, unless it is at most
   // `enough`: then some distance at most `enough` (the caller only needs to know it is not larger).
   // `hint` is a triangle (index in leaf order) tried first, updated to the nearest one found.
-  double nearest(const Eigen::Vector3d& p, double enough, int& hint) const {
-    double best = std::numeric_limits<double>::infinity();
-    if (hint >= 0) best = distance(p, hint);
+  // `known`: the distance from p to some triangle, found by the caller (infinity if none).
+  double nearest(const Eigen::Vector3d& p, double enough, int& hint, double known) const {
+    double best = known;
+    if (hint >= 0) best = std::min(best, distance(p, hint));
     if (best <= enough) return best;
     // A box is skipped only when it is farther than the best distance by more than the rounding
     // error of point_triangle_distance, so that the minimum found is the minimum over all triangles.
@@ -132,7 +134,7 @@ class TriangleBvh {
     int count = 0;  // triangles of a leaf; 0 for an inner node
   };
 
-  Eigen::Vector3d point(int v) const { return to_eigen(points_[v]); }
+  Eigen::Vector3d point(int v) const { return Eigen::Vector3d(points_ + 3 * static_cast<size_t>(v)); }
   double distance(const Eigen::Vector3d& p, int t) const {
     return point_triangle_distance(p, point(tris_[t][0]), point(tris_[t][1]), point(tris_[t][2]));
   }
@@ -162,7 +164,7 @@ class TriangleBvh {
                      nodes_[children].hi.cwiseMax(nodes_[children + 1].hi), children, 0};
   }
 
-  const TriMesh::Point* points_;
+  const double* points_;  // x, y, z per vertex of the mesh
   std::vector<Node> nodes_;
   std::vector<std::array<int, 3>> tris_;  // vertex indices, in leaf order
   double slack_;
@@ -170,15 +172,26 @@ class TriangleBvh {
 
 }  // namespace
 
-double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh) {
+namespace {
+
+static_assert(sizeof(TriMesh::Point) == 3 * sizeof(double) && sizeof(Eigen::Vector3d) == 3 * sizeof(double),
+              "positions are read as x, y, z triples");
+
+// max_distance_to_surface on the connectivity of `mesh` with the vertex positions `positions`
+// (x, y, z per vertex), so that a frame of the meta-mesh needs no copy of the mesh.
+double max_distance_impl(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh, const double* positions,
+                         const std::vector<int>& near_vertex) {
   if (points.empty() || mesh.n_faces() == 0) return 0;
+  auto position = [&](int v) { return Eigen::Vector3d(positions + 3 * static_cast<size_t>(v)); };
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (auto v : mesh.vertices()) lo = lo.cwiseMin(to_eigen(mesh.point(v))), hi = hi.cwiseMax(to_eigen(mesh.point(v)));
+  for (size_t v = 0; v < mesh.n_vertices(); ++v)
+    lo = lo.cwiseMin(position(static_cast<int>(v))), hi = hi.cwiseMax(position(static_cast<int>(v)));
   for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   // point_triangle_distance's rounding error is a few ulps of the coordinates' magnitude; 1e-12 of
   // the extent of points and mesh together is far above it and far below any distance of interest.
   const double scale = std::max((hi - lo).norm(), std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
-  const TriangleBvh bvh(mesh, 1e-12 * scale);
+  // Built on the first point that its near vertex does not settle.
+  std::optional<TriangleBvh> bvh;
   // The points in Morton order: consecutive queries walk the same part of the tree (cache) and the
   // last nearest triangle is a good first guess. The maximum does not depend on the order.
   const Eigen::Array3d morton = morton_scale(lo, hi);
@@ -187,8 +200,42 @@ double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const
   std::sort(order.begin(), order.end());
   double worst = 0;
   int hint = -1;
-  for (const auto& [code, i] : order) worst = std::max(worst, bvh.nearest(points[i], worst, hint));
+  for (const auto& [code, i] : order) {
+    const Eigen::Vector3d& p = points[i];
+    // The triangles around the point's near vertex: a distance no smaller than the point's own,
+    // which settles it when it cannot raise the maximum.
+    double known = std::numeric_limits<double>::infinity();
+    if (static_cast<size_t>(i) < near_vertex.size() && near_vertex[i] >= 0) {
+      for (auto f : mesh.vf_range(mesh.vertex_handle(near_vertex[i]))) {
+        Eigen::Vector3d c[3];
+        int k = 0;
+        for (auto v : mesh.fv_range(f)) c[k++] = position(v.idx());
+        known = std::min(known, point_triangle_distance(p, c[0], c[1], c[2]));
+      }
+      if (known <= worst) continue;
+    }
+    if (!bvh) bvh.emplace(mesh, positions, 1e-12 * scale);
+    worst = std::max(worst, bvh->nearest(p, worst, hint, known));
+  }
   return worst;
+}
+
+double area_of(const TriMesh& mesh, const std::vector<Eigen::Vector3d>& positions, FaceHandle f) {
+  Eigen::Vector3d p[3];
+  int k = 0;
+  for (auto v : mesh.fv_range(f)) p[k++] = positions[v.idx()];
+  return 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();  // as face_area
+}
+
+}  // namespace
+
+double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh) {
+  return max_distance_impl(points, mesh, reinterpret_cast<const double*>(mesh.points()), {});
+}
+
+double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh,
+                               const std::vector<int>& near_vertex) {
+  return max_distance_impl(points, mesh, reinterpret_cast<const double*>(mesh.points()), near_vertex);
 }
 
 TriMesh linear_frame(const MetaMesh& meta, double f) {
@@ -208,20 +255,51 @@ MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const
   c.manifold = topo.pieces == 1;
   for (auto v : meta.mesh.vertices()) c.manifold &= meta.mesh.is_manifold(v);
   const double ds = bounding_box_diagonal(source), dt = bounding_box_diagonal(target);
-  c.source_max_distance = max_distance_to_surface(meta.source_position, source) / (ds > 0 ? ds : 1);
-  c.target_max_distance = max_distance_to_surface(meta.target_position, target) / (dt > 0 ? dt : 1);
-  const TriMesh f0 = linear_frame(meta, 0), f1 = linear_frame(meta, 1);
+  // Near vertices: a meta-vertex that coincides with an original vertex is near it, and the other
+  // way round (they only shorten the search; the distances are the same).
+  std::vector<int> near_source(meta.n_vertices(), -1), near_target(meta.n_vertices(), -1);
+  std::vector<int> near_meta_of_source(source.n_vertices(), -1), near_meta_of_target(target.n_vertices(), -1);
+  for (size_t v = 0; v < meta.n_vertices(); ++v) {
+    const int s = v < meta.source_vertex.size() ? meta.source_vertex[v] : -1;
+    const int t = v < meta.target_vertex.size() ? meta.target_vertex[v] : -1;
+    if (s >= 0 && s < static_cast<int>(source.n_vertices())) near_source[v] = s, near_meta_of_source[s] = static_cast<int>(v);
+    if (t >= 0 && t < static_cast<int>(target.n_vertices())) near_target[v] = t, near_meta_of_target[t] = static_cast<int>(v);
+  }
+  // Every other meta-vertex (a crossing, a refinement vertex) is near the original vertex of the
+  // closest such meta-vertex in edges (a breadth-first search from all of them): usually an end of
+  // the original edge or a corner of the original triangle it lies on.
+  auto spread = [&](std::vector<int>& near) {
+    std::vector<int> queue;
+    for (size_t v = 0; v < near.size(); ++v)
+      if (near[v] >= 0) queue.push_back(static_cast<int>(v));
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (auto w : meta.mesh.vv_range(meta.mesh.vertex_handle(queue[q])))
+        if (near[w.idx()] < 0) near[w.idx()] = near[queue[q]], queue.push_back(w.idx());
+  };
+  spread(near_source);
+  spread(near_target);
+  c.source_max_distance = max_distance_to_surface(meta.source_position, source, near_source) / (ds > 0 ? ds : 1);
+  c.target_max_distance = max_distance_to_surface(meta.target_position, target, near_target) / (dt > 0 ? dt : 1);
+  // Frames 0 and 1 are the meta-mesh with the source and target positions (exactly those of
+  // linear_frame at 0 and 1), read in place instead of copying the mesh twice.
+  MM_ASSERT(meta.source_position.size() == meta.n_vertices() && meta.target_position.size() == meta.n_vertices(),
+            "meta-mesh positions do not match its vertices");
   auto vertices_of = [](const TriMesh& m) {
     std::vector<Eigen::Vector3d> out;
     for (auto v : m.vertices()) out.push_back(to_eigen(m.point(v)));
     return out;
   };
-  c.source_coverage_error = max_distance_to_surface(vertices_of(source), f0) / (ds > 0 ? ds : 1);
-  c.target_coverage_error = max_distance_to_surface(vertices_of(target), f1) / (dt > 0 ? dt : 1);
-  c.source_area = total_area(f0);
-  c.target_area = total_area(f1);
-  for (auto f : f0.faces()) c.degenerate_source += face_area(f0, f) == 0.0;
-  for (auto f : f1.faces()) c.degenerate_target += face_area(f1, f) == 0.0;
+  c.source_coverage_error = max_distance_impl(vertices_of(source), meta.mesh, reinterpret_cast<const double*>(meta.source_position.data()),
+                                              near_meta_of_source) / (ds > 0 ? ds : 1);
+  c.target_coverage_error = max_distance_impl(vertices_of(target), meta.mesh, reinterpret_cast<const double*>(meta.target_position.data()),
+                                              near_meta_of_target) / (dt > 0 ? dt : 1);
+  for (auto f : meta.mesh.faces()) {
+    const double a0 = area_of(meta.mesh, meta.source_position, f), a1 = area_of(meta.mesh, meta.target_position, f);
+    c.source_area += a0;
+    c.target_area += a1;
+    c.degenerate_source += a0 == 0.0;
+    c.degenerate_target += a1 == 0.0;
+  }
   return c;
 }
 

@@ -14,6 +14,11 @@ namespace mm {
 // through a bounding-volume hierarchy of the triangles, so the cost grows as (points + triangles)
 // times log(triangles). 0 when either is empty.
 double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh);
+// The same, with a hint per point: `near_vertex[i]` is a vertex of `mesh` that points[i] is expected
+// to lie next to (or -1; missing entries count as -1). The triangles around it are tried first, and
+// the hierarchy is built only for points they do not settle. The result does not depend on the hints.
+double max_distance_to_surface(const std::vector<Eigen::Vector3d>& points, const TriMesh& mesh,
+                               const std::vector<int>& near_vertex);
 
 struct MetaMeshCheck {
   int vertices = 0, triangles = 0, genus = 0;

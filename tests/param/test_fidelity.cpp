@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <numeric>
 #include <random>
 
 #include "core/mesh/load.h"
@@ -76,13 +77,22 @@ TEST(Fidelity, MaxDistanceEqualsBruteForce) {
         const Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]).normalized();
         points.push_back(v[0] + s * (v[1] - v[0]) + t * (v[2] - v[0]) + offset * n);
       }
-      EXPECT_EQ(max_distance_to_surface(points, m), brute_force(points, m))
-          << "mesh " << i << ", offset " << offset << ", seed " << seed;
+      const double expected = brute_force(points, m);
+      EXPECT_EQ(max_distance_to_surface(points, m), expected) << "mesh " << i << ", offset " << offset << ", seed " << seed;
+      // Hints (near vertices) only shorten the search, right or wrong: a vertex of the point's
+      // triangle for half of them, a random one or none for the others.
+      std::vector<int> near(points.size(), -1);
+      for (size_t k = 0; k < points.size(); ++k)
+        if (k % 3 == 1) near[k] = static_cast<int>(rng() % m.n_vertices());
+      EXPECT_EQ(max_distance_to_surface(points, m, near), expected) << "mesh " << i << ", offset " << offset << ", seed " << seed;
     }
     // The mesh's own vertices lie on it.
     std::vector<Eigen::Vector3d> vertices;
     for (auto v : m.vertices()) vertices.push_back(to_eigen(m.point(v)));
     EXPECT_EQ(max_distance_to_surface(vertices, m), brute_force(vertices, m)) << "mesh " << i;
+    std::vector<int> self(vertices.size());
+    std::iota(self.begin(), self.end(), 0);
+    EXPECT_EQ(max_distance_to_surface(vertices, m, self), brute_force(vertices, m)) << "mesh " << i;
   }
   EXPECT_EQ(max_distance_to_surface({}, *load_mesh_from_memory(sphere_obj(3, 4), MeshFormat::kObj, "s.obj").mesh), 0.0);
 }
