@@ -47,8 +47,41 @@ std::string rule_text(PairRule rule) {
       return "fallback";
     case PairRule::kLastInLeaf:
       return "deduced";
+    case PairRule::kRefused:
+      return "null (refused)";
   }
   return global::rule_name(rule);
+}
+
+std::string rule_explanation(PairRule rule) {
+  const std::string fix = " It is an assumption: if it is wrong, pair these components yourself (a constraint).";
+  switch (rule) {
+    case PairRule::kHeuristic1:
+      return "Heuristic 1 of Algorithm 4.3: the only component left in its leaf of the constraint tree, so it has no "
+             "counterpart (the null component; drawn striped).";
+    case PairRule::kHeuristic2:
+      return "Heuristic 2 of Algorithm 4.3: adjacent components without counterpart merged into one null node.";
+    case PairRule::kHeuristic3:
+      return "Heuristic 3 of Algorithm 4.3: the two components touch the same leaves of the constraint tree and as "
+             "many neighbouring components." + fix;
+    case PairRule::kHeuristic4:
+      return "Heuristic 4 of Algorithm 4.3: the two components touch the same leaves of the constraint tree, with the "
+             "closest numbers of neighbouring components." + fix;
+    case PairRule::kHeuristic5:
+      return "Heuristic 5 of Algorithm 4.3: the two components share a neighbouring leaf, and their other neighbouring "
+             "leaves hold one component each." + fix;
+    case PairRule::kFallback:
+      return "Step 5 of Algorithm 4.3: no heuristic applied, so a component was paired with the null component to "
+             "make progress." + fix;
+    case PairRule::kLastInLeaf:
+      return "Deduced (Step 8 of Algorithm 4.3): the one source and one target component left in a leaf of the "
+             "constraint tree; the constraints leave them no other partner.";
+    case PairRule::kRefused:
+      return "The local stage refused this pair (a boundary without counterpart, see the component view), so for the "
+             "morph its components have no counterpart (null components). Pair its unpaired boundaries with "
+             "features, or pair the components differently.";
+  }
+  return {};
 }
 
 }  // namespace
@@ -91,10 +124,26 @@ std::shared_ptr<const Correspondence> Correspondence::compute(const Corresponden
     DeducedPair p;
     p.source = pair.source;
     p.target = pair.target;
-    p.rule = rule_text(pair.rule);
-    // Forced by the constraints: the last pair of a leaf, and a component left alone (H1, H2).
-    p.assumed =
-        pair.rule != PairRule::kLastInLeaf && pair.rule != PairRule::kHeuristic1 && pair.rule != PairRule::kHeuristic2;
+    // A pair that is exactly one of the user's constraints is the user's, whichever rule of the
+    // tree's walk emitted it (a leaf holding two constrained pairs is split by a heuristic).
+    std::vector<int> source = p.source, target = p.target;  // sorted, as the constraints' ids are
+    std::sort(source.begin(), source.end());
+    std::sort(target.begin(), target.end());
+    for (size_t i = 0; i < input.constraints.size() && p.constraint < 0; ++i)
+      if (!source.empty() && !target.empty() && input.constraints[i].source == source &&
+          input.constraints[i].target == target)
+        p.constraint = static_cast<int>(i);
+    if (p.constraint >= 0) {
+      p.rule = cat("yours (", p.constraint + 1, ")");
+      p.explanation = cat("You set this pair: constraint ", p.constraint + 1, " of the Constraints list above.");
+      p.assumed = false;
+    } else {
+      p.rule = rule_text(pair.rule);
+      p.explanation = rule_explanation(pair.rule);
+      // Forced by the constraints: the last pair of a leaf, and a component left alone (H1, H2).
+      p.assumed = pair.rule != PairRule::kLastInLeaf && pair.rule != PairRule::kHeuristic1 &&
+                  pair.rule != PairRule::kHeuristic2;
+    }
     result->pairs_.push_back(std::move(p));
   }
   return result;

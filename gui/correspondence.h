@@ -41,8 +41,12 @@ CorrespondenceInput correspondence_input(const Document& doc);
 // One node of G_st: components paired (either side empty: the null component).
 struct DeducedPair {
   std::vector<int> source, target;
-  std::string rule;      // which rule of 4.1.6 produced it ("deduced", "assumed (H3)", ...)
-  bool assumed = false;  // a heuristic's assumption, not forced by the constraints
+  // Where it comes from: "yours (N)" when it is exactly the user's constraint N (numbered from 1, as
+  // in the Constraints list), else the rule of 4.1.6 that produced it ("deduced", "assumed (H3)", ...).
+  std::string rule;
+  bool assumed = false;     // a heuristic's assumption, not forced by the constraints
+  std::string explanation;  // what `rule` means, one or two sentences (the tooltip of the "how" cell)
+  int constraint = -1;      // the index of the user's constraint it is, or -1
   bool null() const { return source.empty() || target.empty(); }
 };
 

@@ -5,14 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
 #include "core/base/error.h"
+#include "core/mesh/mesh.h"
 #include "core/mesh/paths.h"
 #include "core/project/commands.h"
 #include "gui/canvas.h"
 #include "gui/renderer.h"
+#include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
@@ -130,6 +133,7 @@ void ObjectView::set_tool(Tool t) {
 }
 
 void ObjectView::document_replaced(const Document* doc) {
+  panel_content_height_ = 0;  // another document: its own panel
   doc_ = doc;
   ++generation_;
   revision_ = ~std::uint64_t{0};
@@ -274,8 +278,15 @@ void ObjectView::frame_side(int s) {
   const SideData& d = *data_[s];
   if (!d.mesh) return;
   std::vector<glm::dvec3> points;
-  points.reserve(d.mesh->n_vertices());
-  for (auto v : d.mesh->vertices()) points.push_back(to_glm(d.mesh->point(v)));
+  if (skeletons_.hides_mesh(s)) {
+    // The skeleton-morph preview: the meta-skeleton over the whole morph (it travels from the source
+    // to the target's place and size), so that it stays in view while it plays.
+    for (const auto& p : skeletons_.preview_extent()) points.push_back(to_glm(p));
+  }
+  if (points.empty()) {
+    points.reserve(d.mesh->n_vertices());
+    for (auto v : d.mesh->vertices()) points.push_back(to_glm(d.mesh->point(v)));
+  }
   const glm::dvec2 vp = viewport_size(s);
   sides_[s].camera.frame(points, vp.x / vp.y);
 }
@@ -563,6 +574,39 @@ void ObjectView::apply_path(FrameContext& ctx) {
                            }));
 }
 
+CutSeed cut_seed(const Decomposition& dec, ComponentId c, const Plane& plane, const ArcballCamera& camera,
+                 const glm::dvec2& viewport, const glm::dvec2& a, const glm::dvec2& b, const Eigen::Vector3d& hit) {
+  const TriMesh& mesh = dec.mesh();
+  const glm::dvec2 ab = b - a;
+  const double length = glm::length(ab);
+  constexpr double kTie = 2.0;  // pixels
+  std::optional<CutSeed> best;
+  double best_middle = 0;
+  for (const auto& strip : dec.plane_crossings(c, plane)) {
+    CutSeed here;
+    here.seed = hit;
+    double sum = 0, middle = std::numeric_limits<double>::infinity();
+    for (FaceHandle f : strip) {
+      const Eigen::Vector3d centre = face_centroid(mesh, f);
+      const std::optional<glm::dvec2> q = camera.project(to_glm(centre), viewport);
+      // Along the line: 0 at a, 1 at b (the plane's points all project onto the line). Behind the
+      // eye: as far off the line as anything.
+      const double u = q && length > 0 ? glm::dot(*q - a, ab) / (length * length) : 1e3;
+      const double off = std::max({0.0, -u, u - 1}) * length;
+      sum += off;
+      here.beyond_max = std::max(here.beyond_max, off);
+      if (const double m = std::abs(u - 0.5) * length; m < middle) middle = m, here.seed = centre;
+    }
+    here.beyond_mean = sum / static_cast<double>(strip.size());
+    if (!best || here.beyond_mean < best->beyond_mean - kTie ||
+        (here.beyond_mean < best->beyond_mean + kTie && middle < best_middle)) {
+      best = here;
+      best_middle = middle;
+    }
+  }
+  return best ? *best : CutSeed{hit, 0, 0};
+}
+
 void ObjectView::finish_cut_line(FrameContext& ctx, int s) {
   SideData& d = *data_[s];
   const glm::dvec2 a = d.press, b = d.last;
@@ -595,8 +639,17 @@ void ObjectView::finish_cut_line(FrameContext& ctx, int s) {
   cut_.viewport = viewport_size(s);
   cut_.point = to_eigen(plane.point);
   cut_.normal = to_eigen(plane.normal);
-  // The seed lies on the plane: the visible point of the first crossed triangle under the line.
-  cut_.seed = to_eigen(first->point);
+  // The seed: a triangle of the crossing under the line (not one that the plane, extended past the
+  // line's ends, also crosses: a neck cut must not take a strip of the leg below the neck).
+  const CutSeed seed = cut_seed(dec, c, Plane{cut_.point, cut_.normal}, sides_[s].camera, viewport_size(s), a, b,
+                                to_eigen(first->point));
+  cut_.seed = seed.seed;
+  // A crossing that runs on past the line's ends (the plane through a neck runs on down the leg
+  // below it, all one crossing) is cut where it runs too: say so beside the preview.
+  if (seed.beyond_max > 12)
+    cut_.warning = cat("The plane's crossing runs on ", std::lround(seed.beyond_max),
+                       " px past the end of the line, and the cut follows it there. Turn the view (right-drag) "
+                       "so that the plane crosses only where you mean, or use Assign component.");
   const std::string& name = dec.find(c)->name;
   cut_.above = dec.unique_name(name + "-1");
   cut_.below = dec.unique_name(name + "-2");
@@ -774,6 +827,12 @@ void ObjectView::draw(FrameContext& ctx, const Rect& area) {
   sides_[kSourceSide].rect = Rect{views.min, {half - 1, views.max.y}};
   sides_[kTargetSide].rect = Rect{{half + 1, views.min.y}, views.max};
 
+  // Starting or ending the skeleton-morph preview frames the source view on what it now shows (the
+  // meta-skeleton travels to the target's place and size, out of the source mesh's framing).
+  if (skeletons_.hides_mesh(kSourceSide) != framed_preview_) {
+    framed_preview_ = skeletons_.hides_mesh(kSourceSide);
+    frame_side(kSourceSide);
+  }
   for (int s = 0; s < 2; ++s) draw_viewport(ctx, s);
   if (ctx.doc) update_path_preview(*ctx.doc);
   draw_tools_panel(ctx, tools);
@@ -888,7 +947,8 @@ void ObjectView::draw_overlays(FrameContext& ctx, int s) {
   std::string header = s == kSourceSide ? "Source" : "Target";
   if (ctx.doc) {
     const MeshModel& m = ctx.doc->model(side_enum(s));
-    header += cat("  ", m.loaded.display_name, "  (", m.decomposition.components().size(), " components)");
+    header += cat("  ", m.loaded.display_name, "  (",
+                  count(static_cast<long long>(m.decomposition.components().size()), "component"), ")");
     if (skeletons_.hides_mesh(s)) header += cat("  - skeleton morph at f = ", std::round(skeletons_.f * 100) / 100);
   }
   const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
@@ -1102,8 +1162,13 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
     if (cut_.computing)
       ImGui::TextDisabled("Computing the preview...");
     else if (cut_.error.empty())
-      ImGui::Text("part 1: %d triangles, part 2: %d", cut_.above_faces, cut_.below_faces);
+      ImGui::Text("part 1: %s, part 2: %d", count(cut_.above_faces, "triangle").c_str(), cut_.below_faces);
     error_text(cut_.error);
+    if (!cut_.warning.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.78f, 0.45f, 1));
+      ImGui::TextWrapped("%s", cut_.warning.c_str());
+      ImGui::PopStyleColor();
+    }
     ImGui::BeginDisabled(cut_.computing || !cut_.error.empty());
     if (ImGui::Button("Apply cut")) apply_cut(ctx);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Enter");
@@ -1123,8 +1188,8 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
     const Decomposition& dec = ctx.doc->model(side_enum(path_.side)).decomposition;
     const Component* comp = dec.find(path_.component);
     section(tool_ == Tool::kAssign ? "New component" : "Passing triangles");
-    ImGui::TextWrapped("In `%s` (%s): %zu vertices picked", comp ? comp->name.c_str() : "?", side_label(path_.side),
-                       path_.picks.size());
+    ImGui::TextWrapped("In `%s` (%s): %s picked", comp ? comp->name.c_str() : "?", side_label(path_.side),
+                       count(static_cast<long long>(path_.picks.size()), "vertex", "vertices").c_str());
     if (tool_ == Tool::kAssign) {
       ImGui::PushItemWidth(-ImGui::GetFontSize() * 4.5f);
       ImGui::InputText("inside", &path_.inside);
@@ -1235,7 +1300,7 @@ void ObjectView::draw_component_tools(FrameContext& ctx, int s, ComponentId id) 
   section(cat("`", comp->name, "` (", side_label(s), ")").c_str());
   ImGui::PushID(100 + s);
   const ComponentStats stats = dec.stats(id);
-  help(cat(stats.triangles, " triangles, ", stats.boundaries, stats.boundaries == 1 ? " boundary" : " boundaries",
+  help(cat(count(stats.triangles, "triangle"), ", ", stats.boundaries, stats.boundaries == 1 ? " boundary" : " boundaries",
            ", genus ", stats.genus, stats.pieces > 1 ? cat(", ", stats.pieces, " pieces") : std::string())
            .c_str());
   if (rename_for_[s] != id) {
@@ -1366,15 +1431,27 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
         ImGui::TableSetColumnIndex(1);
         ImGui::TextUnformatted(t_names.c_str());
         ImGui::TableSetColumnIndex(2);
-        ImGui::TextDisabled("%s", pair.rule.c_str());
+        if (pair.constraint >= 0)
+          ImGui::TextColored(ImVec4(0.55f, 0.9f, 0.55f, 1), "%s", pair.rule.c_str());
+        else
+          ImGui::TextDisabled("%s", pair.rule.c_str());
+        probe(ctx, cat("gst/how/", row - 1));
+        if (ImGui::IsItemHovered() && !pair.explanation.empty()) {
+          ImGui::BeginTooltip();
+          ImGui::PushTextWrapPos(ImGui::GetFontSize() * 26);
+          ImGui::TextUnformatted(pair.explanation.c_str());
+          ImGui::PopTextWrapPos();
+          ImGui::EndTooltip();
+        }
         ImGui::PopID();
       }
       ImGui::EndTable();
     }
     help(
         "Each row is one node of G_st; striped components have no counterpart (the null component). "
-        "\"deduced\" pairs follow from the constraints, the heuristics (H3-H5) are assumptions: add a "
-        "constraint to override them.");
+        "\"yours\" are your constraints (their number in the list), \"deduced\" pairs follow from them, the "
+        "heuristics (H3-H5) are assumptions: add a constraint to override them. Hover a cell of the how column for "
+        "its meaning.");
   }
 
   section("Components");
@@ -1409,6 +1486,12 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
 
   section("Skeletons");
   skeletons_.draw_panel(ctx, {sides_[kSourceSide].selection, sides_[kTargetSide].selection});
+  // The panel's content never gets shorter while the document stays the same: scrolled to its end
+  // (where the Skeletons section is), a shorter content would move everything under the cursor
+  // (ticking Show bones replaced two lines of help by one while the bones were computed).
+  const float end = ImGui::GetCursorPosY();
+  if (end < panel_content_height_) ImGui::Dummy(ImVec2(1, panel_content_height_ - end));
+  panel_content_height_ = std::max(panel_content_height_, end);
   ImGui::End();
 }
 

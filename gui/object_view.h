@@ -58,6 +58,7 @@ struct CutState {
   glm::dvec2 viewport{0};
   Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ(), seed = Eigen::Vector3d::Zero();
   std::string above, below;
+  std::string warning;  // about the cut drawn (its crossing runs on past the line), shown with the preview
   // Preview: per face of the mesh, 0 not in the component, 1 above (with the crossed triangles), 2 below.
   std::vector<char> parts;
   int above_faces = 0, below_faces = 0;
@@ -66,6 +67,20 @@ struct CutState {
   std::uint64_t request = 0;
   bool active() const { return side >= 0; }
 };
+
+// The seed of a cut by a line drawn from `a` to `b` (viewport-local logical pixels) in a view with
+// `camera` over `viewport`: the plane through the line (perpendicular to the screen) crosses
+// component `c` in one or more strips of triangles (Decomposition::plane_crossings). The strip cut is
+// the one nearest the drawn line: the least far (mean over its triangles, pixels) beyond the ends of
+// the segment a-b, for the plane also crosses what lies along the line past its ends; strips within
+// 2 pixels of that go by the one reaching nearest the middle of the line. The seed is the centroid of
+// that strip's triangle nearest the middle of the line; `hit` (world) if the plane misses `c`.
+struct CutSeed {
+  Eigen::Vector3d seed = Eigen::Vector3d::Zero();
+  double beyond_mean = 0, beyond_max = 0;  // how far the chosen strip reaches past the line's ends, pixels
+};
+CutSeed cut_seed(const Decomposition& dec, ComponentId c, const Plane& plane, const ArcballCamera& camera,
+                 const glm::dvec2& viewport, const glm::dvec2& a, const glm::dvec2& b, const Eigen::Vector3d& hit);
 
 // The vertex-picking tools: assign a component by a loop (Algorithm A.2) and pass triangles.
 struct PathState {
@@ -193,6 +208,8 @@ class ObjectView {
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
   std::uint64_t cut_requests_ = 0;  // cut previews ever requested
   SkeletonEditor skeletons_;
+  bool framed_preview_ = false;
+  float panel_content_height_ = 0;  // the Correspondence panel's tallest content for this document  // the source view was framed on the skeleton-morph preview
   ComponentColours colours_;
   std::array<std::map<ComponentId, int>, 2> palette_;  // palette entry per component (view state)
   // Colour being dragged in the colour editor (view state until the gesture ends: STYLE.md §7).

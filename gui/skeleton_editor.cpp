@@ -11,6 +11,7 @@
 #include "core/project/pipeline.h"
 #include "core/skeleton/meta_skeleton.h"
 #include "core/skeleton/spec.h"
+#include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
@@ -139,10 +140,30 @@ void SkeletonEditor::update_pose() {
   pose_f_ = f;
 }
 
+std::vector<Eigen::Vector3d> SkeletonEditor::preview_extent(int samples) const {
+  std::vector<Eigen::Vector3d> out;
+  if (!result_ || !result_->morph) return out;
+  SkeletonPose pose;
+  std::vector<double> frames;
+  for (int i = 0; i < samples; ++i) {
+    bone_frames(*result_->morph, result_->settings, samples > 1 ? i / double(samples - 1) : 0.0, frames);
+    result_->morph->pose(frames, pose);
+    for (const auto& b : pose.bones) out.insert(out.end(), b.points.begin(), b.points.end());
+  }
+  return out;
+}
+
 void SkeletonEditor::draw_panel(FrameContext& ctx, const std::array<std::vector<ComponentId>, 2>& selection) {
+  auto probe = [&](const char* name) {
+    if (ctx.probes)
+      (*ctx.probes)[name] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                 {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  };
   ImGui::Checkbox("Show bones", &show);
+  probe("skeletons/show");
   ImGui::SameLine();
   ImGui::Checkbox("Preview morph", &preview);
+  probe("skeletons/preview");
   if (preview) {
     ImGui::Checkbox("Play", &play);
     ImGui::SameLine();
@@ -166,7 +187,8 @@ void SkeletonEditor::draw_panel(FrameContext& ctx, const std::array<std::vector<
     ImGui::TextWrapped("No skeleton morph: %s", result_->morph_error.empty() ? "the correspondence is incomplete"
                                                                              : result_->morph_error.c_str());
   if (preview && result_->morph) {
-    ImGui::TextDisabled("%zu meta-bones; the source view shows the morph at f.", result_->morph->bone_count());
+    ImGui::TextDisabled("%s; the source view shows the morph at f.",
+                        count(static_cast<long long>(result_->morph->bone_count()), "meta-bone").c_str());
     for (const auto& w : result_->morph->warnings()) ImGui::TextWrapped("%s", w.c_str());
   }
   for (const auto& w : result_->skeletons[0].warnings) ImGui::TextWrapped("%s", w.c_str());

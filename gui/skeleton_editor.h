@@ -81,6 +81,9 @@ class SkeletonEditor {
   void overlays(int side, float pixel_scale, const std::vector<ComponentId>& selection, std::vector<Overlay>& out);
   // The preview pose at f (empty without a morph).
   const SkeletonPose& pose() const { return pose_; }
+  // The skeletal vertices of the preview over the whole morph (the poses at `samples` frames from 0
+  // to 1, world coordinates), what the source view frames while it previews; empty without a morph.
+  std::vector<Eigen::Vector3d> preview_extent(int samples = 9) const;
 
  private:
   struct Grab {

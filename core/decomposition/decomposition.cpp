@@ -403,6 +403,38 @@ void require_valid_parts(const Decomposition& before, const std::vector<Componen
 }
 }  // namespace
 
+std::vector<std::vector<FaceHandle>> Decomposition::plane_crossings(ComponentId c, const Plane& plane) const {
+  std::vector<std::vector<FaceHandle>> strips;
+  if (!find(c) || !(plane.normal.norm() > 0)) return strips;
+  const Eigen::Vector3d n = plane.normal.normalized();
+  auto side = [&](VertexHandle v) { return n.dot(to_eigen(mesh_->point(v)) - plane.point) >= 0; };
+  std::vector<char> crossed(labels_.size(), 0);
+  for (size_t f = 0; f < labels_.size(); ++f) {
+    if (labels_[f] != c) continue;
+    int above = 0;
+    for (auto v : mesh_->fv_range(mesh_->face_handle(static_cast<int>(f)))) above += side(v);
+    crossed[f] = above == 1 || above == 2;
+  }
+  std::vector<char> seen(labels_.size(), 0);
+  for (size_t f = 0; f < labels_.size(); ++f) {
+    if (!crossed[f] || seen[f]) continue;
+    std::vector<FaceHandle> strip, stack{mesh_->face_handle(static_cast<int>(f))};
+    seen[f] = 1;
+    while (!stack.empty()) {
+      const FaceHandle x = stack.back();
+      stack.pop_back();
+      strip.push_back(x);
+      for (auto g : mesh_->ff_range(x))
+        if (crossed[g.idx()] && !seen[g.idx()]) {
+          seen[g.idx()] = 1;
+          stack.push_back(g);
+        }
+    }
+    strips.push_back(std::move(strip));
+  }
+  return strips;
+}
+
 EditReport Decomposition::cut_by_plane(ComponentId c, const Plane& plane, const std::optional<Eigen::Vector3d>& seed,
                                        const std::string& above_name, const std::string& below_name) {
   const Component* comp = find(c);

@@ -123,6 +123,11 @@ class Decomposition {
   // means cutting both of its roots in one step, since one cut alone does not separate anything.
   EditReport cut_by_plane(ComponentId c, const Plane& plane, const std::optional<Eigen::Vector3d>& seed,
                           const std::string& above_name, const std::string& below_name);
+  // The crossings of component `c` by `plane`: its triangles that the plane crosses (vertices on
+  // both sides, as cut_by_plane classifies them), grouped into strips connected through shared
+  // edges; a seed at the centroid of one of a strip's triangles makes cut_by_plane cut that strip.
+  // Strips in order of their first face index; empty if the plane misses `c` (or `c` does not exist).
+  std::vector<std::vector<FaceHandle>> plane_crossings(ComponentId c, const Plane& plane) const;
 
   // Algorithm A.2: the loop through `picks` (vertices of `c`, in order, at least three), closed with
   // shortest edge paths inside `c`, bounds a new component `inside_name` on its left (counter-

@@ -2,6 +2,9 @@
 // shift-click, Enter), undo a constraint from the history panel, save and reopen.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "core/base/error.h"
 #include "core/project/pipeline.h"
 #include "core/project/project.h"
 #include "gui/colours.h"
@@ -157,4 +160,55 @@ TEST(Demos, ScreenshotCommandWritesTheObjectView) {
 }
 
 }  // namespace
+// The "how" column names the user's pairs as theirs, and hovering a cell explains it (issue 21, item
+// 4: on cow-triceratops the pairs the user set read "assumed (H3)/(H5)").
+void expect_user_pairs_are_yours(Driver& d) {
+  ASSERT_TRUE(d.view().correspondence());
+  const auto& constraints = d.doc().project().constraints;
+  const auto& pairs = d.view().correspondence()->pairs();
+  for (size_t i = 0; i < constraints.size(); ++i) {
+    std::vector<int> source, target;
+    for (const auto& n : constraints[i].source) source.push_back(d.id(0, n));
+    for (const auto& n : constraints[i].target) target.push_back(d.id(1, n));
+    std::sort(source.begin(), source.end());
+    std::sort(target.begin(), target.end());
+    bool found = false;
+    for (const auto& p : pairs) {
+      std::vector<int> s = p.source, t = p.target;
+      std::sort(s.begin(), s.end());
+      std::sort(t.begin(), t.end());
+      if (s != source || t != target) continue;
+      found = true;
+      EXPECT_EQ(p.constraint, static_cast<int>(i));
+      EXPECT_EQ(p.rule, cat("yours (", i + 1, ")"));
+      EXPECT_FALSE(p.assumed);
+    }
+    EXPECT_TRUE(found) << "constraint " << i + 1 << " is not a pair of G_st";
+  }
+  for (const auto& p : pairs) {
+    EXPECT_FALSE(p.explanation.empty()) << p.rule;
+    if (p.constraint < 0) EXPECT_EQ(p.rule.find("yours"), std::string::npos);
+  }
+}
+
+TEST(Demos, TheHowColumnNamesTheUsersPairsAndExplainsItself) {
+  Driver d("demo-how");
+  d.open(asset("T-U.mmproj"));
+  expect_user_pairs_are_yours(d);
+  // Hovering a cell shows its explanation in a tooltip.
+  ASSERT_TRUE(d.has_widget("gst/how/0"));
+  d.move(glm::dvec2(d.app().widget_rect("gst/how/0")->centre()));
+  d.frames(30);  // past the tooltip delay
+  EXPECT_TRUE(d.app().tooltip_shown()) << "no tooltip over the how cell";
+  d.screenshot("how-tooltip.png");
+}
+
+TEST(Demos, TheHowColumnOnCowTriceratops) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("demo-how-cow");
+  d.open(asset("cow-triceratops.mmproj"));
+  expect_user_pairs_are_yours(d);
+  d.screenshot("how-cow.png");
+}
+
 }  // namespace mm::gui::test

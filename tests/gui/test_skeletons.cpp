@@ -113,3 +113,77 @@ TEST(Skeletons, PreviewShowsTheSkeletonMorphAtF) {
   d.frames(10);
   EXPECT_NE(sk.f, f);
 }
+
+// Ticking "Show bones" leaves "Preview morph" where it was, also with the panel scrolled to its end
+// where the Skeletons section is (issue 21, item 6).
+TEST(Skeletons, TickingShowBonesDoesNotMovePreviewMorph) {
+  Driver d("skeletons-stable");
+  d.open(asset("T-U.mmproj"));
+  // Scroll the Correspondence panel to its end.
+  ASSERT_TRUE(d.has_widget("skeletons/preview"));
+  const Rect box = *d.app().widget_rect("skeletons/preview");
+  d.move({box.centre().x, box.min.y - 30});
+  for (int i = 0; i < 10; ++i) {
+    d.app().inject(InputEvent::scroll(0, -5));
+    d.frames(2);
+  }
+  const Rect before = *d.app().widget_rect("skeletons/preview");
+  d.click_widget("skeletons/show");
+  ASSERT_TRUE(d.view().skeletons().show);
+  // Every frame until the bones arrived, and after.
+  for (int i = 0; i < 200 && !(d.view().skeletons().result() && !d.app().busy()); ++i) {
+    d.frames(1);
+    EXPECT_EQ(d.app().widget_rect("skeletons/preview")->min, before.min) << "frame " << i;
+  }
+  d.frames(3);
+  EXPECT_EQ(d.app().widget_rect("skeletons/preview")->min, before.min);
+}
+
+// The skeleton-morph preview is framed in the source view when it starts, and again by F and by
+// Frame all after the camera moved: every skeletal vertex of the preview over the whole morph is
+// inside the viewport (issue 21, item 5).
+TEST(Skeletons, ThePreviewIsFramedAndFReframesIt) {
+  Driver d("skeletons-frame");
+  d.open(asset("T-U.mmproj"));
+  const SkeletonResult& r = skeletons_of(d);
+  ASSERT_TRUE(r.morph) << r.morph_error;
+  SkeletonEditor& sk = d.view().skeletons();
+  auto all_inside = [&] {
+    const Rect view = *d.app().widget_rect("viewport/source");
+    const glm::dvec2 size(view.size());
+    const ArcballCamera& camera = d.view().side(kSourceSide).camera;
+    int outside = 0;
+    for (const auto& p : sk.preview_extent()) {
+      const auto q = camera.project(glm::dvec3(p.x(), p.y(), p.z()), size);
+      if (!q || q->x < 0 || q->y < 0 || q->x > size.x || q->y > size.y) ++outside;
+    }
+    return outside;
+  };
+  ASSERT_FALSE(sk.preview_extent().empty());
+  d.click_widget("skeletons/preview");
+  ASSERT_TRUE(sk.preview);
+  d.frames(2);
+  EXPECT_EQ(all_inside(), 0) << "the preview starts outside the source view";
+  // Zoom far in: most of the preview leaves the view; F brings it back.
+  const Rect view = *d.app().widget_rect("viewport/source");
+  d.move(glm::dvec2(view.centre()));
+  for (int i = 0; i < 6; ++i) {
+    d.app().inject(InputEvent::scroll(0, 4));
+    d.frames(1);
+  }
+  d.frames(2);
+  ASSERT_GT(all_inside(), 0) << "zooming in did not move the preview out of view";
+  d.key('F');
+  d.frames(2);
+  EXPECT_EQ(all_inside(), 0) << "F did not frame the preview";
+  for (int i = 0; i < 6; ++i) {
+    d.app().inject(InputEvent::scroll(0, 4));
+    d.frames(1);
+  }
+  d.frames(2);
+  ASSERT_GT(all_inside(), 0);
+  d.click_widget("display/frame");
+  d.frames(2);
+  EXPECT_EQ(all_inside(), 0) << "Frame all did not frame the preview";
+  d.screenshot("preview-framed.png");
+}

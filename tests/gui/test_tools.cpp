@@ -2,8 +2,11 @@
 // (Algorithm A.1), assign a component (A.2), pass triangles, merge, rename, and refused edits.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <set>
 
+#include "core/base/error.h"
+#include "core/mesh/mesh.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -64,8 +67,15 @@ TEST(Tools, CutByDrawingALineWithAPreview) {
   EXPECT_GT(cut.above_faces, 0);
   EXPECT_GT(cut.below_faces, 0);
   EXPECT_EQ(cut.above_faces + cut.below_faces, 162);
-  // The seed lies on the cutting plane (Algorithm A.1: the plane contains the view rays of the line).
-  EXPECT_NEAR((cut.seed - cut.point).dot(cut.normal), 0, 1e-6);
+  // The seed is the centroid of a triangle the plane crosses (Algorithm A.1 floods the crossed
+  // triangles from the one nearest the seed).
+  {
+    const Decomposition& dec = d.doc().model(Side::kTarget).decomposition;
+    bool on_a_crossing = false;
+    for (const auto& strip : dec.plane_crossings(cut.component, Plane{cut.point, cut.normal}))
+      for (FaceHandle f : strip) on_a_crossing |= (face_centroid(dec.mesh(), f) - cut.seed).norm() < 1e-12;
+    EXPECT_TRUE(on_a_crossing);
+  }
   // The preview shows the two parts in the part colours; the project is unchanged.
   EXPECT_EQ(d.doc().model(Side::kTarget).decomposition.components().size(), 2u);
   d.screenshot("cut-preview.png");
@@ -99,6 +109,102 @@ TEST(Tools, ALineThatMissesTheComponentIsRefusedInTheStatusBar) {
   EXPECT_TRUE(d.app().status_is_error());
   EXPECT_NE(d.app().status().find("does not cross"), std::string::npos) << d.app().status();
   EXPECT_EQ(d.doc().text(), before);
+}
+
+// How far (pixels, the mean over its triangles) a crossing's triangles project beyond the ends of
+// the segment a-b: 0 for a crossing under the line.
+double beyond_the_line(const Decomposition& dec, const std::vector<FaceHandle>& strip, const ArcballCamera& camera,
+                       const glm::dvec2& viewport, const glm::dvec2& a, const glm::dvec2& b) {
+  double sum = 0;
+  const double length = glm::length(b - a);
+  for (FaceHandle f : strip) {
+    const Eigen::Vector3d c = face_centroid(dec.mesh(), f);
+    const auto q = camera.project(glm::dvec3(c.x(), c.y(), c.z()), viewport);
+    const double u = q ? glm::dot(*q - a, b - a) / (length * length) : 1e3;
+    sum += std::max({0.0, -u, u - 1}) * length;
+  }
+  return sum / static_cast<double>(strip.size());
+}
+
+// The plain triceratops (one component) in a side view, for neck cuts.
+void side_view_of_the_plain_triceratops(Driver& d) {
+  d.app().new_from_meshes(asset("cow.obj"), asset("triceratops.obj"));
+  d.idle();
+  ASSERT_NE(d.app().document(), nullptr) << d.app().status();
+  d.idle();
+  d.click_widget("tool/cut");
+  d.view().side(1).camera.set_rotation(glm::dquat(1, 0, 0, 0));  // from +z: the triceratops faces +x
+  d.view().frame_all();
+  d.frames(2);
+}
+
+glm::dvec2 at(const Rect& view, double fx, double fy) {
+  return glm::dvec2(view.min) + glm::dvec2(fx, fy) * glm::dvec2(view.size());
+}
+
+// A neck cut in a side view, drawn upwards from between the front legs: the plane crosses the neck
+// and, apart from it, both front legs lengthwise down past the line's start to the feet. The cut takes
+// the crossing under the line, the neck, wherever the visible point the line starts from lies (the
+// editor took the crossing nearest that point, a leg where the line started over one: issue 21,
+// item 3).
+TEST(Tools, CutByPlaneCutsTheCrossingUnderTheLine) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("tools-cut-neck");
+  side_view_of_the_plain_triceratops(d);
+  const Rect view = *d.app().widget_rect("viewport/target");
+  const glm::dvec2 origin(view.min), from = at(view, 0.66, 0.56), to = at(view, 0.67, 0.36);
+  d.drag(from, to);
+  d.frames(2);
+  d.screenshot("cut-neck.png");
+  const CutState& cut = d.view().cut();
+  ASSERT_TRUE(cut.active()) << d.app().status();
+  ASSERT_TRUE(cut.error.empty()) << cut.error;
+  ASSERT_FALSE(cut.computing);
+  EXPECT_TRUE(cut.warning.empty()) << cut.warning;
+  const Decomposition& dec = d.doc().model(Side::kTarget).decomposition;
+  const Plane plane{cut.point, cut.normal};
+  const auto strips = dec.plane_crossings(cut.component, plane);
+  ASSERT_GE(strips.size(), 3u) << "the plane does not cross the neck and both legs: the test does not test the choice";
+  const glm::dvec2 a = from - origin, b = to - origin;
+  auto strip_of = [&](const Eigen::Vector3d& seed) {
+    for (size_t i = 0; i < strips.size(); ++i)
+      for (FaceHandle f : strips[i])
+        if ((face_centroid(dec.mesh(), f) - seed).norm() < 1e-12) return i;
+    return strips.size();
+  };
+  const size_t chosen = strip_of(cut.seed);
+  ASSERT_LT(chosen, strips.size()) << "the seed is on no crossing";
+  EXPECT_LT(beyond_the_line(dec, strips[chosen], cut.camera, cut.viewport, a, b), 1.0);
+  // The neck against the rest: both parts are large (a leg's strip would be a few hundred triangles).
+  EXPECT_GT(std::min(cut.above_faces, cut.below_faces), 1000);
+  // The choice does not depend on the visible point the line starts from: from any leg's crossing
+  // (those run on past the line's start), the seed is still on the neck's.
+  int legs = 0;
+  for (size_t i = 0; i < strips.size(); ++i) {
+    if (i == chosen) continue;
+    EXPECT_GT(beyond_the_line(dec, strips[i], cut.camera, cut.viewport, a, b), 5.0) << "strip " << i;
+    const Eigen::Vector3d hit = face_centroid(dec.mesh(), strips[i].front());
+    EXPECT_EQ(strip_of(cut_seed(dec, cut.component, plane, cut.camera, cut.viewport, a, b, hit).seed), chosen);
+    ++legs;
+  }
+  EXPECT_GE(legs, 2);
+}
+
+// Where the plane's crossing itself runs on past the line (slanted from the leg's top across the
+// neck, the plane runs down the leg to the foot, one crossing with the neck's), the preview says so.
+TEST(Tools, CutByPlaneWarnsWhenTheCrossingRunsPastTheLine) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("tools-cut-leg");
+  side_view_of_the_plain_triceratops(d);
+  const Rect view = *d.app().widget_rect("viewport/target");
+  d.drag(at(view, 0.63, 0.57), at(view, 0.66, 0.38));
+  d.frames(2);
+  d.screenshot("cut-warning.png");
+  const CutState& cut = d.view().cut();
+  ASSERT_TRUE(cut.active()) << d.app().status();
+  const Decomposition& dec = d.doc().model(Side::kTarget).decomposition;
+  ASSERT_EQ(dec.plane_crossings(cut.component, Plane{cut.point, cut.normal}).size(), 1u);
+  EXPECT_NE(cut.warning.find("past the end of the line"), std::string::npos) << cut.warning;
 }
 
 // Screen points on a circle around a point, counter-clockwise as the viewer sees them (y is down).
