@@ -22,6 +22,7 @@
 #include "core/project/morph.h"
 #include "gui/canvas.h"
 #include "gui/renderer.h"
+#include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
@@ -382,9 +383,9 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
         data->settings = spec.settings;
         data->evaluator = std::make_unique<FrameEvaluator>(m, morph, spec.settings, spec.keyframes);
         data->morph = std::make_unique<SkeletonMorph>(data->evaluator->morph());
-        // Quality over t, each sample's flips against the previous sample.
+        // Quality over t, measured against the ends (independent of the sampling).
         const QualityMeter meter(m.mesh, m.source_position, m.target_position);
-        std::vector<Eigen::Vector3d> current(m.n_vertices()), previous;
+        std::vector<Eigen::Vector3d> current(m.n_vertices());
         QualityCurves& q = data->quality;
         data->lo = glm::dvec3(std::numeric_limits<double>::infinity());
         data->hi = -data->lo;
@@ -392,18 +393,19 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
           if (progress.superseded) return {};
           const double t = static_cast<double>(i) / (kQualitySamples - 1);
           data->evaluator->evaluate(t, current);
-          const FrameQuality f = meter.measure(current, data->evaluator->frame(t), previous);
+          const FrameQuality f = meter.measure(current, data->evaluator->frame(t));
           q.t.push_back(static_cast<float>(t));
           q.volume.push_back(static_cast<float>(f.volume));
+          q.volume_kept.push_back(static_cast<float>(f.volume_blend != 0 ? f.volume / f.volume_blend : 1.0));
           q.area.push_back(static_cast<float>(f.area));
           q.mean_edge_deviation.push_back(static_cast<float>(f.mean_edge_deviation));
           q.max_edge_deviation.push_back(static_cast<float>(f.max_edge_deviation));
-          q.normal_flips.push_back(static_cast<float>(f.normal_flips));
+          q.flipped.push_back(static_cast<float>(f.flipped));
+          q.folds.push_back(static_cast<float>(f.folds));
           for (const auto& p : current) {
             data->lo = glm::min(data->lo, to_glm(p));
             data->hi = glm::max(data->hi, to_glm(p));
           }
-          previous = current;
           progress.fraction = static_cast<float>(i + 1) / kQualitySamples;
         }
         return [this, k, data, generation] {
@@ -485,8 +487,10 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
   const double duration = (frames - 1) / playback_.fps;
   // Per meta-component colours, as the view draws them.
   std::vector<Colour> group_colours;
+  std::vector<std::uint8_t> group_null;  // striped, as the view draws components without counterpart
   const auto& nodes = tracks_[0].eval->meta->stage.global.common.nodes;
   for (size_t g = 0; g < nodes.size(); ++g) {
+    group_null.push_back(nodes[g].null() ? 1 : 0);
     glm::vec3 c = palette_colour(static_cast<int>(g));
     if (!nodes[g].source.empty()) {
       if (auto it = colours_.colour[0].find(nodes[g].source[0]); it != colours_.colour[0].end()) c = it->second;
@@ -499,10 +503,10 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
   export_result_.clear();
   ctx.worker->submit(
       "frame-export", cat("Exporting ", export_format_name(format)),
-      [this, eval = tracks_[0].eval, format, folder, frames, duration, group_colours, size = export_size_,
+      [this, eval = tracks_[0].eval, format, folder, frames, duration, group_colours, group_null, size = export_size_,
        generation = generation_](Worker::Progress& progress) -> Worker::Finish {
         const MetaMesh& meta = eval->meta->stage.result.meta;
-        const auto& names = eval->meta->stage.node_names;
+        const auto& names = eval->meta->stage.group_names;  // ASCII, no spaces: OBJ and glTF group names
         std::error_code ec;
         fs::create_directories(folder, ec);
         if (ec) throw Error(cat(folder.string(), ": cannot create the folder (", ec.message(), ")"));
@@ -554,11 +558,15 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
             } else {
               const RasterView view = fit_view(animation.frames);
               std::vector<Colour> face_colour;
-              for (int g : animation.face_group) face_colour.push_back(group_colours.at(g));
+              std::vector<std::uint8_t> face_striped;
+              for (int g : animation.face_group) {
+                face_colour.push_back(group_colours.at(g));
+                face_striped.push_back(group_null.at(g));
+              }
               for (int i = 0; i < frames; ++i) {
                 check_cancelled();
                 std::snprintf(name, sizeof name, "frame_%04d.png", i);
-                write_png_atomically(temp / name, rasterize(triangles, positions[i], face_colour, size[0], size[1], view));
+                write_png_atomically(temp / name, rasterize(triangles, positions[i], face_colour, size[0], size[1], view, face_striped));
                 written.push_back(name);
                 progress.fraction = 0.5f + 0.5f * static_cast<float>(i + 1) / static_cast<float>(frames);
               }
@@ -824,6 +832,17 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     set_method(ctx, s);
   }
   probe(ctx, "frame/method/linear");
+  ImGui::SameLine();
+  const bool gradient = s.method == InterpolationMethod::kGradient;
+  if (ImGui::RadioButton("Gradient", ready && gradient)) {
+    s.method = InterpolationMethod::kGradient;
+    set_method(ctx, s);
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Ours (after Alexa et al. 2000, Xu et al. 2005): every triangle turns and stretches from its\n"
+                      "source to its target shape, one solve per frame stitches them; keeps the volume and does not\n"
+                      "fold where the skeleton-guided morph does. Keyframes pose only the skeleton with it.");
+  probe(ctx, "frame/method/gradient");
   ImGui::TextUnformatted("Skeleton-guided, binding:");
   // Thesis 5.4.2 and 5.4.3, then ours (binding.h).
   const struct {
@@ -841,7 +860,7 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   };
   for (const auto& b : bindings) {
     if (b.kind != BindingKind::kSingle) ImGui::SameLine();
-    if (ImGui::RadioButton(b.label, ready && !linear && s.binding == b.kind)) {
+    if (ImGui::RadioButton(b.label, ready && s.method == InterpolationMethod::kSkeleton && s.binding == b.kind)) {
       s.method = InterpolationMethod::kSkeleton;
       s.binding = b.kind;
       set_method(ctx, s);
@@ -849,7 +868,7 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", b.tip);
     probe(ctx, b.probe);
   }
-  ImGui::BeginDisabled(linear);
+  ImGui::BeginDisabled(s.method != InterpolationMethod::kSkeleton);
   bool blend = s.blend != BlendMode::kNone;
   if (ImGui::Checkbox("Blend at component boundaries", &blend)) {
     s = project_settings_;
@@ -888,14 +907,22 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     const InterpolationSettings& c = compare_settings_;
     const bool c_linear = c.method == InterpolationMethod::kLinear;
     ImGui::SameLine();
-    const char* labels[] = {"linear", "single binding", "double binding", "smooth binding"};
-    const BindingKind kinds[] = {BindingKind::kDouble /* unused: linear */, BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth};
-    int choice = c_linear ? 0 : c.binding == BindingKind::kSingle ? 1 : c.binding == BindingKind::kDouble ? 2 : 3;
+    const char* labels[] = {"linear", "single binding", "double binding", "smooth binding", "gradient"};
+    const BindingKind kinds[] = {BindingKind::kDouble /* unused: linear */, BindingKind::kSingle, BindingKind::kDouble,
+                                 BindingKind::kSmooth, c.binding /* unused: gradient */};
+    int choice = c_linear                                       ? 0
+                 : c.method == InterpolationMethod::kGradient   ? 4
+                 : c.binding == BindingKind::kSingle            ? 1
+                 : c.binding == BindingKind::kDouble            ? 2
+                                                                : 3;
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::Combo("##compare-method", &choice, labels, 4))
-      set_compare_settings(choice == 0 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton, kinds[choice], c.blend);
+    if (ImGui::Combo("##compare-method", &choice, labels, 5))
+      set_compare_settings(choice == 0   ? InterpolationMethod::kLinear
+                           : choice == 4 ? InterpolationMethod::kGradient
+                                         : InterpolationMethod::kSkeleton,
+                           kinds[choice], c.blend);
     bool c_blend = c.blend != BlendMode::kNone;
-    ImGui::BeginDisabled(c_linear);
+    ImGui::BeginDisabled(c.method != InterpolationMethod::kSkeleton);
     if (ImGui::Checkbox("Blend##compare", &c_blend))
       set_compare_settings(c.method, c.binding, c_blend ? BlendMode::kDistance : BlendMode::kNone);
     ImGui::EndDisabled();
@@ -912,13 +939,19 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     const float height = 38 * ctx.ui_scale;
     const int at = std::clamp(static_cast<int>(std::lround(playback_.t * (kQualitySamples - 1))), 0,
                               static_cast<int>(q.t.size()) - 1);
-    auto plot = [&](const char* id, const char* label, const std::vector<float>& values, const char* format) {
+    // Each plot: the figure at the current time in the overlay, with its unit; hovering explains it
+    // and gives its range over t. `scale` converts the samples into the unit shown (fractions to %).
+    auto plot = [&](const char* id, const char* label, const std::vector<float>& values, const char* format,
+                    const char* unit, double scale, const char* explanation) {
       const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
       const float pad = std::max((*hi - *lo) * 0.08f, std::abs(*hi) * 1e-4f + 1e-9f);
-      char value[48], overlay[128];
-      std::snprintf(value, sizeof value, format, values[at]);
-      std::snprintf(overlay, sizeof overlay, "%s: %s", label, value);
-      ImGui::PlotLines(id, values.data(), static_cast<int>(values.size()), 0, overlay, *lo - pad, *hi + pad,
+      auto text = [&](double v) {
+        char out[48];
+        std::snprintf(out, sizeof out, format, v * scale);
+        return cat(out, unit);
+      };
+      const std::string overlay = cat(label, ": ", text(values[at]));
+      ImGui::PlotLines(id, values.data(), static_cast<int>(values.size()), 0, overlay.c_str(), *lo - pad, *hi + pad,
                        ImVec2(width, height));
       probe(ctx, cat("frame/plot/", id + 2));
       // The current time as a vertical line.
@@ -927,14 +960,20 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
       ImGui::GetWindowDrawList()->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 200, 80, 200), 1.5f);
       if (ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
-        ImGui::Text("%s from %.4g to %.4g", label, *lo, *hi);
+        ImGui::PushTextWrapPos(ImGui::GetFontSize() * 24);
+        ImGui::TextUnformatted(explanation);
+        ImGui::Text("Over t from 0 to 1 (%d samples): %s to %s; at t = %.3f: %s.", kQualitySamples,
+                    text(*lo).c_str(), text(*hi).c_str(), playback_.t, text(values[at]).c_str());
+        ImGui::PopTextWrapPos();
         ImGui::EndTooltip();
       }
     };
-    plot("##volume", "Volume", q.volume, "%.4g");
-    plot("##area", "Area", q.area, "%.4g");
-    plot("##edges", "Edge-length deviation", q.mean_edge_deviation, "%.3g");
-    plot("##flips", "Normal flips", q.normal_flips, "%.0f");
+    const std::vector<float>* series[] = {&q.volume_kept, &q.area, &q.mean_edge_deviation, &q.flipped, &q.folds};
+    static_assert(std::size(series) == 5, "one series per quality plot");
+    for (size_t i = 0; i < quality_plots().size(); ++i) {
+      const QualityPlot& p = quality_plots()[i];
+      plot(p.id, p.label, *series[i], p.format, p.unit, p.scale, p.explanation);
+    }
   }
   ImGui::EndDisabled();
 
@@ -950,7 +989,7 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   ImGui::SetNextItemWidth(-1);
   ImGui::InputText("##folder", &export_folder_);
   probe(ctx, "frame/export/folder");
-  ImGui::TextDisabled("%d frames (the frame count below the view)", std::max(2, playback_.frames));
+  ImGui::TextDisabled("%s (the frame count below the view)", count(std::max(2, playback_.frames), "frame").c_str());
   if (ImGui::Button("Export")) start_export(ctx, export_format_, export_folder_);
   probe(ctx, "frame/export");
 
@@ -963,10 +1002,18 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   if (export_format_ == ExportFormat::kPng) {
     // Below the buttons, so that they stay where they are whatever the format.
     ImGui::BeginDisabled(exporting_);
-    ImGui::SetNextItemWidth(-1);
-    if (ImGui::InputInt2("##png-size", export_size_.data()))
-      for (int& v : export_size_) v = std::clamp(v, 16, 8192);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Width and height of the PNG frames, pixels");
+    const float field = ImGui::GetFontSize() * 4.5f;
+    const char* labels[2] = {"width", "height"};
+    for (int k = 0; k < 2; ++k) {
+      if (k) ImGui::SameLine();
+      ImGui::SetNextItemWidth(field);
+      if (ImGui::InputInt(cat(labels[k], "##png").c_str(), &export_size_[k], 0, 0))
+        export_size_[k] = std::clamp(export_size_[k], 16, 8192);
+      probe(ctx, cat("frame/export/png-", labels[k]));
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s of the PNG frames, pixels (16 to 8192)", k ? "Height" : "Width");
+    }
+    ImGui::SameLine();
+    ImGui::TextDisabled("px");
     ImGui::EndDisabled();
   }
   if (!export_result_.empty()) {
@@ -1039,7 +1086,7 @@ void FrameView::draw_timeline(FrameContext& ctx, const Rect& rect) {
                               ImVec2(x + 5 * scale, b.y + 3 * scale), IM_COL32(255, 190, 60, 255));
       if (ImGui::IsMouseHoveringRect(ImVec2(x - 5 * scale, a.y), ImVec2(x + 5 * scale, b.y + 3 * scale))) {
         ImGui::BeginTooltip();
-        ImGui::Text("Keyframe at frame %.3f", f);
+        ImGui::Text("Keyframe at frame %s", frame_text(f).c_str());
         ImGui::EndTooltip();
       }
     }
@@ -1094,6 +1141,46 @@ std::optional<double> FrameView::bone_frame(int bone) const {
   std::vector<double> frames;
   mm::bone_frames(*m, tracks_[0].eval->settings, playback_.t, frames);
   return frames[bone];
+}
+
+std::span<const QualityPlot> quality_plots() {
+  static const QualityPlot plots[] = {
+      {"##volume", "Volume kept", "%.3g", "%", 100,
+       "The volume the mesh encloses, in percent of the linear blend of the source's and the target's volume at "
+       "that time: 100% at the ends. A good morph stays near 100%; a dip means the shape shrinks or flattens "
+       "(report.json warns below 70%)."},
+      {"##area", "Area", "%.4g", " units^2", 1,
+       "The surface area, in square units of the mesh files. It should move smoothly between the ends."},
+      {"##edges", "Edge-length deviation", "%.3g", "%", 100,
+       "How far edge lengths stray from the linear blend of each edge's source and target length: the mean over "
+       "edges of |l(t) - L(t)| / L(t), in percent. 0% at the ends; a bump is stretching or squashing."},
+      {"##flips", "Facing away", "%.0f", " triangles", 1,
+       "Triangles whose normal points away from both their source and their target normal (more than 90 degrees "
+       "from each), a count of triangles. A triangle turning from one end to the other never counts, so any is a "
+       "tangle near that time; 0 throughout is what a good morph shows."},
+      {"##folds", "Folds", "%.0f", " edges", 1,
+       "Edges whose two triangles are more than 150 degrees apart although at both ends they are within 90 "
+       "degrees: creases that neither input has, a count of edges. 0 throughout is what a good morph shows."},
+  };
+  return plots;
+}
+
+double FrameView::frame_number(double f) const {
+  return f * (std::max(2, playback_.frames) - 1);
+}
+
+double FrameView::fraction_of_frame(double number) const {
+  return number / (std::max(2, playback_.frames) - 1);
+}
+
+std::string FrameView::frame_text(double f) const {
+  const double n = frame_number(f);
+  char text[32];
+  if (std::abs(n - std::round(n)) < 1e-6)
+    std::snprintf(text, sizeof text, "%.0f", std::round(n));
+  else
+    std::snprintf(text, sizeof text, "%.2f", n);
+  return text;
 }
 
 double FrameView::time_of_frame(double f) const {
@@ -1401,12 +1488,14 @@ void FrameView::draw_keyframe_tab(FrameContext& ctx) {
   probe(ctx, "frame/key/bone");
   const std::optional<double> f = bone_frame(bone_);
   const bool keyable = f && *f > 0 && *f < 1;
-  if (bone_ >= 0) {
-    if (keyable)
-      ImGui::Text("At frame %.4f%s", *f, find_bone_keyframe(keyframes_, skeleton.bones[bone_].ref, *f) ? " (keyed)" : "");
-    else
-      ImGui::TextDisabled("Scrub to an intermediate frame to key it");
-  }
+  // Always one line here, so that choosing a meta-bone does not move the fields below it.
+  if (bone_ < 0)
+    ImGui::TextDisabled("No meta-bone chosen");
+  else if (keyable)
+    ImGui::Text("At frame %s%s", frame_text(*f).c_str(),
+                find_bone_keyframe(keyframes_, skeleton.bones[bone_].ref, *f) ? " (keyed)" : "");
+  else
+    ImGui::TextDisabled("Scrub to an intermediate frame to key it");
   ImGui::BeginDisabled(bone_ < 0 || !keyable);
   ImGui::TextUnformatted("Turn about axis (world), degrees");
   numeric3(ctx, "axis", axis_, "frame/key/axis");
@@ -1485,22 +1574,25 @@ void FrameView::draw_keyframe_list(FrameContext& ctx) {
       }
     }
     probe(ctx, cat("frame/keys/row/", i));
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s at frame %.4f: click to go there", label.c_str(), frame);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%s at frame %s: click to go there", label.c_str(), frame_text(frame).c_str());
     ImGui::SameLine();
     ImGui::SetNextItemWidth(w * 0.25f);
-    if (retime_row_ != static_cast<int>(i)) retime_[i] = frame;
-    if (ImGui::InputDouble("##frame", &retime_[i], 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue) &&
-        retime_[i] != frame) {
+    // The field holds the frame number; the project keeps the fraction of the morph.
+    if (retime_row_ != static_cast<int>(i)) retime_[i] = frame_number(frame);
+    if (ImGui::InputDouble("##frame", &retime_[i], 0, 0, "%.6g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        retime_[i] != frame_number(frame)) {
+      const double to = fraction_of_frame(retime_[i]);
       std::vector<std::unique_ptr<Command>> parts;
       if (is_bone) {
         BoneKeyframe k = keyframes_.bones[j];
         parts.push_back(std::make_unique<RemoveBoneKeyframeCommand>(k.bone, k.frame));
-        k.frame = retime_[i];
+        k.frame = to;
         parts.push_back(std::make_unique<SetBoneKeyframeCommand>(k));
       } else {
         VertexKeyframe k = keyframes_.vertices[j];
         parts.push_back(std::make_unique<RemoveVertexKeyframeCommand>(k.side, k.vertex, k.frame));
-        k.frame = retime_[i];
+        k.frame = to;
         parts.push_back(std::make_unique<SetVertexKeyframeCommand>(k));
       }
       ctx.push(Action::execute(
@@ -1689,7 +1781,8 @@ void FrameView::draw_warp_tab(FrameContext& ctx) {
   const ImVec2 now = to_screen(playback_.t, std::clamp(w(playback_.t), 0.0, 1.0));
   draw->AddLine(ImVec2(now.x, a.y + pad), ImVec2(now.x, a.y + size.y - pad), IM_COL32(255, 200, 80, 160), 1);
   draw->AddCircle(now, 5 * scale, IM_COL32(255, 200, 80, 255), 12, 1.5f * scale);
-  ImGui::TextDisabled("t = %.3f  ->  frame %.3f", playback_.t, w(playback_.t));
+  ImGui::TextDisabled("t = %.3f  ->  frame %s (f = %.3f)", playback_.t, frame_text(w(playback_.t)).c_str(),
+                      w(playback_.t));
   if (!w.curve.empty()) ImGui::TextDisabled("Drag points; double-click adds, right-click removes");
 
   if (warp_dirty_ && !active) {

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,9 +49,24 @@ struct Playback {
 
 // Quality of the current method sampled over t (issue 10, "Quality read-outs").
 struct QualityCurves {
-  std::vector<float> t, volume, area, mean_edge_deviation, max_edge_deviation, normal_flips;
+  // volume_kept: the volume over the blend of the end volumes; flipped: triangles facing away from
+  // both ends; folds: folds neither end has (FrameQuality, core/interp/quality.h).
+  std::vector<float> t, volume, volume_kept, area, mean_edge_deviation, max_edge_deviation, flipped, folds;
   bool empty() const { return t.empty(); }
 };
+
+// The plots of "Quality over t" (volume, area, edge-length deviation, normal flips, in this order):
+// the overlay shows `label`: value `unit` (the sample times `scale`, written with `format`), the
+// tooltip `explanation` and the range over t.
+struct QualityPlot {
+  const char* id;
+  const char* label;
+  const char* format;
+  const char* unit;
+  double scale;
+  const char* explanation;
+};
+std::span<const QualityPlot> quality_plots();
 
 class FrameView {
  public:
@@ -131,6 +147,12 @@ class FrameView {
   std::optional<double> bone_frame(int bone) const;
   // The first time at which the whole-morph warp reaches frame f (where the timeline marks it).
   double time_of_frame(double f) const;
+  // A keyframe's place f in [0, 1] (the project stores fractions of the morph) as the frame number
+  // the timeline and the guide speak of: f * (frames - 1) with the timeline's frame count, and back;
+  // frame_text writes it without decimals when it is a whole frame ("30", "12.5").
+  double frame_number(double f) const;
+  double fraction_of_frame(double number) const;
+  std::string frame_text(double f) const;
   // The time-warp tab's target: -1 the whole morph, else a meta-bone.
   int warp_target() const { return warp_target_; }
   void set_warp_target(int bone) { warp_target_ = bone; warp_dirty_ = false; }

@@ -30,7 +30,8 @@ RasterView fit_view(std::span<const std::vector<Eigen::Vector3d>> frames) {
 }
 
 RgbaImage rasterize(std::span<const std::array<int, 3>> triangles, std::span<const Eigen::Vector3d> positions,
-                    std::span<const Colour> face_colour, int width, int height, const RasterView& view) {
+                    std::span<const Colour> face_colour, int width, int height, const RasterView& view,
+                    std::span<const std::uint8_t> face_striped) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384)
     throw Error(cat("image size ", width, "x", height, " is out of range (1 to 16384 pixels a side)"));
   RgbaImage image{width, height, std::vector<std::uint8_t>(static_cast<size_t>(width) * height * 4)};
@@ -52,15 +53,27 @@ RgbaImage rasterize(std::span<const std::array<int, 3>> triangles, std::span<con
   for (size_t t = 0; t < triangles.size(); ++t) {
     const auto& tri = triangles[t];
     const Eigen::Vector3d &a = screen[tri[0]], &b = screen[tri[1]], &c = screen[tri[2]];
-    // Lambert under a head light (two-sided), in camera space.
-    const Eigen::Vector3d n = (view.rotation * (positions[tri[1]] - positions[tri[0]]))
-                                  .cross(view.rotation * (positions[tri[2]] - positions[tri[0]]));
+    // The editor's flat shading (shaders/mesh.frag.glsl), in camera space: the normal turned to the
+    // eye (two-sided; the view is orthographic, the eye along +z), diffuse from a light slightly
+    // from the upper left over 30% ambient, and a faint white highlight.
+    Eigen::Vector3d n = (view.rotation * (positions[tri[1]] - positions[tri[0]]))
+                            .cross(view.rotation * (positions[tri[2]] - positions[tri[0]]));
     const double len = n.norm();
     if (!(len > 0)) continue;
-    const double light = 0.25 + 0.75 * std::abs(n.z() / len);
-    const Colour colour = t < face_colour.size() ? face_colour[t] : Colour{0.7f, 0.7f, 0.7f};
-    std::uint8_t rgb[3];
-    for (int k = 0; k < 3; ++k) rgb[k] = std::uint8_t(std::clamp(colour[k] * light, 0.0, 1.0) * 255 + 0.5);
+    n /= len;
+    if (n.z() < 0) n = -n;
+    const Eigen::Vector3d to_eye = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d light = Eigen::Vector3d(-0.3, 0.45, 1.0).normalized();
+    const double diffuse = std::max(n.dot(light), 0.0);
+    const double specular = std::pow(std::max(n.dot((light + to_eye).normalized()), 0.0), 48.0) * 0.15;
+    const Colour colour = t < face_colour.size() ? face_colour[t] : Colour{0.6f, 0.6f, 0.6f};
+    const bool striped = t < face_striped.size() && face_striped[t] != 0;
+    std::uint8_t rgb[2][3];  // plain, and the dark stripe of a null component
+    for (int k = 0; k < 3; ++k) {
+      const double c = colour[k] * (0.3 + 0.7 * diffuse) + specular;
+      rgb[0][k] = std::uint8_t(std::clamp(c, 0.0, 1.0) * 255 + 0.5);
+      rgb[1][k] = std::uint8_t(std::clamp(c * 0.3, 0.0, 1.0) * 255 + 0.5);
+    }
     const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
     if (std::abs(area) < 1e-12) continue;
     const int x0 = std::max(0, int(std::floor(std::min({a.x(), b.x(), c.x()}))));
@@ -78,7 +91,9 @@ RgbaImage rasterize(std::span<const std::array<int, 3>> triangles, std::span<con
         const size_t i = static_cast<size_t>(y) * width + x;
         if (z <= depth[i]) continue;  // larger z is nearer (the camera looks down -z)
         depth[i] = z;
-        for (int k = 0; k < 3; ++k) image.rgba[i * 4 + k] = rgb[k];
+        // The editor's stripes run along x + y = const with y up (gl_FragCoord), 6 pixels each.
+        const int stripe = striped ? ((x + (height - 1 - y)) / 6) % 2 : 0;
+        for (int k = 0; k < 3; ++k) image.rgba[i * 4 + k] = rgb[stripe][k];
       }
   }
   return image;

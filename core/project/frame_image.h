@@ -30,9 +30,14 @@ struct RasterView {
 // every point of every frame, so that the camera stays put through the sequence.
 RasterView fit_view(std::span<const std::vector<Eigen::Vector3d>> frames);
 
-// Renders triangles (vertex indices into `positions`) with one colour per triangle (linear RGB).
+// Renders triangles (vertex indices into `positions`) with one colour per triangle (RGB in 0..1, as
+// the editor's palette), shaded as the editor's mesh shader shades them (shaders/mesh.frag.glsl: a
+// headlight from slightly upper left, 30% ambient, a faint highlight) over the editor's background.
+// Triangles whose entry of `face_striped` is non-zero (null components) get the editor's diagonal
+// stripes, 6 pixels wide; an empty `face_striped` stripes nothing.
 RgbaImage rasterize(std::span<const std::array<int, 3>> triangles, std::span<const Eigen::Vector3d> positions,
-                    std::span<const Colour> face_colour, int width, int height, const RasterView& view);
+                    std::span<const Colour> face_colour, int width, int height, const RasterView& view,
+                    std::span<const std::uint8_t> face_striped = {});
 
 // PNG bytes of an image, and writing them atomically (mm::Error on failure).
 std::string png_bytes(const RgbaImage& image);

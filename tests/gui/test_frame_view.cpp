@@ -11,6 +11,7 @@
 
 #include "core/interp/frames.h"
 #include "core/interp/stage.h"
+#include "core/project/frame_image.h"
 #include "core/project/gltf_export.h"
 #include "core/project/morph.h"
 #include "gui/frame_view.h"
@@ -272,7 +273,24 @@ TEST(FrameView, PngExportAtAChosenSize) {
   wait_for_frame(d);
   v.playback().frames = 3;
   v.export_format() = ExportFormat::kPng;
-  v.export_size() = {320, 200};
+  d.frames(2);
+  // The Export section is at the end of the panel: scroll down to it.
+  ASSERT_TRUE(d.has_widget("frame/export"));
+  d.move(glm::dvec2(d.app().widget_rect("frame/export")->centre()) - glm::dvec2(0, 100));
+  for (int i = 0; i < 10; ++i) {
+    d.app().inject(InputEvent::scroll(0, -5));
+    d.frames(2);
+  }
+  // The size is typed into the labelled width and height fields (issue 21, item 9).
+  for (const auto& [field, value] : {std::pair{"frame/export/png-width", "320"}, {"frame/export/png-height", "200"}}) {
+    ASSERT_TRUE(d.has_widget(field)) << field;
+    d.click_widget(field);
+    d.key('A', Modifiers{.ctrl = true});
+    d.type(value);
+    d.key(key::kEnter);
+  }
+  EXPECT_EQ(v.export_size(), (std::array<int, 2>{320, 200}));
+  d.screenshot("png-size.png");
   const auto out = d.dir() / "png";
   v.export_folder() = out.string();
   click_now(d, "frame/export");
@@ -288,6 +306,67 @@ TEST(FrameView, PngExportAtAChosenSize) {
     EXPECT_EQ(be32(16), 320u) << f;  // IHDR width
     EXPECT_EQ(be32(20), 200u) << f;  // IHDR height
   }
+}
+
+// PNG frames are shaded as the editor's mesh shader shades (shaders/mesh.frag.glsl: colour x (0.3 +
+// 0.7 diffuse) + a highlight, the light from (-0.3, 0.45, 1) in view space) and null components keep
+// the editor's stripes: 6 pixels wide, the dark ones at 0.3 of the colour (issue 21, item 9).
+TEST(FrameView, PngFramesShadeAndStripeAsTheEditor) {
+  // Two squares facing the camera (the view looks down -z): the left one plain, the right one null.
+  const std::vector<Eigen::Vector3d> p = {{-2, -1, 0}, {0, -1, 0}, {0, 1, 0}, {-2, 1, 0},
+                                          {0, -1, 0},  {2, -1, 0}, {2, 1, 0}, {0, 1, 0}};
+  const std::vector<std::array<int, 3>> tris = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+  const Colour c{0.8f, 0.5f, 0.2f};
+  const std::vector<Colour> colours(4, c);
+  const std::vector<std::uint8_t> striped = {0, 0, 1, 1};
+  RasterView view;
+  view.radius = 2.2;
+  const RgbaImage image = rasterize(tris, p, colours, 400, 200, view, striped);
+  auto at = [&](int x, int y) {
+    const size_t i = (static_cast<size_t>(y) * image.width + x) * 4;
+    return std::array<int, 3>{image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
+  };
+  // The editor's shade of a face that faces the eye.
+  const Eigen::Vector3d light = Eigen::Vector3d(-0.3, 0.45, 1).normalized();
+  const double spec = std::pow((light + Eigen::Vector3d::UnitZ()).normalized().z(), 48.0) * 0.15;
+  for (int k = 0; k < 3; ++k) {
+    const double expected = std::clamp(c[k] * (0.3 + 0.7 * light.z()) + spec, 0.0, 1.0) * 255;
+    EXPECT_NEAR(at(150, 100)[k], expected, 1.0) << "channel " << k;
+  }
+  // Along a row of the right square the colour alternates between the plain shade and 0.3 of it,
+  // every 6 pixels; the left square is plain throughout.
+  std::set<int> left, right;
+  int changes = 0;
+  // (The squares cover x from 118 to 282: 40.9 pixels a unit.)
+  for (int x = 203; x < 279; ++x) {
+    right.insert(at(x, 100)[0]);
+    changes += at(x, 100)[0] != at(x - 1, 100)[0];
+  }
+  for (int x = 122; x < 197; ++x) left.insert(at(x, 100)[0]);
+  EXPECT_EQ(left.size(), 1u);
+  ASSERT_EQ(right.size(), 2u);
+  EXPECT_NEAR(*right.begin(), *right.rbegin() * 0.3, 1.5);
+  EXPECT_NEAR(changes, 76 / 6, 2);
+}
+
+// Every quality plot has a unit and an explanation, and hovering one shows it (issue 21, item 7).
+TEST(FrameView, QualityPlotsHaveUnitsAndExplanations) {
+  for (const QualityPlot& p : quality_plots()) {
+    EXPECT_GT(std::string(p.unit).size(), 0u) << p.label;
+    EXPECT_GT(std::string(p.explanation).size(), 40u) << p.label;
+  }
+  Driver d("frame-view-quality");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  wait_for_frame(d);
+  while (v.quality().empty()) d.frames(1);
+  d.frames(2);
+  ASSERT_TRUE(d.has_widget("frame/plot/flips"));
+  d.move(glm::dvec2(d.app().widget_rect("frame/plot/flips")->centre()));
+  d.frames(30);
+  EXPECT_TRUE(d.app().tooltip_shown()) << "no tooltip over the plot";
+  d.screenshot("quality-tooltip.png");
 }
 
 TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {

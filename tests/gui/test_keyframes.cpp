@@ -253,14 +253,25 @@ TEST(Keyframes, DraggingTheVertexHandleKeysTheVertexWhereItIsDropped) {
 TEST(Keyframes, TheListRetimesAndDeletes) {
   Driver d("keyframes-list");
   FrameView& v = open_keyframes(d);
+  d.frames(2);
+  // Choosing a meta-bone keeps the fields where they were (the line under the choice is reserved),
+  // so the next click lands where the user aimed.
+  ASSERT_TRUE(d.has_widget("frame/key/axis/x"));
+  const Rect axis_before = *d.app().widget_rect("frame/key/axis/x");
   v.select_bone(bone_named(*v.morph(), "left"));
   d.frames(2);
+  const Rect axis_after = *d.app().widget_rect("frame/key/axis/x");
+  EXPECT_EQ(axis_before.min, axis_after.min);
   turn_selected(d, 30);
   ASSERT_EQ(keyframe_spec(d.doc().project()).bones.size(), 1u);
   d.frames(2);
   ASSERT_TRUE(d.has_widget("frame/keys/retime/0"));
   const size_t commands = d.app().command_log().size();
-  enter_value(d, "frame/keys/retime/0", "0.25");
+  // The list speaks in frame numbers, as the timeline does: frame 15 of 0..60 is a quarter of the morph.
+  ASSERT_EQ(v.playback().frames, 61);
+  EXPECT_EQ(v.frame_text(0.5), "30");
+  EXPECT_EQ(v.frame_text(0.125), "7.50");
+  enter_value(d, "frame/keys/retime/0", "15");
   ASSERT_EQ(d.app().command_log().size(), commands + 1);  // one undo step
   KeyframeSpec keys = keyframe_spec(d.doc().project());
   ASSERT_EQ(keys.bones.size(), 1u);
