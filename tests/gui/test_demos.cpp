@@ -159,7 +159,6 @@ TEST(Demos, ScreenshotCommandWritesTheObjectView) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
-}  // namespace
 // The "how" column names the user's pairs as theirs, and hovering a cell explains it (issue 21, item
 // 4: on cow-triceratops the pairs the user set read "assumed (H3)/(H5)").
 void expect_user_pairs_are_yours(Driver& d) {
@@ -212,3 +211,4 @@ TEST(Demos, TheHowColumnOnCowTriceratops) {
 }
 
 }  // namespace mm::gui::test
+}  // namespace

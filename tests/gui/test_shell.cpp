@@ -270,7 +270,6 @@ TEST(Shell, TheUiScalesForHiDpi) {
   EXPECT_NEAR(heights[1] / heights[0], 2.0, 0.25);
 }
 
-}  // namespace
 // The UI font has the characters of the core's messages ("tail \u2194 tail-1", "`a`\u2013`b`"), which
 // showed as "?" with the default ranges (issue 21, item 2).
 TEST(Shell, TheFontHasTheCharactersOfTheMessages) {
@@ -316,3 +315,4 @@ TEST(Shell, HelpWindowAndEscClosesAMenu) {
 }
 
 }  // namespace mm::gui::test
+}  // namespace
