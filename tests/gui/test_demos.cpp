@@ -210,5 +210,5 @@ TEST(Demos, TheHowColumnOnCowTriceratops) {
   d.screenshot("how-cow.png");
 }
 
-}  // namespace mm::gui::test
 }  // namespace
+}  // namespace mm::gui::test

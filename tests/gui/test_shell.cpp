@@ -314,5 +314,5 @@ TEST(Shell, HelpWindowAndEscClosesAMenu) {
   EXPECT_TRUE(d.has_widget("help/window"));
 }
 
-}  // namespace mm::gui::test
 }  // namespace
+}  // namespace mm::gui::test
