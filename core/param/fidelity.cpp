@@ -192,18 +192,24 @@ double max_distance_impl(const std::vector<Eigen::Vector3d>& points, const TriMe
   const double scale = std::max((hi - lo).norm(), std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
   // Built on the first point that its near vertex does not settle.
   std::optional<TriangleBvh> bvh;
-  // The points in Morton order: consecutive queries walk the same part of the tree (cache) and the
-  // last nearest triangle is a good first guess. The maximum does not depend on the order.
-  const Eigen::Array3d morton = morton_scale(lo, hi);
-  std::vector<std::pair<std::uint64_t, int>> order(points.size());
-  for (size_t i = 0; i < points.size(); ++i) order[i] = {morton_code(points[i], lo, morton), static_cast<int>(i)};
-  std::sort(order.begin(), order.end());
+  // Without hints, the points in Morton order: consecutive queries walk the same part of the tree
+  // (cache) and the last nearest triangle is a good first guess. With hints, most points never
+  // reach the tree and are taken as they come. The maximum does not depend on the order.
+  std::vector<int> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  if (near_vertex.empty()) {
+    const Eigen::Array3d morton = morton_scale(lo, hi);
+    std::vector<std::pair<std::uint64_t, int>> coded(points.size());
+    for (size_t i = 0; i < points.size(); ++i) coded[i] = {morton_code(points[i], lo, morton), static_cast<int>(i)};
+    std::sort(coded.begin(), coded.end());
+    for (size_t i = 0; i < coded.size(); ++i) order[i] = coded[i].second;
+  }
   double worst = 0;
   int hint = -1;
-  for (const auto& [code, i] : order) {
+  for (const int i : order) {
     const Eigen::Vector3d& p = points[i];
-    // The triangles around the point's near vertex: a distance no smaller than the point's own,
-    // which settles it when it cannot raise the maximum.
+    // The triangles around the point's near vertex: distances no smaller than the point's own, so
+    // the first one that cannot raise the maximum settles the point.
     double known = std::numeric_limits<double>::infinity();
     if (static_cast<size_t>(i) < near_vertex.size() && near_vertex[i] >= 0) {
       for (auto f : mesh.vf_range(mesh.vertex_handle(near_vertex[i]))) {
@@ -211,6 +217,7 @@ double max_distance_impl(const std::vector<Eigen::Vector3d>& points, const TriMe
         int k = 0;
         for (auto v : mesh.fv_range(f)) c[k++] = position(v.idx());
         known = std::min(known, point_triangle_distance(p, c[0], c[1], c[2]));
+        if (known <= worst) break;
       }
       if (known <= worst) continue;
     }
