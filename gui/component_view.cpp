@@ -86,10 +86,6 @@ std::string shown(const std::string& name) {
   return out;
 }
 
-std::string project_name(const Document& doc) {
-  return doc.file().empty() ? std::string("project") : doc.file().filename().string();
-}
-
 void probe(const FrameContext& ctx, const std::string& name) {
   if (!ctx.probes) return;
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
@@ -366,7 +362,7 @@ void ComponentView::request_stage(FrameContext& ctx) {
   computing_ = true;
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();
-  const std::string name = project_name(*ctx.doc);
+  const std::string name = ctx.doc->name();
   const std::uint64_t revision = ctx.doc->revision();
   ctx.worker->submit(
       "component-stage", "Computing local features and patch layouts",

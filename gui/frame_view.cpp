@@ -13,6 +13,7 @@
 
 #include "core/base/error.h"
 #include "core/interp/evaluator.h"
+#include "core/interp/frames.h"
 #include "core/interp/quality.h"
 #include "core/interp/stage.h"
 #include "core/mesh/load.h"
@@ -76,10 +77,6 @@ std::string meta_key(const Document& doc) {
   p.source.colours.clear();
   p.target.colours.clear();
   return cat(doc.base_dir().string(), "\n", project_text(p));
-}
-
-std::string project_name(const Document& doc) {
-  return doc.file().empty() ? std::string("project") : doc.file().filename().string();
 }
 
 }  // namespace
@@ -322,17 +319,23 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
   meta_error_.clear();
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();
-  const std::string name = project_name(*ctx.doc);
+  const std::string name = ctx.doc->name();
   ctx.worker->submit(
       "frame-meta", "Computing the meta-mesh",
-      [this, project, base, name, generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+      [this, project, base, name, generation = generation_, error = ctx.error](Worker::Progress& progress) -> Worker::Finish {
         auto data = std::make_shared<MetaData>();
         data->doc = std::make_unique<Document>(Document::from_project(project, base, name));
         data->stage = compute_morph(*data->doc, [&progress](const std::string&, int done, int total) {
           progress.fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : -1.0f;
         });
-        return [this, data, generation] {
+        return [this, data, generation, error] {
           if (generation != generation_) return;  // computed for a document no longer shown
+          // The morph's own warnings (a refused pair, a guessed correspondence) in the status bar too.
+          if (!data->stage.warnings.empty())
+            error(cat("Frame view: ", data->stage.warnings.front(),
+                      data->stage.warnings.size() > 1
+                          ? cat(" (and ", data->stage.warnings.size() - 1, " more under Warnings)")
+                          : std::string()));
           meta_ = data;
           meta_computing_ = false;
           tracks_ = {};  // the next frame requests the evaluators for the current sections
@@ -820,8 +823,65 @@ void FrameView::draw_panel(FrameContext& ctx, const Rect& rect) {
   ImGui::End();
 }
 
+namespace {
+std::string decimals2(double v) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.2f", v);
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> FrameView::warnings() const {
+  std::vector<std::string> out;
+  if (!meta_ || !tracks_[0].eval) return out;
+  for (const auto& w : meta_->stage.warnings) out.push_back(w);
+  for (const auto& w : tracks_[0].eval->evaluator->warnings()) out.push_back(w);
+  // The frames among the samples, each figure at its worst sample, with the thresholds of
+  // MorphFrames::frame_warnings (report.json).
+  const QualityCurves& q = tracks_[0].eval->quality;
+  if (q.empty()) return out;
+  auto worst = [&](const std::vector<float>& v, bool lowest) {
+    const auto it = lowest ? std::min_element(v.begin(), v.end()) : std::max_element(v.begin(), v.end());
+    return std::pair{*it, q.t[static_cast<size_t>(it - v.begin())]};
+  };
+  std::vector<std::string> what;
+  if (const auto [v, t] = worst(q.volume_kept, true); v < MorphFrames::kMinVolumeKept)
+    what.push_back(cat("keeps ", std::lround(100 * v), " % of the blend of the end volumes at t = ", decimals2(t),
+                       " (the body collapses)"));
+  if (const auto [v, t] = worst(q.folds, false); v > 0)
+    what.push_back(cat("has ", count(std::lround(v), "fold"), " that neither input has at t = ", decimals2(t)));
+  if (const auto [v, t] = worst(q.flipped, false); v > 0)
+    what.push_back(cat("has ", count(std::lround(v), "triangle"), " facing away from both ends at t = ", decimals2(t)));
+  if (!what.empty()) {
+    std::string text = "The morph ";
+    for (size_t k = 0; k < what.size(); ++k) text += (k ? (k + 1 == what.size() ? " and " : ", ") : "") + what[k];
+    out.push_back(text + " (see Quality over t); compare another method, or add keyframes or feature pairs there");
+  }
+  return out;
+}
+
 void FrameView::draw_morph_tab(FrameContext& ctx) {
   const bool ready = ctx.doc && settings_valid_;
+  // Warnings first, where they are seen: a refused pair, a guessed correspondence, collapsing or
+  // folding frames (never silent: they are in report.json too). A box of fixed height, so that
+  // nothing below it moves when they change (they change when new samples arrive, not on a click).
+  section("Warnings");
+  {
+    const auto list = warnings();
+    ImGui::BeginChild("##warnings", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 4.6f), true);
+    ImGui::PushTextWrapPos(0);
+    if (list.empty())
+      ImGui::TextDisabled("%s", tracks_[0].eval ? "None: no refused pair, no guessed correspondence, and no sampled frame "
+                                                  "collapses, folds or faces away."
+                                                : "Checked when the frames are sampled.");
+    for (const auto& w : list) {
+      ImGui::Bullet();
+      ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
+    }
+    ImGui::PopTextWrapPos();
+    ImGui::EndChild();
+    if (!list.empty()) probe(ctx, "frame/warnings");
+  }
   ImGui::BeginDisabled(!ready);
 
   section("Method");
@@ -1019,12 +1079,6 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   if (!export_result_.empty()) {
     ImGui::PushTextWrapPos(0);
     ImGui::TextDisabled("%s", export_result_.c_str());
-    ImGui::PopTextWrapPos();
-  }
-  if (tracks_[0].eval && !tracks_[0].eval->evaluator->warnings().empty()) {
-    section("Warnings");
-    ImGui::PushTextWrapPos(0);
-    for (const auto& w : tracks_[0].eval->evaluator->warnings()) ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());
     ImGui::PopTextWrapPos();
   }
 }

@@ -110,6 +110,10 @@ class FrameView {
   // The interpolation settings the frames are evaluated with (those of the project when ready).
   std::optional<InterpolationSettings> evaluated_settings() const;
   const QualityCurves& quality() const;
+  // What the panel's Warnings list shows (issues 17, 18, 21): the morph's (pairs refused and nulled,
+  // a correspondence that is a guess), the method's, and frames that collapse, fold or face away
+  // from both ends among the quality samples. Empty until the frames are sampled.
+  std::vector<std::string> warnings() const;
   // Keyframe frames of the project (bone and vertex keyframes), for the timeline.
   const std::vector<double>& keyframe_marks() const { return marks_; }
 

@@ -4,6 +4,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -13,12 +14,21 @@
 #include "core/mesh/mesh.h"
 #include "core/mesh/paths.h"
 #include "core/project/commands.h"
+#include "core/project/morph.h"
+#include "core/project/pipeline.h"
 #include "gui/canvas.h"
 #include "gui/renderer.h"
 #include "gui/text.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
+
+namespace fs = std::filesystem;
+
+namespace {
+// A pair that the morph treats as null components (issue 21): the component view's "refused" colour.
+const ImVec4 kRefusedColour(1.0f, 0.5f, 0.42f, 1.0f);
+}  // namespace
 
 const char* tool_name(Tool tool) {
   switch (tool) {
@@ -149,6 +159,8 @@ void ObjectView::document_replaced(const Document* doc) {
   pending_pairing_.reset();
   correspondence_.reset();
   correspondence_requested_ = ~std::uint64_t{0};
+  refusals_.reset();
+  refusals_requested_ = ~std::uint64_t{0};
   skeletons_.reset();
   colour_preview_ = ColourPreview{};
   rename_for_ = {-1, -1};
@@ -259,6 +271,61 @@ void ObjectView::request_correspondence(FrameContext& ctx) {
         };
       },
       [error = ctx.error](const std::string& message) { error(cat("Complete correspondence failed: ", message)); });
+}
+
+struct ObjectView::Refusals {
+  std::uint64_t revision = 0;
+  std::vector<RefusedPair> pairs;
+};
+
+std::vector<std::string> ObjectView::refusal_warnings() const {
+  std::vector<std::string> out;
+  if (refusals_ && doc_ && refusals_->revision == doc_->revision())
+    for (const auto& r : refusals_->pairs) out.push_back(r.warning);
+  return out;
+}
+
+void ObjectView::request_refusals(FrameContext& ctx) {
+  if (!ctx.doc || refusals_requested_ == ctx.doc->revision()) return;
+  refusals_requested_ = ctx.doc->revision();
+  const Project project = ctx.doc->project();
+  const fs::path base = ctx.doc->base_dir();
+  const std::string name = ctx.doc->name();
+  const std::uint64_t revision = ctx.doc->revision();
+  ctx.worker->submit(
+      "refusals", "Checking the component pairs' boundaries",
+      [this, project, base, name, revision, generation = generation_,
+       error = ctx.error](Worker::Progress&) -> Worker::Finish {
+        auto result = std::make_shared<Refusals>();
+        result->revision = revision;
+        try {
+          // What compute_morph does before any layout: the pairs it would morph as null components.
+          const Document doc = Document::from_project(project, base, name);
+          GlobalStage global = compute_global(doc);
+          local::LocalStage local;
+          result->pairs = null_refused_pairs(doc, global, local);
+        } catch (const Error&) {
+          // A stage that fails is reported by the panel (constraint problems) and by the views that
+          // need it; there is nothing to mark on the rows then.
+        }
+        return [this, result, generation, error] {
+          if (generation != generation_) return;  // computed for a document no longer shown
+          auto names = [](const Refusals* r) {
+            std::vector<std::string> out;
+            if (r)
+              for (const auto& p : r->pairs) out.push_back(p.name);
+            return out;
+          };
+          const bool news = names(result.get()) != names(refusals_.get());
+          refusals_ = result;
+          // Said once when a refusal appears (or changes), not on every edit that keeps it.
+          if (news && !result->pairs.empty())
+            error(cat("Correspondence: ", result->pairs.front().warning,
+                      result->pairs.size() > 1 ? cat(" (and ", result->pairs.size() - 1, " more, listed in the panel)")
+                                               : std::string()));
+        };
+      },
+      [error = ctx.error](const std::string& message) { error(cat("Checking the pairs failed: ", message)); });
 }
 
 glm::dvec2 ObjectView::viewport_size(int s) const {
@@ -789,6 +856,7 @@ void ObjectView::draw(FrameContext& ctx, const Rect& area) {
   if (ctx.doc) {
     document_changed(*ctx.doc);
     request_correspondence(ctx);
+    request_refusals(ctx);
     skeletons_.request(ctx);
   }
   // Colours: from the latest finished correspondence and the project's user colours.
@@ -1404,6 +1472,29 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
   ImGui::Separator();
   if (correspondence_) {
     for (const auto& p : correspondence_->problems()) error_text(p);
+    // Pairs the morph will treat as null components (issue 21): named above the table and on their rows.
+    const Refusals* refusals = refusals_ && refusals_->revision == doc.revision() ? refusals_.get() : nullptr;
+    auto refusal_of = [&](const DeducedPair& pair) -> const RefusedPair* {
+      if (!refusals) return nullptr;
+      std::vector<ComponentId> source(pair.source.begin(), pair.source.end()), target(pair.target.begin(), pair.target.end());
+      std::sort(source.begin(), source.end());
+      std::sort(target.begin(), target.end());
+      for (const auto& r : refusals->pairs) {
+        std::vector<ComponentId> rs = r.source, rt = r.target;
+        std::sort(rs.begin(), rs.end());
+        std::sort(rt.begin(), rt.end());
+        if (rs == source && rt == target) return &r;
+      }
+      return nullptr;
+    };
+    if (refusals)
+      for (const auto& r : refusals->pairs) {
+        std::string text = r.warning;  // "the pair ... was refused (...)": a sentence here
+        text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
+        ImGui::PushStyleColor(ImGuiCol_Text, kRefusedColour);
+        ImGui::TextWrapped("%s.", text.c_str());
+        ImGui::PopStyleColor();
+      }
     if (ImGui::BeginTable("##gst", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
       ImGui::TableSetupColumn("source", ImGuiTableColumnFlags_WidthStretch, 1.0f);
       ImGui::TableSetupColumn("target", ImGuiTableColumnFlags_WidthStretch, 1.0f);
@@ -1431,15 +1522,21 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
         ImGui::TableSetColumnIndex(1);
         ImGui::TextUnformatted(t_names.c_str());
         ImGui::TableSetColumnIndex(2);
-        if (pair.constraint >= 0)
+        const RefusedPair* refused = refusal_of(pair);
+        if (refused)
+          ImGui::TextColored(kRefusedColour, "refused");
+        else if (pair.constraint >= 0)
           ImGui::TextColored(ImVec4(0.55f, 0.9f, 0.55f, 1), "%s", pair.rule.c_str());
         else
           ImGui::TextDisabled("%s", pair.rule.c_str());
         probe(ctx, cat("gst/how/", row - 1));
-        if (ImGui::IsItemHovered() && !pair.explanation.empty()) {
+        if (refused) probe(ctx, cat("gst/refused/", row - 1));
+        const std::string explanation =
+            refused ? cat(pair.rule, ", but ", refused->warning, ".") : pair.explanation;
+        if (ImGui::IsItemHovered() && !explanation.empty()) {
           ImGui::BeginTooltip();
           ImGui::PushTextWrapPos(ImGui::GetFontSize() * 26);
-          ImGui::TextUnformatted(pair.explanation.c_str());
+          ImGui::TextUnformatted(explanation.c_str());
           ImGui::PopTextWrapPos();
           ImGui::EndTooltip();
         }

@@ -138,6 +138,9 @@ class ObjectView {
   PathState& path() { return path_; }
   const std::optional<PendingPairing>& pending_pairing() const { return pending_pairing_; }
   const std::shared_ptr<const Correspondence>& correspondence() const { return correspondence_; }
+  // The warnings of the pairs the local stage refuses for the document's latest finished check
+  // (empty while none is refused or the check is under way).
+  std::vector<std::string> refusal_warnings() const;
   // The bones over both meshes, their editing and the skeleton-morph preview (thesis 5.2-5.3).
   SkeletonEditor& skeletons() { return skeletons_; }
   const SkeletonEditor& skeletons() const { return skeletons_; }
@@ -178,6 +181,7 @@ class ObjectView {
   void update_path_preview(const Document& doc);
   void draw_tools_panel(FrameContext& ctx, const Rect& rect);
   void draw_correspondence_panel(FrameContext& ctx, const Rect& rect);
+  void request_refusals(FrameContext& ctx);
   void draw_selection_tools(FrameContext& ctx);
   void draw_component_tools(FrameContext& ctx, int side, ComponentId id);
   void draw_pairing_warning(FrameContext& ctx);
@@ -205,11 +209,16 @@ class ObjectView {
   std::optional<std::pair<int, ComponentId>> open_request_;
   std::shared_ptr<const Correspondence> correspondence_;
   std::uint64_t correspondence_requested_ = ~std::uint64_t{0};
+  // The component pairs that the morph will treat as null components (null_refused_pairs), computed
+  // on the worker after each revision: shown on their rows and in the status bar (issue 21).
+  struct Refusals;
+  std::shared_ptr<const Refusals> refusals_;
+  std::uint64_t refusals_requested_ = ~std::uint64_t{0};
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
   std::uint64_t cut_requests_ = 0;  // cut previews ever requested
   SkeletonEditor skeletons_;
-  bool framed_preview_ = false;
-  float panel_content_height_ = 0;  // the Correspondence panel's tallest content for this document  // the source view was framed on the skeleton-morph preview
+  bool framed_preview_ = false;     // the source view was framed on the skeleton-morph preview
+  float panel_content_height_ = 0;  // the Correspondence panel's tallest content for this document
   ComponentColours colours_;
   std::array<std::map<ComponentId, int>, 2> palette_;  // palette entry per component (view state)
   // Colour being dragged in the colour editor (view state until the gesture ends: STYLE.md §7).

@@ -72,6 +72,8 @@ class Document {
   const MeshModel& model(Side s) const { return s == Side::kSource ? source_ : target_; }
   // The project file, empty for a new, unsaved project.
   const std::filesystem::path& file() const { return file_; }
+  // The project file's name ("T-U.mmproj"), "project" for a new one: the name errors begin with.
+  std::string name() const { return file_.empty() ? std::string("project") : file_.filename().string(); }
   // Directory mesh paths are relative to.
   const std::filesystem::path& base_dir() const { return base_dir_; }
 

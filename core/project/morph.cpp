@@ -62,7 +62,33 @@ std::string refusal_warning(const std::string& pair, const std::string& why) {
              "change the constraints in the object view");
 }
 
+std::vector<std::string> names_of(const Document& doc, const GlobalStage& global) {
+  std::vector<std::string> out;
+  for (const auto& node : global.common.nodes) out.push_back(local::node_name(doc, node));
+  return out;
+}
+
+// Nulls node `node` of `global` for the morph and says so.
+RefusedPair refuse(const Document& doc, GlobalStage& global, int node, const std::string& why) {
+  const auto& n = global.common.nodes[node];
+  RefusedPair r{n.source, n.target, local::node_name(doc, n), why, {}};
+  r.warning = refusal_warning(r.name, why);
+  global.common = global::with_pairs_nulled(global.tree, global.common, {node});
+  return r;
+}
+
 }  // namespace
+
+std::vector<RefusedPair> null_refused_pairs(const Document& doc, GlobalStage& global, local::LocalStage& local) {
+  std::vector<RefusedPair> out;
+  // Each round nulls one refused pair, so there are at most as many rounds as pairs.
+  while (true) {
+    local = local::compute_local(doc, global);
+    const auto refused = refused_pair(local);
+    if (!refused) return out;
+    out.push_back(refuse(doc, global, refused->first, refused->second));
+  }
+}
 
 MorphStage compute_morph(const Document& doc, const std::function<void(const std::string&, int, int)>& progress,
                          MetaMeshMode mode) {
@@ -79,18 +105,16 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
   MorphStage stage;
   stage.global = std::move(global);
   auto t = std::chrono::steady_clock::now();
-  // Each round nulls one refused pair, so there are at most as many rounds as pairs.
+  // Each round nulls the pairs whose layouts fail, one at a time, so there are at most as many
+  // rounds as pairs.
   while (true) {
     t = std::chrono::steady_clock::now();
-    stage.local = local::compute_local(doc, stage.global);
-    stage.timings.local += ms_since(t);
-    stage.node_names.clear();
-    for (const auto& node : stage.global.common.nodes) stage.node_names.push_back(local::node_name(doc, node));
-    if (auto refused = refused_pair(stage.local)) {
-      stage.warnings.push_back(refusal_warning(stage.node_names[refused->first], refused->second));
-      stage.global.common = global::with_pairs_nulled(stage.global.tree, stage.global.common, {refused->first});
-      continue;
+    for (auto& r : null_refused_pairs(doc, stage.global, stage.local)) {
+      stage.warnings.push_back(r.warning);
+      stage.refused.push_back(std::move(r));
     }
+    stage.timings.local += ms_since(t);
+    stage.node_names = names_of(doc, stage.global);
     std::vector<PairJob> pairs;
     for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
     std::vector<NullJob> nulls;
@@ -117,8 +141,9 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
       int non_null = 0;
       for (const auto& node : stage.global.common.nodes) non_null += !node.null();
       if (non_null <= 1) throw;
-      stage.warnings.push_back(refusal_warning(stage.node_names[e.node], e.what()));
-      stage.global.common = global::with_pairs_nulled(stage.global.tree, stage.global.common, {e.node});
+      RefusedPair r = refuse(doc, stage.global, e.node, e.what());
+      stage.warnings.push_back(r.warning);
+      stage.refused.push_back(std::move(r));
       continue;
     } catch (const Error& e) {
       if (stage.warnings.empty()) throw;

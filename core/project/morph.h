@@ -19,6 +19,14 @@ struct MorphTimings {
   double load = 0, global = 0, local = 0, patches = 0, param = 0, merge = 0, frames = 0;  // milliseconds
 };
 
+// A component pair that the morph treats as null components (ours, issue 21), and why.
+struct RefusedPair {
+  std::vector<ComponentId> source, target;  // the pair's components (ids of G_s and G_t)
+  std::string name;                         // "tail ↔ tail-1"
+  std::string reason;                       // the local stage's note or the layout error
+  std::string warning;                      // the whole warning: the pair, the reason and the fix
+};
+
 struct MorphStage {
   GlobalStage global;
   local::LocalStage local;
@@ -29,7 +37,14 @@ struct MorphStage {
   // What the user must know about this morph (report.json "warnings", stderr, the editor): pairs the
   // local stage refused, nulled for the morph (issue 21), and a correspondence that is a guess.
   std::vector<std::string> warnings;
+  std::vector<RefusedPair> refused;  // in the order they were nulled; their warnings are in `warnings`
 };
+
+// The local stage of `global` after nulling, one by one, every component pair with a boundary that
+// blocks its patch layout (a boundary without counterpart, local::PotentialFeature::blocks_layout):
+// what compute_morph does before it builds any layout, and cheap enough for the editor to run after
+// every edit. `global` and `local` end as the morph uses them; returns the pairs nulled.
+std::vector<RefusedPair> null_refused_pairs(const Document& doc, GlobalStage& global, local::LocalStage& local);
 
 // An OBJ/glTF group name for a G_st node name: "left ↔ left" -> "left__left", "central ↔ (none)" ->
 // "central__none"; other characters that are not ASCII letters, digits, '+', '-', '.' or '_' become '_'.

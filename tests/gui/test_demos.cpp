@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "core/base/error.h"
+#include "core/project/document.h"
 #include "core/project/pipeline.h"
 #include "core/project/project.h"
 #include "gui/colours.h"
@@ -105,6 +106,7 @@ TEST(Demos, TUOpensAsFig68PairsByClickingAndUndoesFromTheHistory) {
 }
 
 TEST(Demos, CowTriceratopsOpensTheSameWay) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("demo-cow");
   d.open(asset("cow-triceratops.mmproj"));
   EXPECT_TRUE(d.frame_has_content());
@@ -208,6 +210,53 @@ TEST(Demos, TheHowColumnOnCowTriceratops) {
   d.open(asset("cow-triceratops.mmproj"));
   expect_user_pairs_are_yours(d);
   d.screenshot("how-cow.png");
+}
+
+// Issue 21, item 1: a pair that the local stage refuses is marked on its row of the complete
+// correspondence and said in the status bar, before any morph is asked for. cow-triceratops with the
+// triceratops tail cut in two and the tip paired with a teat by the user (the pairing Step 8 used
+// to deduce): the tail <-> tail-1 pair has a boundary without counterpart.
+TEST(Demos, ARefusedPairIsMarkedOnItsRowAndInTheStatusBar) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("demo-refused");
+  Project p = read_project_file(asset("cow-triceratops.mmproj"));
+  CutEdit cut;
+  cut.component = "tail";
+  cut.point = {-7, 0, 0};
+  cut.normal = {-1, 0, 0};
+  cut.seed = Eigen::Vector3d(-7, 0.85, 0);
+  cut.above = "tail-2";
+  cut.below = "tail-1";
+  p.target.decomposition.push_back(cut);
+  p.constraints.push_back({{"teat-back-right"}, {"tail-2"}});
+  const auto file = d.dir() / "tail-forced.mmproj";
+  Document::from_project(p, asset(""), "tail-forced.mmproj").save_as(file);
+  d.open(file);
+  d.idle();
+  const auto warnings = d.view().refusal_warnings();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("the pair tail \u2194 tail-1 was refused ("), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("pair that boundary with a feature in the component view"), std::string::npos);
+  EXPECT_NE(d.app().status().find("Correspondence: the pair tail \u2194 tail-1 was refused"), std::string::npos)
+      << d.app().status();
+  // The row of that pair reads "refused" (its probe) and only that row.
+  int row = -1, marked = 0;
+  const auto& pairs = d.view().correspondence()->pairs();
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (d.has_widget(cat("gst/refused/", i))) ++marked;
+    if (pairs[i].source == std::vector<int>{d.id(0, "tail")} && pairs[i].target == std::vector<int>{d.id(1, "tail-1")})
+      row = static_cast<int>(i);
+  }
+  ASSERT_GE(row, 0) << "no row tail <-> tail-1";
+  EXPECT_TRUE(d.has_widget(cat("gst/refused/", row)));
+  EXPECT_EQ(marked, 1);
+  d.screenshot("refused-row.png");
+  // Flexible undo of the teat constraint alone clears the mark.
+  d.click_widget(cat("history/undo/", p.constraints.size() - 1));
+  d.idle();
+  EXPECT_TRUE(d.view().refusal_warnings().empty());
+  for (size_t i = 0; i < d.view().correspondence()->pairs().size(); ++i)
+    EXPECT_FALSE(d.has_widget(cat("gst/refused/", i))) << i;
 }
 
 }  // namespace

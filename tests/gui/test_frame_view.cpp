@@ -39,7 +39,20 @@ void wait_for_frame(Driver& d, std::optional<InterpolationMethod> method = std::
 }
 
 // Clicks a widget without waiting for the editor to be idle (Driver::click waits).
+// Scrolls the panel under a widget until the widget is above the status bar (the frame view's
+// panel is taller than the window: its Export section is at the end).
+void scroll_into_view(Driver& d, const std::string& name) {
+  for (int i = 0; i < 20; ++i) {
+    const auto r = d.app().widget_rect(name), status = d.app().widget_rect("status");
+    if (!r || !status || r->max.y < status->min.y - 4) return;
+    d.move({r->centre().x, status->min.y - 40});
+    d.app().inject(InputEvent::scroll(0, -3));
+    d.frames(2);
+  }
+}
+
 void click_now(Driver& d, const std::string& name) {
+  scroll_into_view(d, name);
   const auto r = d.app().widget_rect(name);
   ASSERT_TRUE(r) << name;
   const glm::vec2 c = r->centre();
@@ -223,6 +236,7 @@ TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
     const auto out = d.dir() / (format == ExportFormat::kObj ? "obj" : "glb");
     v.export_format() = format;
     v.export_folder() = out.string();
+    scroll_into_view(d, "frame/export");
     d.click_widget("frame/export");
     d.idle();
     EXPECT_FALSE(v.exporting());
@@ -275,12 +289,8 @@ TEST(FrameView, PngExportAtAChosenSize) {
   v.export_format() = ExportFormat::kPng;
   d.frames(2);
   // The Export section is at the end of the panel: scroll down to it.
-  ASSERT_TRUE(d.has_widget("frame/export"));
-  d.move(glm::dvec2(d.app().widget_rect("frame/export")->centre()) - glm::dvec2(0, 100));
-  for (int i = 0; i < 10; ++i) {
-    d.app().inject(InputEvent::scroll(0, -5));
-    d.frames(2);
-  }
+  ASSERT_TRUE(d.has_widget("frame/export/png-height"));
+  scroll_into_view(d, "frame/export/png-height");
   // The size is typed into the labelled width and height fields (issue 21, item 9).
   for (const auto& [field, value] : {std::pair{"frame/export/png-width", "320"}, {"frame/export/png-height", "200"}}) {
     ASSERT_TRUE(d.has_widget(field)) << field;
@@ -369,6 +379,45 @@ TEST(FrameView, QualityPlotsHaveUnitsAndExplanations) {
   d.screenshot("quality-tooltip.png");
 }
 
+// Degraded results are never silent (issues 17, 18, 21): the Warnings list at the top of the Morph
+// tab names frames that fold (T-U with the skeleton method folds inside the arms, docs/interpolation.md)
+// with the time of the worst sample.
+TEST(FrameView, FoldingFramesAreNamedUnderWarnings) {
+  Driver d("frame-view-warnings");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  while (v.quality().empty()) d.frames(1);
+  d.frames(2);
+  const auto warnings = v.warnings();
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.back().find("that neither input has at t = 0."), std::string::npos) << warnings.back();
+  EXPECT_TRUE(d.has_widget("frame/warnings"));
+  for (const auto& w : warnings) EXPECT_EQ(w.find("guess"), std::string::npos) << w;  // the demo is paired
+  d.screenshot("warnings.png");
+}
+
+// Two plain meshes, nothing paired: the morph says its correspondence is a guess and what fixes it,
+// under Warnings and in the status bar (issue 18, item 5).
+TEST(FrameView, AGuessedCorrespondenceIsSaid) {
+  Driver d("frame-view-guess");
+  d.app().new_from_meshes(asset("T.obj"), asset("U.obj"));
+  d.idle();
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  wait_for_frame(d);
+  while (v.quality().empty()) d.frames(1);
+  d.frames(2);
+  const auto warnings = v.warnings();
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.front().find("this correspondence is a guess: no components are paired by you"),
+            std::string::npos)
+      << warnings.front();
+  EXPECT_NE(warnings.front().find("pair at least three features"), std::string::npos);
+  EXPECT_NE(d.app().status().find("this correspondence is a guess"), std::string::npos) << d.app().status();
+}
+
 TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {
   Driver d("frame-view-error");
   for (const char* f : {"T-U.mmproj", "T.obj", "U.obj"}) std::filesystem::copy_file(asset(f), d.dir() / f);
@@ -385,6 +434,7 @@ TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {
 
 // Tried as a new user would (issue 10): the cow-triceratops morph plays, frame after frame.
 TEST(FrameView, CowTriceratopsPlays) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("frame-view-cow");
   d.open(asset("cow-triceratops.mmproj"));
   d.app().set_view(ViewKind::kFrame);

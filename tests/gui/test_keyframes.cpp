@@ -321,6 +321,7 @@ TEST(Keyframes, EaseInOutChangesTheFrameAtAQuarter) {
 // Fig 6.16: two leg keyframes at the middle of cow-triceratops make the front legs swing, one
 // forwards and one backwards, at the frames around it.
 TEST(Keyframes, TwoLegKeyframesMakeTheCowWalk) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("keyframes-walk");
   FrameView& v = open_keyframes(d, "cow-triceratops.mmproj");
   const int left = bone_named(*v.morph(), "leg-front-left"), right = bone_named(*v.morph(), "leg-front-right");

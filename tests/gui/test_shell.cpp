@@ -22,6 +22,7 @@ fs::path copy_tu(const fs::path& dir) {
 }
 
 TEST(Shell, OpenThroughTheFileDialog) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("shell-open");
   d.open(asset("T-U.mmproj"));
   d.key('O', Modifiers{.ctrl = true});

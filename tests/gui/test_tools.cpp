@@ -216,6 +216,7 @@ std::vector<glm::dvec2> around(const glm::dvec2& c, double r, int n) {
 }
 
 TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("tools-assign");
   d.open(asset("cow-triceratops.mmproj"));
   d.click_widget("tool/assign");
@@ -244,6 +245,7 @@ TEST(Tools, AssignAComponentByPickingVerticesWithALivePath) {
 }
 
 TEST(Tools, PassTrianglesToTheNeighbour) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("tools-pass");
   d.open(asset("cow-triceratops.mmproj"));
   d.click_widget("tool/pass");
@@ -258,6 +260,7 @@ TEST(Tools, PassTrianglesToTheNeighbour) {
 }
 
 TEST(Tools, MergeRenameAndRecolourThroughThePanels) {
+  MM_REQUIRE_DEMO_MESHES();
   Driver d("tools-panels");
   d.open(asset("cow-triceratops.mmproj"));
   // Merge body and tail (click, shift-click).
