@@ -387,7 +387,7 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
         data->evaluator = std::make_unique<FrameEvaluator>(m, morph, spec.settings, spec.keyframes);
         data->morph = std::make_unique<SkeletonMorph>(data->evaluator->morph());
         // Quality over t, measured against the ends (independent of the sampling).
-        const QualityMeter meter(m.mesh, m.source_position, m.target_position);
+        const QualityMeter meter(m.mesh, m.source_position, m.target_position, m.face_component);
         std::vector<Eigen::Vector3d> current(m.n_vertices());
         QualityCurves& q = data->quality;
         data->lo = glm::dvec3(std::numeric_limits<double>::infinity());
@@ -405,6 +405,7 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
           q.max_edge_deviation.push_back(static_cast<float>(f.max_edge_deviation));
           q.flipped.push_back(static_cast<float>(f.flipped));
           q.folds.push_back(static_cast<float>(f.folds));
+          q.worst_component.push_back(f.worst_component);
           for (const auto& p : current) {
             data->lo = glm::min(data->lo, to_glm(p));
             data->hi = glm::max(data->hi, to_glm(p));
@@ -840,18 +841,28 @@ std::vector<std::string> FrameView::warnings() const {
   // MorphFrames::frame_warnings (report.json).
   const QualityCurves& q = tracks_[0].eval->quality;
   if (q.empty()) return out;
+  // The worst sample of a series, its time, and where it goes most wrong (" in `tail ↔ tail`").
+  struct Worst {
+    float value, t;
+    std::string where;
+  };
   auto worst = [&](const std::vector<float>& v, bool lowest) {
     const auto it = lowest ? std::min_element(v.begin(), v.end()) : std::max_element(v.begin(), v.end());
-    return std::pair{*it, q.t[static_cast<size_t>(it - v.begin())]};
+    const size_t i = static_cast<size_t>(it - v.begin());
+    const int c = i < q.worst_component.size() ? q.worst_component[i] : -1;
+    const auto& names = meta_->stage.node_names;
+    return Worst{*it, q.t[i], c >= 0 && static_cast<size_t>(c) < names.size() ? cat(" in ", names[c]) : std::string()};
   };
   std::vector<std::string> what;
-  if (const auto [v, t] = worst(q.volume_kept, true); v < MorphFrames::kMinVolumeKept)
-    what.push_back(cat("keeps ", std::lround(100 * v), " % of the blend of the end volumes at t = ", decimals2(t),
-                       " (the body collapses)"));
-  if (const auto [v, t] = worst(q.folds, false); v > 0)
-    what.push_back(cat("has ", count(std::lround(v), "fold"), " that neither input has at t = ", decimals2(t)));
-  if (const auto [v, t] = worst(q.flipped, false); v > 0)
-    what.push_back(cat("has ", count(std::lround(v), "triangle"), " facing away from both ends at t = ", decimals2(t)));
+  if (const Worst w = worst(q.volume_kept, true); w.value < MorphFrames::kMinVolumeKept)
+    what.push_back(cat("keeps ", std::lround(100 * w.value), " % of the blend of the end volumes at t = ", decimals2(w.t),
+                       " (the body collapses", w.where.empty() ? "" : cat("; most distorted", w.where), ")"));
+  if (const Worst w = worst(q.folds, false); w.value > 0)
+    what.push_back(cat("has ", count(std::lround(w.value), "fold"), " that neither input has at t = ", decimals2(w.t),
+                       w.where.empty() ? "" : cat(", most", w.where)));
+  if (const Worst w = worst(q.flipped, false); w.value > 0)
+    what.push_back(cat("has ", count(std::lround(w.value), "triangle"), " facing away from both ends at t = ",
+                       decimals2(w.t), w.where.empty() ? "" : cat(", most", w.where)));
   if (!what.empty()) {
     std::string text = "The morph ";
     for (size_t k = 0; k < what.size(); ++k) text += (k ? (k + 1 == what.size() ? " and " : ", ") : "") + what[k];

@@ -52,6 +52,7 @@ struct QualityCurves {
   // volume_kept: the volume over the blend of the end volumes; flipped: triangles facing away from
   // both ends; folds: folds neither end has (FrameQuality, core/interp/quality.h).
   std::vector<float> t, volume, volume_kept, area, mean_edge_deviation, max_edge_deviation, flipped, folds;
+  std::vector<int> worst_component;  // per sample: FrameQuality::worst_component (a G_st node, or -1)
   bool empty() const { return t.empty(); }
 };
 

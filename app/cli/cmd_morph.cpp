@@ -142,7 +142,7 @@ void run(const Options& o) {
     report["mode"] = o.mode;
     report["format"] = o.format;
     // Everything degraded, in one list (the correspondence's, then the frames'): never silent.
-    for (const auto& w : frames.frame_warnings()) report["warnings"].push_back(w);
+    for (const auto& w : frames.frame_warnings(stage.node_names)) report["warnings"].push_back(w);
     for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
     mm::write_file_atomically(temp / "report.json", report.dump(2) + "\n");
     written.push_back("report.json");

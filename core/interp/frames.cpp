@@ -11,7 +11,7 @@ MorphFrames::MorphFrames(const MetaMesh& meta, const SkeletonMorph& morph, const
                          const KeyframeSpec& keyframes, int threads)
     : meta_(&meta),
       evaluator_(meta, morph, settings, keyframes, threads),
-      meter_(meta.mesh, meta.source_position, meta.target_position),
+      meter_(meta.mesh, meta.source_position, meta.target_position, meta.face_component),
       current_(meta.n_vertices()),
       previous_(meta.n_vertices()) {}
 
@@ -66,7 +66,7 @@ nlohmann::ordered_json MorphFrames::report() const {
   return j;
 }
 
-std::vector<std::string> MorphFrames::frame_warnings() const {
+std::vector<std::string> MorphFrames::frame_warnings(std::span<const std::string> component_names) const {
   std::vector<std::string> out = evaluator_.warnings();
   for (size_t i = 0; i < measured_.size(); ++i) {
     const auto& [t, q] = measured_[i];
@@ -78,7 +78,10 @@ std::vector<std::string> MorphFrames::frame_warnings() const {
     if (q.flipped > 0)
       what.push_back(cat(q.flipped, " triangle", q.flipped == 1 ? "" : "s", " facing away from both ends"));
     if (what.empty()) continue;
-    std::string text = cat("frame at t = ", t, ": ");
+    std::string text = cat("frame at t = ", t);
+    if (q.worst_component >= 0 && static_cast<size_t>(q.worst_component) < component_names.size())
+      text += cat(" (worst in ", component_names[q.worst_component], ")");
+    text += ": ";
     for (size_t k = 0; k < what.size(); ++k) text += (k ? "; " : "") + what[k];
     out.push_back(text + "; try another method or binding, or add keyframes or feature pairs there");
   }

@@ -38,8 +38,10 @@ class MorphFrames {
   // defines each figure; docs/interpolation.md).
   nlohmann::ordered_json report() const;
   // The evaluator's warnings, then one per measured frame that keeps less than kMinVolumeKept of
-  // the blend of the end volumes, folds, or has triangles facing away from both ends.
-  std::vector<std::string> frame_warnings() const;
+  // the blend of the end volumes, folds, or has triangles facing away from both ends, naming the
+  // meta-component where it goes most wrong (FrameQuality::worst_component) by `component_names`
+  // (MorphStage::node_names) when they are given.
+  std::vector<std::string> frame_warnings(std::span<const std::string> component_names = {}) const;
   static constexpr double kMinVolumeKept = 0.7;
 
  private:

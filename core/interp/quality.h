@@ -34,13 +34,19 @@ struct FrameQuality {
   // triangles of zero area at either frame are not counted. Depends on the sampling: for comparing
   // methods at a fixed sampling (tests), not for report.json.
   int normal_flips = 0;
+  // The meta-component where the frame goes most wrong (needs face labels, else -1): the one with the
+  // most folds and facing-away triangles, or, when there are none, the largest mean edge-length
+  // deviation. Warnings name it (issue 17: "which frame and component").
+  int worst_component = -1;
 };
 
 // Precomputes the edges and their end lengths of a meta-mesh; measures frames.
 class QualityMeter {
  public:
-  // `topology` gives faces and edges; positions are by vertex index.
-  QualityMeter(const TriMesh& topology, std::span<const Eigen::Vector3d> source, std::span<const Eigen::Vector3d> target);
+  // `topology` gives faces and edges; positions are by vertex index. `face_labels` (empty, or one
+  // non-negative label per face: MetaMesh::face_component) lets each frame name its worst component.
+  QualityMeter(const TriMesh& topology, std::span<const Eigen::Vector3d> source, std::span<const Eigen::Vector3d> target,
+               std::span<const int> face_labels = {});
   // Figures for `positions` at frame f; `previous` (same size, or empty) is the previous frame.
   FrameQuality measure(std::span<const Eigen::Vector3d> positions, double f,
                        std::span<const Eigen::Vector3d> previous = {}) const;
@@ -55,6 +61,8 @@ class QualityMeter {
   double source_volume_ = 0, target_volume_ = 0;
   std::vector<Eigen::Vector3d> source_normal_, target_normal_;  // per face, unit (zero for a degenerate face)
   std::vector<std::array<int, 2>> calm_edges_;                  // face pairs of the interior edges calm at both ends
+  std::vector<int> face_label_, edge_label_;                    // empty without labels
+  int labels_ = 0;
 };
 
 // Signed volume and area of a triangle list over positions.

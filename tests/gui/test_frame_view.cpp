@@ -393,6 +393,7 @@ TEST(FrameView, FoldingFramesAreNamedUnderWarnings) {
   const auto warnings = v.warnings();
   ASSERT_FALSE(warnings.empty());
   EXPECT_NE(warnings.back().find("that neither input has at t = 0."), std::string::npos) << warnings.back();
+  EXPECT_NE(warnings.back().find(", most in "), std::string::npos) << "names the component: " << warnings.back();
   EXPECT_TRUE(d.has_widget("frame/warnings"));
   for (const auto& w : warnings) EXPECT_EQ(w.find("guess"), std::string::npos) << w;  // the demo is paired
   d.screenshot("warnings.png");

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <random>
 
 #include "core/base/error.h"
@@ -447,6 +449,45 @@ TEST(Quality, FiguresOfKnownShapes) {
   EXPECT_GT(expected, 0);
   EXPECT_EQ(meter.measure(mirrored, 0.5, m.mesh.source_position).normal_flips, expected);
   EXPECT_EQ(meter.measure(scaled, 0.5, m.mesh.source_position).normal_flips, 0);
+}
+
+// Issue 17: a frame that goes wrong names the meta-component where it does. On the tube (bottom,
+// middle, top), one vertex of the side well inside each component is pushed along the tube past
+// the next ring (the triangles between turn over: they face away from both ends), then only slid a
+// little (no fold, but its edges stray from their lengths): each time the meter names that vertex's
+// component.
+TEST(Quality, NamesTheComponentWhereTheFrameGoesWrong) {
+  const auto m = test::bent_tube(0.2, 1.0, 0.5, 1.0, 1.0, 30, 16);
+  const TriMesh& mesh = m.mesh.mesh;
+  const auto& labels = m.mesh.face_component;
+  const Positions& source = m.mesh.source_position;
+  ASSERT_EQ(labels.size(), mesh.n_faces());
+  const QualityMeter meter(mesh, source, source, labels);
+  EXPECT_EQ(QualityMeter(mesh, source, source).measure(source, 0.5).worst_component, -1);  // no labels
+  std::set<int> seen;
+  for (auto v : mesh.vertices()) {
+    // A vertex of the side (not a cap) whose neighbours' rings are all of one component.
+    const Vector3d p = source[v.idx()];
+    if (Vector3d(p.x(), p.y(), 0).norm() < 0.1) continue;
+    std::set<int> around;
+    for (auto w : mesh.vv_range(v))
+      for (auto f : mesh.vf_range(w)) around.insert(labels[f.idx()]);
+    if (around.size() != 1 || seen.count(*around.begin())) continue;
+    const int label = *around.begin();
+    seen.insert(label);
+    Positions dented = source;
+    dented[v.idx()] = p + Vector3d(0, 0, 0.25);  // rings are 0.1 apart
+    const FrameQuality d = meter.measure(dented, 0.5);
+    EXPECT_GT(d.flipped + d.folds, 0) << "component " << label;
+    EXPECT_EQ(d.worst_component, label);
+    Positions slid = source;
+    slid[v.idx()] = p + Vector3d(0, 0, 0.04);
+    const FrameQuality s = meter.measure(slid, 0.5);
+    EXPECT_EQ(s.flipped + s.folds, 0) << "component " << label;
+    EXPECT_EQ(s.worst_component, label);
+  }
+  EXPECT_EQ(seen.size(), 3u) << "bottom, middle and top";
+  EXPECT_THROW(QualityMeter(mesh, source, source, std::vector<int>(3, 0)), Error);
 }
 
 TEST(InterpolationSettings, RoundTripAndErrors) {
