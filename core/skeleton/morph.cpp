@@ -256,6 +256,25 @@ SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframe
       track.segment_rotations[j] = RotationCurve(std::move(t), std::move(rot), options.rotation);
     }
   }
+  // A meta-bone whose first segment turns by more than kLargeTurnDegrees in the world between the
+  // ends (issue 17): the interpolation takes the shorter way round, which for a turn near 180
+  // degrees may not be the way the correspondence means, and a body bone swinging through its own
+  // mesh flattens it. Bones of zero length at an end (null-bones) have no direction there.
+  SkeletonPose start, end;
+  build_pose(skeleton_.traversal, ends[0], start);
+  build_pose(skeleton_.traversal, ends[1], end);
+  for (size_t b = 0; b < n; ++b) {
+    const BonePose &a = start.bones[b], &z = end.bones[b];
+    if (a.frames.empty() || !a.has_direction() || !z.has_direction()) continue;
+    const double degrees =
+        Eigen::AngleAxisd(Eigen::Matrix3d(z.frames[0] * a.frames[0].transpose())).angle() * 180.0 / M_PI;
+    if (degrees > kLargeTurnDegrees)
+      warnings_.push_back(cat("meta-bone ", describe(skeleton_.bones[b].ref), " turns by ", std::lround(degrees),
+                              " degrees between the source and the target (more than ", kLargeTurnDegrees,
+                              "): the morph turns it the shorter way, which may swing it through the body; check "
+                              "that the two meshes face the same way, pair features that fix the turn, or add a "
+                              "keyframe of that bone halfway"));
+  }
 }
 
 void SkeletonMorph::evaluate_bone(int b, double f, BoneParameters& out) const {

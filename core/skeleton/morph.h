@@ -52,6 +52,8 @@ struct BonePose {
   std::vector<double> cumulative;       // arc length at each skeletal vertex; back() is the length
   Eigen::Quaterniond last_rotation = Eigen::Quaterniond::Identity();  // frames.back() as a quaternion
   double length() const { return cumulative.empty() ? 0.0 : cumulative.back(); }
+  // Its first segment has a direction of its own (positive length).
+  bool has_direction() const { return cumulative.size() > 1 && cumulative[1] > 0; }
 };
 struct SkeletonPose {
   std::vector<BonePose> bones;
@@ -76,8 +78,11 @@ struct SkeletonMorphOptions {
 
 // Precomputes the parameter tracks of a meta-skeleton (frames 0 and 1 and the keyframes); evaluates a
 // pose per frame. Keyframes naming a meta-bone that G_st no longer has, or giving a segment list of the
-// wrong length, are ignored with a warning. At a keyframe's frame the keyed parameters are reproduced
+// wrong length, are ignored with a warning; a meta-bone whose first segment turns by more than
+// kLargeTurnDegrees between the ends is named in a warning (issue 17). At a keyframe's frame the keyed parameters are reproduced
 // exactly, and at frames 0 and 1 the source and target skeletons (up to rounding).
+inline constexpr double kLargeTurnDegrees = 120;
+
 class SkeletonMorph {
  public:
   SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options = {},

@@ -490,6 +490,26 @@ TEST(Quality, NamesTheComponentWhereTheFrameGoesWrong) {
   EXPECT_THROW(QualityMeter(mesh, source, source, std::vector<int>(3, 0)), Error);
 }
 
+// Issue 17, item 1: a meta-bone that turns by more than 120 degrees between the ends is named in
+// the morph's warnings (the shorter way round may swing it through the body); 90 degrees is not.
+TEST(SkeletonMorph, ATurnOfMoreThan120DegreesIsNamed) {
+  for (const double degrees : {90.0, 150.0}) {
+    const auto m = test::rotated_copy(test::tube(20, 16, 0.4, 2.0), degrees);
+    std::vector<std::string> turns;
+    const SkeletonMorph morph = m.morph();
+    for (const auto& w : morph.warnings())
+      if (w.find(" turns by ") != std::string::npos) turns.push_back(w);
+    if (degrees < kLargeTurnDegrees) {
+      EXPECT_TRUE(turns.empty()) << turns.front();
+    } else {
+      ASSERT_FALSE(turns.empty());
+      EXPECT_NE(turns.front().find(" turns by 150 degrees between the source and the target"), std::string::npos)
+          << turns.front();
+      EXPECT_NE(turns.front().find("meta-bone "), std::string::npos);
+    }
+  }
+}
+
 TEST(InterpolationSettings, RoundTripAndErrors) {
   InterpolationSettings s;
   s.method = InterpolationMethod::kLinear;
