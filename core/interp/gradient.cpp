@@ -11,8 +11,32 @@
 
 namespace mm {
 
+// The factorisation P A P^T = L D L^T of Eigen's SimplicialLDLT, kept as plain arrays so that a
+// frame solves for x, y and z in one pass over L (the solve is bound by reading L, and three
+// separate back-substitutions read it three times).
 struct GradientMorph::Solver {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  std::vector<int> permutation, inverse;  // Eigen's permutationP() and permutationPinv() indices
+  std::vector<int> column_start, row;     // L strictly below its unit diagonal, by column
+  std::vector<double> value;
+  std::vector<double> inverse_d;  // 1 / D
+
+  // x = A^-1 b, for the three coordinates at once; `work` is scratch of b's size.
+  void solve(const std::vector<Eigen::Vector3d>& b, std::vector<Eigen::Vector3d>& work,
+             std::vector<Eigen::Vector3d>& x) const {
+    const size_t m = b.size();
+    for (size_t i = 0; i < m; ++i) work[permutation[i]] = b[i];
+    for (size_t j = 0; j < m; ++j) {  // L y = P b
+      const Eigen::Vector3d yj = work[j];
+      for (int k = column_start[j]; k < column_start[j + 1]; ++k) work[row[k]] -= value[k] * yj;
+    }
+    for (size_t j = 0; j < m; ++j) work[j] *= inverse_d[j];
+    for (size_t j = m; j-- > 0;) {  // L^T z = D^-1 y
+      Eigen::Vector3d acc = work[j];
+      for (int k = column_start[j]; k < column_start[j + 1]; ++k) acc -= value[k] * work[row[k]];
+      work[j] = acc;
+    }
+    for (size_t i = 0; i < m; ++i) x[inverse[i]] = work[i];
+  }
 };
 
 namespace {
@@ -135,9 +159,36 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
   }
   Eigen::SparseMatrix<double> l(static_cast<Eigen::Index>(n_ - 1), static_cast<Eigen::Index>(n_ - 1));
   l.setFromTriplets(entries.begin(), entries.end());
-  solver_->ldlt.compute(l);
-  if (solver_->ldlt.info() != Eigen::Success)
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(l);
+  if (ldlt.info() != Eigen::Success)
     throw Error("gradient interpolation: the meta-mesh's system cannot be factorised (is the meta-mesh in several pieces?)");
+  Solver& solver = *solver_;
+  const Eigen::Index m = l.rows();
+  const auto& p = ldlt.permutationP().indices();
+  const auto& q = ldlt.permutationPinv().indices();
+  solver.permutation.assign(p.data(), p.data() + m);
+  solver.inverse.assign(q.data(), q.data() + m);
+  const auto l_view = ldlt.matrixL();
+  const Eigen::SparseMatrix<double>& lower = l_view.nestedExpression();
+  solver.row.reserve(static_cast<size_t>(lower.nonZeros()));
+  solver.value.reserve(static_cast<size_t>(lower.nonZeros()));
+  solver.column_start.reserve(static_cast<size_t>(m) + 1);
+  solver.column_start.assign(1, 0);
+  const int* outer = lower.outerIndexPtr();
+  const int* inner = lower.innerIndexPtr();
+  const int* count = lower.innerNonZeroPtr();  // null when compressed
+  const double* values = lower.valuePtr();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const int end = count ? outer[j] + count[j] : outer[j + 1];
+    for (int k = outer[j]; k < end; ++k)
+      if (inner[k] > j) {  // the unit diagonal is implied
+        solver.row.push_back(inner[k]);
+        solver.value.push_back(values[k]);
+      }
+    solver.column_start.push_back(static_cast<int>(solver.row.size()));
+  }
+  solver.inverse_d.resize(m);
+  for (Eigen::Index j = 0; j < m; ++j) solver.inverse_d[j] = 1.0 / ldlt.vectorD()(j);
 }
 
 GradientMorph::~GradientMorph() = default;
@@ -147,33 +198,40 @@ GradientMorph& GradientMorph::operator=(GradientMorph&&) noexcept = default;
 void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out) const {
   if (out.size() != n_) throw Error(cat("gradient interpolation: ", out.size(), " positions for ", n_, " vertices"));
   const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
-  std::vector<Eigen::Matrix3d> turn(component_rotation_.size());
+  std::vector<Eigen::Matrix3d> turn(component_rotation_.size());  // C_c(t)
   for (size_t c = 0; c < turn.size(); ++c) turn[c] = identity.slerp(t, component_rotation_[c]).toRotationMatrix();
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n_ - 1), 3);
+  // The right-hand side, the faces split between two threads, each into its own sum.
+  const size_t m = n_ - 1;
+  std::vector<Eigen::Vector3d> b(m, Eigen::Vector3d::Zero()), other(m, Eigen::Vector3d::Zero());
   const Eigen::Matrix3d id = Eigen::Matrix3d::Identity();
-  for (size_t fi = 0; fi < faces_.size(); ++fi) {
-    const auto& f = faces_[fi];
-    Eigen::Matrix3d a;
-    if (!linear_[fi])
-      a = turn[face_component_[fi]] * identity.slerp(t, relative_[fi]).toRotationMatrix() * ((1.0 - t) * id + t * stretch_[fi]);
-    for (int k = 0; k < 3; ++k) {
-      const int i = f[k], j = f[(k + 1) % 3];
-      const Eigen::Vector3d d = linear_[fi] ? Eigen::Vector3d((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]))
-                                            : Eigen::Vector3d(a * (source_[j] - source_[i]));
-      const double w = weight_[fi][k];
-      if (j > 0) b.row(j - 1) += w * d.transpose();
-      if (i > 0) b.row(i - 1) -= w * d.transpose();
+  auto gather = [&](size_t begin, size_t end, std::vector<Eigen::Vector3d>& sum) {
+    for (size_t fi = begin; fi < end; ++fi) {
+      const auto& f = faces_[fi];
+      Eigen::Matrix3d a;
+      if (!linear_[fi])
+        a = turn[face_component_[fi]] * identity.slerp(t, relative_[fi]).toRotationMatrix() * ((1.0 - t) * id + t * stretch_[fi]);
+      for (int k = 0; k < 3; ++k) {
+        const int i = f[k], j = f[(k + 1) % 3];
+        const Eigen::Vector3d d = linear_[fi] ? Eigen::Vector3d((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]))
+                                              : Eigen::Vector3d(a * (source_[j] - source_[i]));
+        const Eigen::Vector3d wd = weight_[fi][k] * d;
+        if (j > 0) sum[j - 1] += wd;
+        if (i > 0) sum[i - 1] -= wd;
+      }
     }
-  }
-  // One back-substitution per coordinate, z on a second thread.
-  Eigen::VectorXd z;
-  std::thread second([&] { z = solver_->ldlt.solve(b.col(2)); });
-  const Eigen::VectorXd x = solver_->ldlt.solve(b.col(0)), y = solver_->ldlt.solve(b.col(1));
+  };
+  const size_t half = faces_.size() / 2;
+  std::thread second([&] { gather(half, faces_.size(), other); });
+  gather(0, half, b);
   second.join();
+  for (size_t i = 0; i < m; ++i) b[i] += other[i];
+  // One pass of the factorisation for the three coordinates (`other` is its scratch).
+  std::vector<Eigen::Vector3d> x(m);
+  solver_->solve(b, other, x);
   out[0] = Eigen::Vector3d::Zero();
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (size_t v = 1; v < n_; ++v) {
-    out[v] = Eigen::Vector3d(x(v - 1), y(v - 1), z(v - 1));
+    out[v] = x[v - 1];
     centroid += out[v];
   }
   centroid /= static_cast<double>(n_);

@@ -16,7 +16,8 @@
 // (L_e the mean of the edge's end lengths, bounded below by 1e-3 of the mean edge length), so every
 // edge counts by its relative error and the overlay's short edges do not crumple. The matrix is the
 // same at every frame: it is factorised once (Eigen's SimplicialLDLT, vertex 0 held), and a frame
-// costs one right-hand side and a back-substitution per coordinate (the three on two threads). The
+// costs one right-hand side (the faces on two threads) and one forward and back substitution that
+// carries the three coordinates together (one pass over the factor instead of three). The
 // result is translated so that its vertex centroid follows the linear blend of the end centroids.
 // At t = 0 and t = 1 the request is the source and target shape exactly; FrameEvaluator returns the
 // end positions bit for bit there.
