@@ -101,6 +101,7 @@ class App {
   // ---- State, for tests and documentation ----
   const Document* document() const { return doc_.get(); }
   ObjectView& object_view() { return *object_view_; }
+  Worker& worker() { return *worker_; }  // for tests that hold the worker busy
   ComponentView& component_view() { return *component_view_; }
   FrameView& frame_view() { return *frame_view_; }
   ViewKind view() const { return view_; }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "core/base/error.h"
 #include "core/interp/evaluator.h"
@@ -127,6 +128,7 @@ void FrameView::document_replaced(const Document* doc) {
   revision_ = ~std::uint64_t{0};
   meta_key_.clear();
   meta_computing_ = false;
+  meta_cancelled_ = false;
   meta_.reset();
   tracks_ = {};
   meta_error_.clear();
@@ -316,6 +318,7 @@ void FrameView::sync(FrameContext& ctx) {
 void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
   meta_key_ = key;
   meta_computing_ = true;
+  meta_cancelled_ = false;
   meta_error_.clear();
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();
@@ -326,6 +329,9 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
         auto data = std::make_shared<MetaData>();
         data->doc = std::make_unique<Document>(Document::from_project(project, base, name));
         data->stage = compute_morph(*data->doc, [&progress](const std::string&, int done, int total) {
+          // Cancelled (cancel_meta) or superseded by an edit: stop after this component pair. Not an
+          // mm::Error, which the pipeline would take for a failed pair.
+          if (progress.superseded) throw std::runtime_error("the meta-mesh was cancelled");
           progress.fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : -1.0f;
         });
         return [this, data, generation, error] {
@@ -600,6 +606,25 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
       });
 }
 
+void FrameView::cancel_meta(FrameContext& ctx) {
+  if (!meta_computing_) return;
+  // A newer job of the meta-mesh's channel supersedes the running one, which stops after its current
+  // component pair (or never starts); nothing of it is kept, and no older morph is shown for the
+  // edited document.
+  ctx.worker->submit(
+      "frame-meta", "Cancelling the meta-mesh",
+      [this, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        return [this, generation] {
+          if (generation != generation_) return;
+          meta_computing_ = false;
+          meta_cancelled_ = true;
+          meta_.reset();
+          tracks_ = {};
+        };
+      },
+      [](const std::string&) {});
+}
+
 void FrameView::cancel_export(FrameContext& ctx) {
   if (!exporting_) return;
   // A newer job of the export channel supersedes the running one, which stops at its next frame.
@@ -786,6 +811,8 @@ void FrameView::draw_viewport(FrameContext& ctx) {
     centre = "Open a project to see its morph";
   else if (meta_computing_)
     centre = "Computing the meta-mesh...";
+  else if (meta_cancelled_)
+    centre = "Cancelled: Compute the morph (Morph tab) to see it";
   else if (!error().empty())
     centre = "The morph cannot be shown (see the status bar)";
   else if (!tracks_[0].shown)
@@ -881,10 +908,19 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     const auto list = warnings();
     ImGui::BeginChild("##warnings", ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 4.6f), true);
     ImGui::PushTextWrapPos(0);
-    if (list.empty())
+    if (meta_computing_) {
+      ImGui::TextDisabled("Computing the meta-mesh (progress in the status bar)...");
+      if (ImGui::SmallButton("Cancel")) cancel_meta(ctx);
+      probe(ctx, "frame/meta/cancel");
+    } else if (meta_cancelled_) {
+      ImGui::TextDisabled("The meta-mesh was cancelled: nothing is shown.");
+      if (ImGui::SmallButton("Compute the morph") && ctx.doc) request_meta(ctx, meta_key(*ctx.doc));
+      probe(ctx, "frame/meta/compute");
+    } else if (list.empty()) {
       ImGui::TextDisabled("%s", tracks_[0].eval ? "None: no refused pair, no guessed correspondence, and no sampled frame "
                                                   "collapses, folds or faces away."
                                                 : "Checked when the frames are sampled.");
+    }
     for (const auto& w : list) {
       ImGui::Bullet();
       ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.45f, 1), "%s", w.c_str());

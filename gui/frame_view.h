@@ -99,6 +99,9 @@ class FrameView {
 
   // The meta-mesh of the current document is known (not being computed, no error).
   bool meta_ready() const;
+  // The meta-mesh's computation was cancelled (the Cancel button under Warnings); nothing of it is
+  // shown, and "Compute the morph" starts it again (issue 19).
+  bool meta_cancelled() const { return meta_cancelled_; }
   const MetaMesh* meta() const;
   const std::vector<std::string>& node_names() const;
   // The message of the failed stage ("" if none): the meta-mesh, reading the interpolation sections,
@@ -167,6 +170,7 @@ class FrameView {
   // together at the end; a failed or cancelled export leaves none.
   void start_export(FrameContext& ctx, ExportFormat format, const std::filesystem::path& folder);
   void cancel_export(FrameContext& ctx);
+  void cancel_meta(FrameContext& ctx);
   bool exporting() const { return exporting_; }
   const std::string& export_result() const { return export_result_; }
   ExportFormat& export_format() { return export_format_; }
@@ -225,6 +229,7 @@ class FrameView {
   std::uint64_t revision_ = ~std::uint64_t{0};
   std::string meta_key_;          // what the meta-mesh requested last depends on
   bool meta_computing_ = false;
+  bool meta_cancelled_ = false;
   std::shared_ptr<MetaData> meta_;
   // What one viewport shows: its evaluator and its last finished frame.
   struct Track {

@@ -2,10 +2,12 @@
 // view, wait for the meta-mesh, scrub, play, switch the method (a command, undone), export.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,7 @@
 #include "core/project/gltf_export.h"
 #include "core/project/morph.h"
 #include "gui/frame_view.h"
+#include "gui/worker.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -417,6 +420,43 @@ TEST(FrameView, AGuessedCorrespondenceIsSaid) {
       << warnings.front();
   EXPECT_NE(warnings.front().find("pair at least three features"), std::string::npos);
   EXPECT_NE(d.app().status().find("this correspondence is a guess"), std::string::npos) << d.app().status();
+}
+
+// Issue 19: the meta-mesh's computation can be cancelled from the panel without leaving anything of
+// it (or an older morph) on screen, and computed again. The worker is held busy by a job of the test
+// so that the cancel comes while the meta-mesh's job waits (deterministic; a running job stops after
+// its current component pair the same way).
+TEST(FrameView, TheMetaMeshCanBeCancelledAndComputedAgain) {
+  Driver d("frame-view-cancel");
+  d.open(asset("T-U.mmproj"));
+  std::atomic<bool> release{false};
+  d.app().worker().submit(
+      "test-hold", "Holding the worker",
+      [&release](Worker::Progress&) -> Worker::Finish {
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return [] {};
+      },
+      [](const std::string&) {});
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  d.frames(3);
+  ASSERT_TRUE(d.has_widget("frame/meta/cancel")) << "no Cancel while the meta-mesh is computed";
+  click_now(d, "frame/meta/cancel");
+  release = true;
+  d.idle();
+  EXPECT_TRUE(v.meta_cancelled());
+  EXPECT_FALSE(v.meta_ready());
+  EXPECT_EQ(v.meta(), nullptr);
+  EXPECT_TRUE(v.error().empty()) << v.error();
+  EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
+  EXPECT_FALSE(v.shown_time());
+  d.screenshot("cancelled.png");
+  // Computed again on request.
+  ASSERT_TRUE(d.has_widget("frame/meta/compute"));
+  d.click_widget("frame/meta/compute");
+  wait_for_frame(d);
+  EXPECT_TRUE(v.meta_ready());
+  EXPECT_FALSE(v.meta_cancelled());
 }
 
 TEST(FrameView, AFailingStageIsReportedInTheStatusBar) {
