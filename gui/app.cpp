@@ -1038,7 +1038,9 @@ void App::draw_help() {
                "group'. Each constraint has its own Undo.",
                "The 'how' column of the complete correspondence: yours (a pair you set), deduced from your pairs, "
                "null (H1, no counterpart), assumed (H3-H5) or fallback: the system's assumptions. Hover a cell "
-               "for its meaning."});
+               "for its meaning.",
+               "A row reading 'refused' is a pair the morph treats as null components (a boundary without "
+               "counterpart): the sentence above the table says which boundary and the fix."});
       section("Cutting into components",
               {"Cut by plane: drag a line across the view; the plane through it, perpendicular to the screen, "
                "cuts the component at the crossing under the line. Check the preview, then Enter (Esc cancels).",
@@ -1049,7 +1051,10 @@ void App::draw_help() {
               {"Show bones (Correspondence panel) draws the bones; drag a skeletal vertex to move it.",
                "Preview morph shows the meta-skeleton at frame f in the source view, before any local work.",
                "In the frame view, choose a meta-bone and a frame, turn or move it and Set keyframe, or drag the "
-               "gizmo over the bone."});
+               "gizmo over the bone.",
+               "The frame view's Warnings box names what makes the morph doubtful (refused pairs, a guessed "
+               "correspondence, frames that collapse, fold or face away, bones turning more than 120 degrees); "
+               "Quality over t plots the same figures. Gradient keeps volumes best but ignores keyframes."});
       section("Files", {"Every change is one undo step (Ctrl+Z). Ctrl+S saves; unsaved work is autosaved and "
                         "offered again after a crash."});
       ImGui::EndChild();
