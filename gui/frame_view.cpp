@@ -385,7 +385,9 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
           spec.settings.blend = compare->blend;
         }
         const MetaMesh& m = meta->stage.result.meta;
-        const SkeletonMorph morph(meta_skeleton(*meta->doc, meta->stage.global, spec.skeleton), spec.keyframes,
+        MetaSkeleton skeleton = meta_skeleton(*meta->doc, meta->stage.global, spec.skeleton);
+        place_null_bones(skeleton, m, *meta->doc, meta->stage.global);
+        const SkeletonMorph morph(std::move(skeleton), spec.keyframes,
                                   {spec.settings.translation, spec.settings.rotation});
         auto data = std::make_shared<EvalData>();
         data->meta = meta;

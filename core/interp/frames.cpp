@@ -18,7 +18,9 @@ MorphFrames::MorphFrames(const MetaMesh& meta, const SkeletonMorph& morph, const
 MorphFrames MorphFrames::of(const Document& doc, const GlobalStage& global, const MetaMesh& meta,
                             const InterpolationSettings& settings) {
   const auto spec = interpolation_spec(doc);
-  const SkeletonMorph morph(meta_skeleton(doc, global, spec.skeleton), spec.keyframes, {settings.translation, settings.rotation});
+  MetaSkeleton skeleton = meta_skeleton(doc, global, spec.skeleton);
+  place_null_bones(skeleton, meta, doc, global);
+  const SkeletonMorph morph(std::move(skeleton), spec.keyframes, {settings.translation, settings.rotation});
   return MorphFrames(meta, morph, settings, spec.keyframes);
 }
 

@@ -25,6 +25,14 @@ InterpolationSpec interpolation_spec(const Document& doc);
 
 // The meta-skeleton K_st of the document's G_st.
 MetaSkeleton meta_skeleton(const Document& doc, const GlobalStage& global, const SkeletonSpec& spec);
+// Once a meta-mesh exists (issue 21, item 5): each null-bone moved to where the meta-mesh carries its
+// component to on the null side (the mean, on that side, of the meta-vertices that are the
+// component's own vertices), instead of where the neighbour's bone carries the attachment
+// (build_meta_skeleton), which a bone pointing another way at the other end can put outside the
+// mesh (the cow's horns below the triceratops's beak). A small null component that the local stage
+// merged into its neighbour's pair is carried by that pair's map, so its bone follows it there. The
+// frame view and `metamorph-cli morph` use it; the skeleton preview, before any meta-mesh, cannot.
+void place_null_bones(MetaSkeleton& skeleton, const MetaMesh& meta, const Document& doc, const GlobalStage& global);
 // The skeleton morph with the project's bones, keyframes and settings.
 SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global);
 

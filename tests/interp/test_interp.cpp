@@ -10,6 +10,8 @@
 #include "core/interp/evaluator.h"
 #include "core/interp/quality.h"
 #include "core/project/document.h"
+#include "core/interp/stage.h"
+#include "core/project/morph.h"
 #include "tests/interp/morphs.h"
 #include "tests/support.h"
 
@@ -508,6 +510,57 @@ TEST(SkeletonMorph, ATurnOfMoreThan120DegreesIsNamed) {
       EXPECT_NE(turns.front().find("meta-bone "), std::string::npos);
     }
   }
+}
+
+// Issue 21, item 5: with the meta-mesh, a null-bone sits where the meta-mesh carries its component
+// on the null side. cow-triceratops: the cow's horns and teats have no counterpart (merged into the
+// head's and body's pairs by the local stage). From the head bones alone, which point 100 degrees
+// apart, the horns' null-bones were put below the triceratops's beak and floated in front of the
+// head mid-morph; now each sits among the images of its component's own vertices.
+TEST(NullBones, SitWhereTheMetaMeshCarriesTheirComponent) {
+  MM_REQUIRE_DEMO_MESHES();
+  const Document doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const MorphStage stage = compute_morph(doc);
+  const MetaMesh& meta = stage.result.meta;
+  MetaSkeleton skeleton = meta_skeleton(doc, stage.global, interpolation_spec(doc).skeleton);
+  const MetaSkeleton before = skeleton;
+  place_null_bones(skeleton, meta, doc, stage.global);
+  const Decomposition& cow = doc.model(Side::kSource).decomposition;
+  int null_bones = 0;
+  for (size_t b = 0; b < skeleton.bones.size(); ++b) {
+    const MetaBone& mb = skeleton.bones[b];
+    EXPECT_EQ(mb.bones[0].points, before.bones[b].bones[0].points) << "the cow has every component";
+    if (!mb.null[1]) {
+      EXPECT_EQ(mb.bones[1].points, before.bones[b].bones[1].points) << "only null-bones move";
+      continue;
+    }
+    ++null_bones;
+    const auto& points = mb.bones[1].points;
+    for (const auto& q : points) EXPECT_EQ(q, points[0]) << "a null-bone has zero length";
+    // The images on the triceratops of the cow component's vertices: the bone is within their spread.
+    const auto& components = stage.global.common.nodes[mb.node].source;
+    std::vector<Vector3d> images;
+    for (size_t v = 0; v < meta.n_vertices(); ++v) {
+      const int o = meta.source_vertex[v];
+      if (o < 0) continue;
+      for (auto f : cow.mesh().vf_range(cow.mesh().vertex_handle(o)))
+        if (std::find(components.begin(), components.end(), cow.face_labels()[f.idx()]) != components.end()) {
+          images.push_back(meta.target_position[v]);
+          break;
+        }
+    }
+    ASSERT_FALSE(images.empty()) << describe(mb.ref);
+    double spread = 0, near_now = 1e300, near_before = 1e300;
+    for (const auto& p : images) {
+      spread = std::max(spread, (p - images[0]).norm());
+      near_now = std::min(near_now, (p - points[0]).norm());
+      near_before = std::min(near_before, (p - before.bones[b].bones[1].points[0]).norm());
+    }
+    EXPECT_LE(near_now, spread + 1e-9) << describe(mb.ref);
+    if (describe(mb.ref).find("horn") != std::string::npos)
+      EXPECT_GT(near_before, 2 * near_now + 0.5) << describe(mb.ref) << ": " << near_before << " -> " << near_now;
+  }
+  EXPECT_EQ(null_bones, 6) << "four teats and two horns";
 }
 
 TEST(InterpolationSettings, RoundTripAndErrors) {
