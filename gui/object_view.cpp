@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 // A pair that the morph treats as null components (issue 21): the component view's "refused" colour.
 const ImVec4 kRefusedColour(1.0f, 0.5f, 0.42f, 1.0f);
+constexpr double kRefusalDelay = 0.5;  // seconds
 }  // namespace
 
 const char* tool_name(Tool tool) {
@@ -160,7 +161,7 @@ void ObjectView::document_replaced(const Document* doc) {
   correspondence_.reset();
   correspondence_requested_ = ~std::uint64_t{0};
   refusals_.reset();
-  refusals_requested_ = ~std::uint64_t{0};
+  refusals_requested_ = refusals_seen_ = ~std::uint64_t{0};
   skeletons_.reset();
   colour_preview_ = ColourPreview{};
   rename_for_ = {-1, -1};
@@ -280,13 +281,24 @@ struct ObjectView::Refusals {
 
 std::vector<std::string> ObjectView::refusal_warnings() const {
   std::vector<std::string> out;
-  if (refusals_ && doc_ && refusals_->revision == doc_->revision())
+  if (refusals_current())
     for (const auto& r : refusals_->pairs) out.push_back(r.warning);
   return out;
 }
 
+bool ObjectView::refusals_current() const {
+  return refusals_ && doc_ && refusals_->revision == doc_->revision();
+}
+
 void ObjectView::request_refusals(FrameContext& ctx) {
   if (!ctx.doc || refusals_requested_ == ctx.doc->revision()) return;
+  // After a burst of edits settles (half a second without a new revision): the check reads both
+  // meshes again and runs the local stage, which should not hold up the worker between quick edits.
+  if (refusals_seen_ != ctx.doc->revision()) {
+    refusals_seen_ = ctx.doc->revision();
+    refusals_seen_at_ = ctx.time;
+  }
+  if (ctx.time - refusals_seen_at_ < kRefusalDelay && refusals_) return;
   refusals_requested_ = ctx.doc->revision();
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();

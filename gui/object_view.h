@@ -141,6 +141,8 @@ class ObjectView {
   // The warnings of the pairs the local stage refuses for the document's latest finished check
   // (empty while none is refused or the check is under way).
   std::vector<std::string> refusal_warnings() const;
+  // The latest check is of the document's current revision (it runs half a second after an edit).
+  bool refusals_current() const;
   // The bones over both meshes, their editing and the skeleton-morph preview (thesis 5.2-5.3).
   SkeletonEditor& skeletons() { return skeletons_; }
   const SkeletonEditor& skeletons() const { return skeletons_; }
@@ -214,6 +216,8 @@ class ObjectView {
   struct Refusals;
   std::shared_ptr<const Refusals> refusals_;
   std::uint64_t refusals_requested_ = ~std::uint64_t{0};
+  std::uint64_t refusals_seen_ = ~std::uint64_t{0};  // the revision whose age is timed, and since when
+  double refusals_seen_at_ = 0;
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
   std::uint64_t cut_requests_ = 0;  // cut previews ever requested
   SkeletonEditor skeletons_;

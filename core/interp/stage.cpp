@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "core/base/error.h"
-#include "core/mesh/mesh.h"
 
 namespace mm {
 

@@ -233,6 +233,7 @@ TEST(Demos, ARefusedPairIsMarkedOnItsRowAndInTheStatusBar) {
   Document::from_project(p, asset(""), "tail-forced.mmproj").save_as(file);
   d.open(file);
   d.idle();
+  ASSERT_TRUE(d.view().refusals_current()) << "the first check runs when the project opens";
   const auto warnings = d.view().refusal_warnings();
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("the pair tail \u2194 tail-1 was refused ("), std::string::npos) << warnings[0];
@@ -254,6 +255,10 @@ TEST(Demos, ARefusedPairIsMarkedOnItsRowAndInTheStatusBar) {
   // Flexible undo of the teat constraint alone clears the mark.
   d.click_widget(cat("history/undo/", p.constraints.size() - 1));
   d.idle();
+  // The check after an edit waits for half a second without edits.
+  for (int i = 0; i < 120 && !d.view().refusals_current(); ++i) d.frames(1);
+  d.idle();
+  ASSERT_TRUE(d.view().refusals_current());
   EXPECT_TRUE(d.view().refusal_warnings().empty());
   for (size_t i = 0; i < d.view().correspondence()->pairs().size(); ++i)
     EXPECT_FALSE(d.has_widget(cat("gst/refused/", i))) << i;
