@@ -120,6 +120,15 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
   split_work();
   if (settings_.method == InterpolationMethod::kGradient) {
     gradient_ = std::make_unique<GradientMorph>(mesh);
+    // A component that turns as a whole by more than kLargeTurnDegrees (issue 17): its rotation is
+    // interpolated the shorter way, which near 180 degrees may not be the way the map means.
+    for (size_t c = 0; c < gradient_->components() && c < morph_.skeleton().bones.size(); ++c)
+      if (const double degrees = gradient_->component_turn_degrees(c); degrees > kLargeTurnDegrees)
+        warnings_.push_back(cat("meta-component ", describe(morph_.skeleton().bones[c].ref), " turns as a whole by ",
+                                std::lround(degrees), " degrees between the source and the target (more than ",
+                                kLargeTurnDegrees, "): the gradient method turns it the shorter way, which may "
+                                "fold it; check that the two meshes face the same way, or pair features that fix "
+                                "the turn"));
     if (!keyframes.empty() || component_warps_)
       warnings_.push_back("the gradient method follows the whole morph's time warp only: keyframes and per-component "
                           "time warps pose the meta-skeleton but not the mesh (use the skeleton method for them)");

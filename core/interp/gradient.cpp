@@ -191,6 +191,10 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
   for (Eigen::Index j = 0; j < m; ++j) solver.inverse_d[j] = 1.0 / ldlt.vectorD()(j);
 }
 
+double GradientMorph::component_turn_degrees(size_t c) const {
+  return Eigen::AngleAxisd(component_rotation_.at(c)).angle() * 180.0 / M_PI;
+}
+
 GradientMorph::~GradientMorph() = default;
 GradientMorph::GradientMorph(GradientMorph&&) noexcept = default;
 GradientMorph& GradientMorph::operator=(GradientMorph&&) noexcept = default;

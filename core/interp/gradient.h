@@ -47,6 +47,9 @@ class GradientMorph {
   void evaluate(double t, std::span<Eigen::Vector3d> out) const;
   // Triangles whose request blends edges linearly (degenerate at an end, e.g. null components).
   size_t linear_triangles() const { return linear_triangles_; }
+  // The turn of meta-component c as a whole (its best rotation C_c, source onto target), degrees.
+  size_t components() const { return component_rotation_.size(); }
+  double component_turn_degrees(size_t c) const;
 
  private:
   struct Solver;

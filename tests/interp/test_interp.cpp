@@ -509,6 +509,14 @@ TEST(SkeletonMorph, ATurnOfMoreThan120DegreesIsNamed) {
           << turns.front();
       EXPECT_NE(turns.front().find("meta-bone "), std::string::npos);
     }
+    // The gradient method names the components that turn as a whole (their best rotation).
+    InterpolationSettings gradient;
+    gradient.method = InterpolationMethod::kGradient;
+    int whole = 0;
+    const FrameEvaluator evaluator = m.evaluator(gradient);
+    for (const auto& w : evaluator.warnings())
+      if (w.find(" turns as a whole by 150 degrees") != std::string::npos) ++whole;
+    EXPECT_EQ(whole, degrees < kLargeTurnDegrees ? 0 : 3) << "the tube's three components";
   }
 }
 
