@@ -608,38 +608,36 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
       });
 }
 
-void FrameView::cancel_meta(FrameContext& ctx) {
-  if (!meta_computing_) return;
-  // A newer job of the meta-mesh's channel supersedes the running one, which stops after its current
-  // component pair (or never starts); nothing of it is kept, and no older morph is shown for the
-  // edited document.
+void FrameView::supersede(FrameContext& ctx, const char* channel, const char* label, std::function<void()> then) {
   ctx.worker->submit(
-      "frame-meta", "Cancelling the meta-mesh",
-      [this, generation = generation_](Worker::Progress&) -> Worker::Finish {
-        return [this, generation] {
-          if (generation != generation_) return;
-          meta_computing_ = false;
-          meta_cancelled_ = true;
-          meta_.reset();
-          tracks_ = {};
+      channel, label,
+      [this, then = std::move(then), generation = generation_](Worker::Progress&) -> Worker::Finish {
+        return [this, then, generation] {
+          if (generation == generation_) then();
         };
       },
       [](const std::string&) {});
 }
 
+void FrameView::cancel_meta(FrameContext& ctx) {
+  if (!meta_computing_) return;
+  // The running job stops after its current component pair (or never starts); nothing of it is
+  // kept, and no older morph is shown for the edited document.
+  supersede(ctx, "frame-meta", "Cancelling the meta-mesh", [this] {
+    meta_computing_ = false;
+    meta_cancelled_ = true;
+    meta_.reset();
+    tracks_ = {};
+  });
+}
+
 void FrameView::cancel_export(FrameContext& ctx) {
   if (!exporting_) return;
-  // A newer job of the export channel supersedes the running one, which stops at its next frame.
-  ctx.worker->submit(
-      "frame-export", "Cancelling the export",
-      [this, generation = generation_](Worker::Progress&) -> Worker::Finish {
-        return [this, generation] {
-          if (generation != generation_) return;
-          exporting_ = false;
-          export_result_ = "Export cancelled; no files were written";
-        };
-      },
-      [](const std::string&) {});
+  // The running export stops at its next frame.
+  supersede(ctx, "frame-export", "Cancelling the export", [this] {
+    exporting_ = false;
+    export_result_ = "Export cancelled; no files were written";
+  });
 }
 
 // ---- UI ----

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -171,6 +172,9 @@ class FrameView {
   void start_export(FrameContext& ctx, ExportFormat format, const std::filesystem::path& folder);
   void cancel_export(FrameContext& ctx);
   void cancel_meta(FrameContext& ctx);
+  // Cancels by superseding: a job on `channel` that does nothing makes that channel's running job
+  // stop at its next check (or never start); `then` runs on the UI thread if the document is the same.
+  void supersede(FrameContext& ctx, const char* channel, const char* label, std::function<void()> then);
   bool exporting() const { return exporting_; }
   const std::string& export_result() const { return export_result_; }
   ExportFormat& export_format() { return export_format_; }

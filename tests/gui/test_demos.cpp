@@ -9,6 +9,7 @@
 #include "core/project/pipeline.h"
 #include "core/project/project.h"
 #include "gui/colours.h"
+#include "tests/demo_projects.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -219,15 +220,7 @@ TEST(Demos, TheHowColumnOnCowTriceratops) {
 TEST(Demos, ARefusedPairIsMarkedOnItsRowAndInTheStatusBar) {
   MM_REQUIRE_DEMO_MESHES();
   Driver d("demo-refused");
-  Project p = read_project_file(asset("cow-triceratops.mmproj"));
-  CutEdit cut;
-  cut.component = "tail";
-  cut.point = {-7, 0, 0};
-  cut.normal = {-1, 0, 0};
-  cut.seed = Eigen::Vector3d(-7, 0.85, 0);
-  cut.above = "tail-2";
-  cut.below = "tail-1";
-  p.target.decomposition.push_back(cut);
+  Project p = test_demo::tail_cut_project();
   p.constraints.push_back({{"teat-back-right"}, {"tail-2"}});
   const auto file = d.dir() / "tail-forced.mmproj";
   Document::from_project(p, asset(""), "tail-forced.mmproj").save_as(file);

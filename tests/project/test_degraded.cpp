@@ -13,6 +13,7 @@
 #include "core/base/error.h"
 #include "core/mesh/shapes.h"
 #include "core/project/morph.h"
+#include "tests/demo_projects.h"
 #include "tests/support.h"
 
 using namespace mm;
@@ -27,21 +28,6 @@ std::string names(const Document& doc, Side side, const std::vector<ComponentId>
   return s.empty() ? std::string("null") : s;
 }
 
-// cow-triceratops with the triceratops tail cut in two at x = -7: tail-1 (next to the body) and
-// tail-2 (the tip), as a user would with one plane cut.
-Project tail_cut_project() {
-  Project p = read_project_file(test::asset("cow-triceratops.mmproj"));
-  CutEdit cut;
-  cut.component = "tail";
-  cut.point = {-7, 0, 0};
-  cut.normal = {-1, 0, 0};
-  cut.seed = Eigen::Vector3d(-7, 0.85, 0);
-  cut.above = "tail-2";
-  cut.below = "tail-1";
-  p.target.decomposition.push_back(cut);
-  return p;
-}
-
 bool has_pair(const Document& doc, const global::CommonGraph& g, const std::string& s, const std::string& t) {
   for (const auto& n : g.nodes)
     if (names(doc, Side::kSource, n.source) == s && names(doc, Side::kTarget, n.target) == t) return true;
@@ -52,7 +38,7 @@ bool has_pair(const Document& doc, const global::CommonGraph& g, const std::stri
 
 TEST(DegradedMorph, TheCutTailPairsNoTeatWithTheTailTipAndMorphs) {
   MM_REQUIRE_DEMO_MESHES();
-  const Document doc = Document::from_project(tail_cut_project(), test::asset(""), "tail-cut.mmproj");
+  const Document doc = Document::from_project(test_demo::tail_cut_project(), test::asset(""), "tail-cut.mmproj");
   const GlobalStage global = compute_global(doc);
   EXPECT_TRUE(has_pair(doc, global.common, "tail", "tail-1"));
   for (const auto& n : global.common.nodes) {
@@ -71,7 +57,7 @@ TEST(DegradedMorph, TheCutTailPairsNoTeatWithTheTailTipAndMorphs) {
 // 4.2.6 as built): the error says so together with the refusal that led there and the fix.
 TEST(DegradedMorph, ARefusedPairIsNulledAndNamedInTheError) {
   MM_REQUIRE_DEMO_MESHES();
-  Project p = tail_cut_project();
+  Project p = test_demo::tail_cut_project();
   p.constraints.push_back({{"teat-back-right"}, {"tail-2"}});
   const Document doc = Document::from_project(std::move(p), test::asset(""), "tail-forced.mmproj");
   try {
