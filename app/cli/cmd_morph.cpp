@@ -28,7 +28,7 @@ namespace {
 
 struct Options {
   // method, binding, blend: "" keeps the project's interpolation settings.
-  std::string project, out, method, binding, blend, mode = "overlay", format = "obj", size = "960x720";
+  std::string project, out, method, binding, blend, mode = "overlay", maps, format = "obj", size = "960x720";
   int frames = 30;
   double duration = 2;  // seconds (glb)
 };
@@ -70,9 +70,13 @@ void run(const Options& o) {
   // Options are checked before the project is read (the project's own settings after).
   if (o.mode != "overlay" && o.mode != "resample")
     throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
+  if (!o.maps.empty() && o.maps != "low-distortion" && o.maps != "harmonic")
+    throw mm::Error(mm::cat("unknown --maps `", o.maps, "`; use harmonic (the default) or low-distortion"));
   (void)mm::settings_with_overrides({}, o.method, o.binding, o.blend);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto doc = mm::Document::open(o.project);
+  auto doc = mm::Document::open(o.project);
+  // A one-off override for this run; the project file is not written.
+  if (!o.maps.empty()) doc.mutable_project().maps = o.maps;
   const auto settings = mm::settings_with_overrides(mm::interpolation_settings(doc.project(), o.project), o.method,
                                                     o.binding, o.blend);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -174,6 +178,10 @@ void add_morph_command(CLI::App& app) {
                   "overlay: the exact common refinement of both meshes; resample: the source's connectivity mapped onto the\n"
                   "target, smaller and faster, frame 1 approximating the target (report.json gives the error)")
       ->capture_default_str();
+  cmd->add_option("--maps", o->maps,
+                  "harmonic: the convex-combination maps of thesis 4.2.5; low-distortion: each component pair's target\n"
+                  "maps also optimised for the distortion of the map between the two surfaces (lower distortion, more\n"
+                  "slivers in the exact overlay). Default: the project's \"maps\" (harmonic unless it says otherwise)");
   cmd->add_option("--format", o->format,
                   "obj: DIR/frame_0000.obj ...; glb: DIR/morph.glb, a glTF 2.0 binary with the frames as morph targets and a\n"
                   "weights animation (Blender, three.js); png: DIR/frame_0000.png ... rendered without a GPU")

@@ -12,9 +12,9 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
                                const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress,
-                               MetaMeshMode mode) {
+                               MetaMeshMode mode, bool low_distortion) {
   MetaMeshResult out;
-  MetaMeshBuilder builder(source, target, mode);
+  MetaMeshBuilder builder(source, target, mode, low_distortion);
   const int total = static_cast<int>(pairs.size() + nulls.size());
   int done = 0;
   for (const auto& job : pairs) {

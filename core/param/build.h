@@ -54,6 +54,6 @@ class PairBuildError : public Error {
 // mm::Error naming the component pair that failed and why (PairBuildError when its layouts failed).
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
                                const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress = {},
-                               MetaMeshMode mode = MetaMeshMode::kOverlay);
+                               MetaMeshMode mode = MetaMeshMode::kOverlay, bool low_distortion = false);
 
 }  // namespace mm

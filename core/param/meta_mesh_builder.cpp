@@ -174,7 +174,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
   for (size_t p = 0; p < l.source.patches.size(); ++p) {
     const auto boundary = patch_boundary(l.source.patches[p], merged);
     const auto smap = map_patch(l.source, static_cast<int>(p), boundary, merged, 0);
-    const auto tmap = map_patch(l.target, static_cast<int>(p), boundary, merged, 1);
+    const auto tmap = map_patch(l.target, static_cast<int>(p), boundary, merged, 1, &smap, low_distortion_);
     ++stats_.patches;
     stats_.uniform_fallbacks += !smap.mean_value + !tmap.mean_value;
     stats_.flipped_triangles += smap.flipped + tmap.flipped;

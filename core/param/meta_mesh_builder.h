@@ -36,8 +36,10 @@ enum class MetaMeshMode { kOverlay, kResample };
 
 class MetaMeshBuilder {
  public:
-  MetaMeshBuilder(const TriMesh& source, const TriMesh& target, MetaMeshMode mode = MetaMeshMode::kOverlay)
-      : source_(source), target_(target), mode_(mode) {}
+  // `low_distortion`: each target patch map is optimised against its source map (map_patch).
+  MetaMeshBuilder(const TriMesh& source, const TriMesh& target, MetaMeshMode mode = MetaMeshMode::kOverlay,
+                  bool low_distortion = false)
+      : source_(source), target_(target), mode_(mode), low_distortion_(low_distortion) {}
 
   // Maps and overlays every patch pair of a component pair; `node` is its G_st node index. Throws
   // mm::Error naming the pair if a map folds over.
@@ -62,6 +64,7 @@ class MetaMeshBuilder {
   const TriMesh& source_;
   const TriMesh& target_;
   MetaMeshMode mode_;
+  bool low_distortion_;
   std::map<Key, int> index_;
   std::vector<Eigen::Vector3d> source_position_, target_position_;
   std::vector<MetaVertexOrigin> origin_;

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/base/error.h"
+#include "core/param/distortion.h"
 
 namespace mm {
 
@@ -66,6 +67,11 @@ PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& 
 namespace {
 
 // tan(theta / 2) of the angle between a and b.
+// Maps whose smallest triangle holds less than this share of the disk are spread before snapping
+// (the grid cell is 2^-80 of the square; a share of 1e-14 leaves ten orders of magnitude).
+constexpr double kCrowdedShare = 1e-14;
+const double kGrid = std::ldexp(1.0, exact::kGridBits);
+
 double half_tan(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double denom = a.norm() * b.norm() + a.dot(b);
   return denom > 0 ? a.cross(b).norm() / denom : std::numeric_limits<double>::infinity();
@@ -74,7 +80,7 @@ double half_tan(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }  // namespace
 
 PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, const std::vector<MergedSide>& merged,
-                   int which) {
+                   int which, const PatchMap* reference, bool low_distortion) {
   const auto& m = L.region.mesh();
   PatchMap out;
   std::unordered_map<int, int> map_of;  // region vertex -> map vertex
@@ -131,6 +137,8 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
 
   // Solve for the interior positions, with mean-value weights first, uniform if those fail.
   Eigen::MatrixXd uv(n, 2);
+  // Per map vertex, a factor on the weights towards it (stretch reweighting below; 1 at first).
+  std::vector<double> factor(n_boundary + n, 1.0);
   auto solve = [&](bool mean_value) -> bool {
     std::vector<Eigen::Triplet<double>> triplets;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
@@ -148,8 +156,9 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
           w = (half_tan(xj, next) + half_tan(prev, xj)) / xj.norm();
           if (!std::isfinite(w) || w <= 0) return false;
         }
-        sum += w;
         const int mj = map_of.at(j.idx());
+        w *= factor[mj];
+        sum += w;
         if (mj < n_boundary) {
           rhs(i, 0) += w * std::cos(boundary.points[mj].angle);
           rhs(i, 1) += w * std::sin(boundary.points[mj].angle);
@@ -242,12 +251,92 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
     }
   };
 
+  // Issue 15: the convex-combination map, made usable and close to the other side's (distortion.h).
+  auto optimise = [&](bool mean_value) {
+    if (n == 0) return;
+    std::vector<std::array<int, 3>> triangles;
+    triangles.reserve(faces.size());
+    for (auto f : faces) {
+      std::array<int, 3> t;
+      int k = 0;
+      for (auto v : m.fv_range(f)) t[k++] = map_of.at(v.idx());
+      triangles.push_back(t);
+    }
+    std::vector<Eigen::Vector3d> surface(out.position.begin(), out.position.begin() + n_boundary);
+    for (int i = 0; i < n; ++i) surface.push_back(to_eigen(m.point(m.vertex_handle(interior[i]))));
+    Eigen::MatrixX2d all(n_boundary + n, 2);
+    for (int i = 0; i < n_boundary; ++i) all.row(i) << std::cos(boundary.points[i].angle), std::sin(boundary.points[i].angle);
+    auto gather = [&]() {
+      for (int i = 0; i < n; ++i) all.row(n_boundary + i) = uv.row(i);
+    };
+    gather();
+    // A protrusion inside the patch (a leg, a tail without a feature vertex) is crowded
+    // exponentially: on SHREC'07 fourleg 383 the smallest triangles of the mean-value map hold
+    // 1e-30 of the disk, far below the exact grid, and snapping folds them. Such a map is first
+    // spread by the stretch-minimising reweighting of Yoshizawa, Belyaev and Seidel 2004: the
+    // weights towards each vertex divided by its stretch, so that crowded regions push their
+    // neighbours away. Every round is again a convex-combination map (bijective).
+    auto smallest_share = [&]() {
+      double lo = std::numeric_limits<double>::infinity(), total = 0;
+      for (const auto& t : triangles) {
+        const Eigen::Vector2d a = all.row(t[0]), b = all.row(t[1]), c = all.row(t[2]);
+        const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+        lo = std::min(lo, area);
+        total += area;
+      }
+      return total > 0 ? lo / total : 0.0;
+    };
+    // Rounds are kept while they lower (triangles not counter-clockwise, energy).
+    auto badness = [&]() {
+      int folded = 0;
+      for (const auto& t : triangles) {
+        const Eigen::Vector2d a = all.row(t[0]), b = all.row(t[1]), c = all.row(t[2]);
+        folded += !((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x() > 0);
+      }
+      return std::make_pair(folded, folded ? 0.0 : symmetric_dirichlet(triangles, surface, all));
+    };
+    auto current = badness();
+    for (int round = 0; round < 12 && smallest_share() < kCrowdedShare; ++round) {
+      const auto stretch = vertex_stretch(triangles, surface, all);
+      const auto kept_factor = factor;
+      const Eigen::MatrixXd kept = uv;
+      for (size_t v = 0; v < factor.size(); ++v) factor[v] /= stretch[v];
+      bool better = solve(mean_value);
+      if (better) {
+        gather();
+        const auto next = badness();
+        better = next < current;
+        if (better) current = next;
+      }
+      if (!better) {
+        factor = kept_factor;
+        uv = kept;
+        gather();
+        break;
+      }
+    }
+    // Then, on the second map of the pair, the distortion of the composed map (SLIM with the first
+    // map as reference), which is what the morph and the overlay see.
+    if (low_distortion && reference) {
+      Eigen::MatrixX2d ref_uv(reference->map.points.size(), 2);
+      for (size_t i = 0; i < reference->map.points.size(); ++i)
+        ref_uv.row(i) << static_cast<double>(reference->map.points[i].x) / kGrid,
+            static_cast<double>(reference->map.points[i].y) / kGrid;
+      const ReferenceMap ref(reference->map.triangles, reference->position, ref_uv);
+      const auto r = minimise_distortion(triangles, surface, n_boundary, all, {}, &ref);
+      out.distortion_before = r.initial_energy;
+      out.distortion_after = r.final_energy;
+      uv = all.bottomRows(n);
+    }
+  };
+
   bool mean_value = n > 0 && solve(true);
   out.mean_value = mean_value;
   if (!mean_value && n > 0) {
     const bool ok = solve(false);
     MM_ASSERT(ok, "uniform Tutte system could not be solved");
   }
+  optimise(mean_value);
   out.map.points.resize(n_boundary);
   for (int i = 0; i < n; ++i) {
     out.map.points.push_back(exact::snap(std::clamp(uv(i, 0), -1.0, 1.0), std::clamp(uv(i, 1), -1.0, 1.0)));
@@ -266,8 +355,10 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
   if (out.flipped > 0 && mean_value && n > 0) {
     // Mean-value maps are bijective in exact arithmetic; rounding can still fold a sliver. Fall back
     // to uniform weights, which distribute the interior more evenly.
+    std::fill(factor.begin(), factor.end(), 1.0);
     if (solve(false)) {
       out.mean_value = false;
+      optimise(false);
       for (int i = 0; i < n; ++i)
         out.map.points[n_boundary + i] = exact::snap(std::clamp(uv(i, 0), -1.0, 1.0), std::clamp(uv(i, 1), -1.0, 1.0));
       out.flipped = count_flips();

@@ -39,6 +39,10 @@ struct PatchMap {
   std::vector<int> boundary_point;
   int flipped = 0;        // triangles not counter-clockwise after the solve (0 when the map is valid)
   bool mean_value = true;  // false when the uniform fallback was used
+  // Symmetric Dirichlet energy per unit area of the composed map (distortion.h) before and after
+  // the low-distortion step; both 0 when it did not run (first map of a pair, no interior vertex,
+  // or switched off).
+  double distortion_before = 0, distortion_after = 0;
 };
 
 // The boundary points of a patch in walk order: per dart its start corner, then the merged
@@ -55,7 +59,10 @@ struct PatchBoundary {
 PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& merged);
 
 // Maps patch `p` of `layout` (which = 0: source, 1: target of the merged sides).
+// A map crowded beyond the exact grid is first spread (stretch reweighting). With a `reference`
+// (the pair's first map of the same patch) and `low_distortion`, the map is then optimised so that
+// the composed map between the two surfaces has low distortion (distortion.h; issue 15).
 PatchMap map_patch(const SideLayout& layout, int p, const PatchBoundary& boundary, const std::vector<MergedSide>& merged,
-                   int which);
+                   int which, const PatchMap* reference = nullptr, bool low_distortion = false);
 
 }  // namespace mm

@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/local/layout_input.h"
+#include "core/param/distortion.h"
 
 namespace mm {
 
@@ -134,7 +135,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
                                      [&](int done, int total) {
                                        if (progress) progress("meta-mesh", done, total);
                                      },
-                                     mode);
+                                     mode, doc.project().maps != "harmonic");
     } catch (const PairBuildError& e) {
       // The layouts of one pair failed: null it like a refused pair, unless it was the last pair
       // (nothing would be left to morph, and the error says more than a warning could).
@@ -177,7 +178,17 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
   nlohmann::ordered_json j;
   j["meta_mesh"] = {{"vertices", check.vertices}, {"triangles", check.triangles}, {"closed", check.closed},
                     {"manifold", check.manifold}, {"genus", check.genus}};
-  j["param"] = {{"flipped_triangles", stage.result.stats.flipped_triangles},
+  std::vector<char> judged;
+  for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
+  const auto distortion = map_distortion(stage.result.meta, judged);
+  j["param"] = {{"maps", doc.project().maps},
+                {"distortion", distortion.mean},
+                {"distortion_p95", distortion.p95},
+                {"distortion_max", distortion.max},
+                {"distortion_faces", distortion.faces},
+                {"near_degenerate_faces", distortion.near_degenerate},
+                {"near_degenerate_share", kNearDegenerateShare},
+                {"flipped_triangles", stage.result.stats.flipped_triangles},
                 {"degenerate_triangles", check.degenerate_source},
                 {"degenerate_at_target", check.degenerate_target},
                 {"patches", stage.result.stats.patches},

@@ -212,6 +212,7 @@ nlohmann::json project_to_json(const Project& p) {
                        {"source_via", l.source_via}, {"target_via", l.target_via}});
     j["layout_links"] = links;
   }
+  if (p.maps != Project{}.maps) j["maps"] = p.maps;
   if (!p.skeleton.is_null()) j["skeleton"] = p.skeleton;
   if (!p.keyframes.is_null()) j["keyframes"] = p.keyframes;
   if (!p.interpolation.is_null()) j["interpolation"] = p.interpolation;
@@ -221,8 +222,8 @@ nlohmann::json project_to_json(const Project& p) {
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
   JsonReader r(j, file_name);
   r.expect_object();
-  r.keys({"format", "version", "source", "target", "constraints", "features", "layout_links", "skeleton", "keyframes",
-          "interpolation"});
+  r.keys({"format", "version", "source", "target", "constraints", "features", "layout_links", "maps", "skeleton",
+          "keyframes", "interpolation"});
   if (r.at("format").string() != "metamorph-project")
     r.at("format").fail("this is not a Metamorph project (expected \"metamorph-project\")");
   const int version = r.at("version").integer();
@@ -272,6 +273,11 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
           if (v < 0) l.at(via == &link.source_via ? "source_via" : "target_via").fail("vertex indices are 0-based and not negative");
       p.layout_links.push_back(std::move(link));
     }
+  }
+  if (auto m = r.optional("maps")) {
+    p.maps = m->string();
+    if (p.maps != "low-distortion" && p.maps != "harmonic")
+      m->fail(cat("unknown patch maps \"", p.maps, "\"; use \"harmonic\" (the default) or \"low-distortion\""));
   }
   if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);
   if (auto k = r.optional("keyframes")) p.keyframes = verbatim(*k);

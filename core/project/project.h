@@ -128,6 +128,11 @@ struct Project {
   std::vector<Constraint> constraints;
   std::vector<FeaturePairSpec> features;
   std::vector<LayoutLinkSpec> layout_links;
+  // Patch maps (issue 15): "harmonic" (default) keeps the convex-combination maps of 4.2.5 (spread
+  // where they crowd beyond the exact grid); "low-distortion" also optimises each pair's target maps
+  // for the distortion of the map between the two surfaces. Not the default yet: on the demos its
+  // overlay has more slivers and the mid-frames more folds (docs/performance.md).
+  std::string maps = "harmonic";
   // Sections filled by later stages (skeletons, keyframes, interpolation settings); kept verbatim so
   // that a project round-trips even when this build does not interpret them yet.
   nlohmann::json skeleton, keyframes, interpolation;
