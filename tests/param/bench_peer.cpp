@@ -1,0 +1,53 @@
+// The peer benchmark (issue 15): every pair of ../shared/peer/PAIRS.tsv (read from there, skipped
+// when absent; the meshes are never copied into the repository) morphed as a project with one
+// component per mesh and one feature-vertex pair per landmark pair. Per pair and patch-map setting
+// it prints: success, the peer's distortion figure (mean, 95th percentile, maximum; core/param/
+// distortion.h, the same figure as peer_metric.py), flipped map triangles, near-degenerate faces,
+// the meta-mesh size and the seconds from loading to the meta-mesh. Figures: docs/performance.md.
+//
+//   build/tests/param/bench_peer [harmonic|low-distortion ...]
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/base/error.h"
+#include "core/param/distortion.h"
+#include "core/project/document.h"
+#include "core/project/morph.h"
+#include "peer_pairs.h"
+
+int main(int argc, char** argv) {
+  std::vector<std::string> settings;
+  for (int i = 1; i < argc; ++i) settings.emplace_back(argv[i]);
+  if (settings.empty()) settings = {"harmonic", "low-distortion"};
+  const auto pairs = mm::test_peer::peer_pairs();
+  if (pairs.empty()) {
+    std::printf("skipped: %s/PAIRS.tsv does not exist\n", mm::test_peer::peer_folder().string().c_str());
+    return 0;
+  }
+  std::printf("%-22s %-15s %-4s %9s %9s %10s %6s %6s %9s %7s\n", "pair", "maps", "ok", "distort", "p95", "max",
+              "flips", "degen", "vertices", "seconds");
+  for (const auto& setting : settings) {
+    for (const auto& pair : pairs) {
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        mm::Project project = pair.project;
+        project.maps = setting;
+        const auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
+        const auto stage = mm::compute_morph(doc);
+        std::vector<char> judged;
+        for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
+        const auto d = mm::map_distortion(stage.result.meta, judged);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("%-22s %-15s %-4s %9.3f %9.2f %10.1f %6d %6d %9zu %7.1f\n", pair.name.c_str(), setting.c_str(),
+                    "yes", d.mean, d.p95, d.max, stage.result.stats.flipped_triangles, d.near_degenerate,
+                    stage.result.meta.n_vertices(), s);
+      } catch (const mm::Error& e) {
+        std::printf("%-22s %-15s %-4s %s\n", pair.name.c_str(), setting.c_str(), "no", e.what());
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
