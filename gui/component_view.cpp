@@ -177,7 +177,7 @@ void find_crossings(PatchMapView& m) {
 
 // Patch p of `l` mapped onto the unit disk by both sides, as the meta-mesh stage maps it (4.2.5): the
 // sides' parameters merged, the boundary points at their angles, each side's interior solved.
-PatchMapView compute_patch_map(const CompatibleLayouts& l, int p) {
+PatchMapView compute_patch_map(const CompatibleLayouts& l, int p, bool low_distortion) {
   PatchMapView out;
   out.patch = p;
   std::vector<MergedSide> merged;
@@ -186,8 +186,11 @@ PatchMapView compute_patch_map(const CompatibleLayouts& l, int p) {
                                       arc_parameters(l.target.region.mesh(), l.target.sides[i].path)));
   const PatchBoundary boundary = patch_boundary(l.source.patches[p], merged);
   const double scale = std::ldexp(1.0, exact::kGridBits);
+  PatchMap source_map;
   for (int which = 0; which < 2; ++which) {
-    const PatchMap m = map_patch(which == 0 ? l.source : l.target, p, boundary, merged, which);
+    const PatchMap m = map_patch(which == 0 ? l.source : l.target, p, boundary, merged, which,
+                                 which == 1 ? &source_map : nullptr, low_distortion);
+    if (which == 0) source_map = m;
     for (const auto& q : m.map.points) out.points[which].emplace_back(double(q.x) / scale, double(q.y) / scale);
     out.triangles[which] = m.map.triangles;
     // Reversed orientation in the domain, counted here from the exact coordinates (the map counts
@@ -921,10 +924,12 @@ void ComponentView::request_patch_map(FrameContext& ctx) {
   map_requested_ = key;
   std::shared_ptr<const Stage> stage = stage_;
   const int pair = selected_, patch = map_patch_;
+  const bool low_distortion = doc_->project().maps == "low-distortion";  // as compute_morph maps
   ctx.worker->submit(
       "component-patch-map", "Mapping a patch onto the unit disk",
-      [this, stage, pair, patch, key, generation = generation_](Worker::Progress&) -> Worker::Finish {
-        auto view = std::make_shared<PatchMapView>(compute_patch_map(*stage->pairs[pair].layouts, patch));
+      [this, stage, pair, patch, key, low_distortion, generation = generation_](Worker::Progress&) -> Worker::Finish {
+        auto view =
+            std::make_shared<PatchMapView>(compute_patch_map(*stage->pairs[pair].layouts, patch, low_distortion));
         view->pair = stage->local.pairs[pair].name;
         return [this, view, key, generation] {
           if (generation != generation_) return;
