@@ -156,12 +156,15 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
     break;
   }
   stage.group_names = group_names(stage.node_names);
-  // A correspondence that is a guess (issue 18, item 5): nothing paired by the user, or one
-  // component pair with fewer than three feature pairs.
+  // A correspondence that is a guess (issue 18, item 5): components that the user could have paired
+  // and did not, or one component pair with fewer than three feature pairs. Two one-component
+  // meshes with landmarks (the peer benchmark's pairs) are not a guess: there is nothing to pair.
   int non_null = 0;
   for (const auto& node : stage.global.common.nodes) non_null += !node.null();
   const int user_features = stage.local.count(local::Origin::kUser);
-  if (doc.project().constraints.empty() || (non_null == 1 && user_features < 3))
+  const bool several = doc.model(Side::kSource).decomposition.components().size() > 1 ||
+                       doc.model(Side::kTarget).decomposition.components().size() > 1;
+  if ((doc.project().constraints.empty() && several) || (non_null == 1 && user_features < 3))
     stage.warnings.push_back(cat(
         "this correspondence is a guess: ",
         doc.project().constraints.empty() ? "no components are paired by you" : "one component pair",

@@ -128,6 +128,30 @@ TEST(DegradedMorph, TwoPlainMeshesWarnThatTheCorrespondenceIsAGuess) {
   EXPECT_THAT(r.err, HasSubstr("warning: this correspondence is a guess"));
 }
 
+// Two one-component meshes with three landmark pairs (like the peer benchmark's pairs): there are no
+// components to pair, so the correspondence is the user's, not a guess.
+TEST(DegradedMorph, OneComponentMeshesWithThreeLandmarksAreNotAGuess) {
+  const auto dir = test::scratch_dir("degraded-landmarks");
+  std::ofstream(dir / "a.obj") << sphere_obj(12, 20);
+  std::ofstream(dir / "b.obj") << sphere_obj(14, 18, 2.0);
+  Project p;
+  p.source.mesh = "a.obj";
+  p.target.mesh = "b.obj";
+  for (const auto& [s, t] : std::vector<std::pair<int, int>>{{0, 0}, {100, 120}, {200, 200}}) {
+    FeaturePairSpec f;
+    f.source.vertices = {s};
+    f.target.vertices = {t};
+    p.features.push_back(f);
+  }
+  const auto stage = compute_morph(Document::from_project(p, dir, "landmarks"));
+  for (const auto& w : stage.warnings) EXPECT_EQ(w.find("is a guess"), std::string::npos) << w;
+  // Two of them are not enough.
+  p.features.pop_back();
+  const auto two = compute_morph(Document::from_project(p, dir, "landmarks"));
+  ASSERT_FALSE(two.warnings.empty());
+  EXPECT_THAT(two.warnings.front(), HasSubstr("this correspondence is a guess: no components are paired by you and 2 feature pairs"));
+}
+
 TEST(DegradedMorph, TheDemosMorphWithoutWarningsOfTheCorrespondence) {
   const auto stage = compute_morph(Document::open(test::asset("T-U.mmproj")));
   EXPECT_TRUE(stage.warnings.empty()) << stage.warnings.front();
