@@ -386,7 +386,7 @@ void FrameView::request_evaluator(FrameContext& ctx, int k) {
         }
         const MetaMesh& m = meta->stage.result.meta;
         MetaSkeleton skeleton = meta_skeleton(*meta->doc, meta->stage.global, spec.skeleton);
-        place_null_bones(skeleton, m, *meta->doc, meta->stage.global);
+        fit_skeleton_to_meta_mesh(skeleton, m, *meta->doc, meta->stage.global);
         const SkeletonMorph morph(std::move(skeleton), spec.keyframes,
                                   {spec.settings.translation, spec.settings.rotation});
         auto data = std::make_shared<EvalData>();

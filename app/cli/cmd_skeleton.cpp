@@ -45,8 +45,7 @@ void run(const Options& o) {
   const auto spec = mm::interpolation_spec(doc);
   const mm::SkeletonMorph morph(mm::meta_skeleton(doc, global, spec.skeleton), spec.keyframes,
                                 {spec.settings.translation, spec.settings.rotation});
-  std::vector<std::string> warnings = morph.skeleton().warnings;
-  for (const auto& w : morph.warnings()) warnings.push_back(w);
+  std::vector<std::string> warnings = morph.warnings();  // the meta-skeleton's, then the morph's
 
   const std::filesystem::path out(o.out);
   std::error_code ec;

@@ -19,7 +19,7 @@ MorphFrames MorphFrames::of(const Document& doc, const GlobalStage& global, cons
                             const InterpolationSettings& settings) {
   const auto spec = interpolation_spec(doc);
   MetaSkeleton skeleton = meta_skeleton(doc, global, spec.skeleton);
-  place_null_bones(skeleton, meta, doc, global);
+  fit_skeleton_to_meta_mesh(skeleton, meta, doc, global);
   const SkeletonMorph morph(std::move(skeleton), spec.keyframes, {settings.translation, settings.rotation});
   return MorphFrames(meta, morph, settings, spec.keyframes);
 }

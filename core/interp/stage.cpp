@@ -1,6 +1,8 @@
 #include "core/interp/stage.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 
 #include "core/base/error.h"
 
@@ -44,6 +46,100 @@ void place_null_bones(MetaSkeleton& skeleton, const MetaMesh& meta, const Docume
       for (auto& p : mb.bones[s].points) p = sum / static_cast<double>(count);
     }
   }
+}
+
+void orient_bones_by_map(MetaSkeleton& skeleton, const MetaMesh& meta) {
+  // Per node: weighted sums over the meta-vertices of its faces (each face gives a third of its
+  // source area to each corner).
+  const size_t n = skeleton.bones.size();
+  std::vector<std::vector<std::pair<int, double>>> members(n);
+  {
+    int max_node = -1;
+    for (const auto& mb : skeleton.bones) max_node = std::max(max_node, mb.node);
+    std::vector<int> bone_of(static_cast<size_t>(max_node + 1), -1);
+    for (size_t b = 0; b < n; ++b)
+      if (skeleton.bones[b].node >= 0) bone_of[skeleton.bones[b].node] = static_cast<int>(b);
+    std::vector<double> w(meta.n_vertices(), 0.0);
+    std::vector<int> owner(meta.n_vertices(), -1);
+    for (auto f : meta.mesh.faces()) {
+      const int node = meta.face_component[f.idx()];
+      if (node < 0 || node > max_node || bone_of[node] < 0) continue;
+      std::array<int, 3> t;
+      int k = 0;
+      for (auto v : meta.mesh.fv_range(f)) t[k++] = v.idx();
+      const double area = 0.5 * (meta.source_position[t[1]] - meta.source_position[t[0]])
+                                     .cross(meta.source_position[t[2]] - meta.source_position[t[0]])
+                                     .norm();
+      for (const int v : t) {
+        if (owner[v] != bone_of[node]) {
+          if (owner[v] >= 0) continue;  // a vertex on a component boundary counts for its first component
+          owner[v] = bone_of[node];
+        }
+        w[v] += area / 3;
+      }
+    }
+    for (size_t v = 0; v < w.size(); ++v)
+      if (owner[v] >= 0 && w[v] > 0) members[owner[v]].emplace_back(static_cast<int>(v), w[v]);
+  }
+  for (size_t b = 0; b < n; ++b) {
+    auto& mb = skeleton.bones[b];
+    if (mb.null[0] || mb.null[1] || members[b].size() < 3) continue;
+    const auto& p0 = mb.bones[0].points;
+    const auto& p1 = mb.bones[1].points;
+    if (p0.size() < 2 || p1.size() != p0.size()) continue;
+    const Eigen::Vector3d d0 = p0.back() - p0.front(), d1 = p1.back() - p1.front();
+    if (!(d0.norm() > 0) || !(d1.norm() > 0)) continue;
+    // The best similarity of the pair's meta-vertices (Kabsch, weighted).
+    double total = 0;
+    Eigen::Vector3d cs = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
+    for (const auto& [v, w] : members[b]) {
+      cs += w * meta.source_position[v];
+      ct += w * meta.target_position[v];
+      total += w;
+    }
+    if (!(total > 0)) continue;
+    cs /= total;
+    ct /= total;
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    double vs = 0, vt = 0;
+    for (const auto& [v, w] : members[b]) {
+      const Eigen::Vector3d a = meta.source_position[v] - cs, z = meta.target_position[v] - ct;
+      h += w * a * z.transpose();
+      vs += w * a.squaredNorm();
+      vt += w * z.squaredNorm();
+    }
+    if (!(vs > 0) || !(vt > 0)) continue;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+    fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+    const Eigen::Matrix3d r = svd.matrixV() * fix * svd.matrixU().transpose();
+    const double scale = std::sqrt(vt / vs);
+    const double degrees =
+        std::acos(std::clamp((r * d0).normalized().dot(d1.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+    if (degrees <= kAgainstMapDegrees) continue;
+    const std::string name = describe(mb.ref);
+    if (mb.automatic[1]) {
+      for (size_t k = 0; k < p0.size(); ++k) mb.bones[1].points[k] = ct + scale * r * (p0[k] - cs);
+      skeleton.warnings.push_back(cat("the target's automatic bone of meta-bone ", name, " pointed ", std::lround(degrees),
+                                      " degrees away from where the correspondence carries the source bone; the morph "
+                                      "uses the carried bone (draw the target bone to choose another)"));
+    } else if (mb.automatic[0]) {
+      for (size_t k = 0; k < p1.size(); ++k) mb.bones[0].points[k] = cs + r.transpose() * (p1[k] - ct) / scale;
+      skeleton.warnings.push_back(cat("the source's automatic bone of meta-bone ", name, " pointed ", std::lround(degrees),
+                                      " degrees away from where the correspondence carries the target bone; the morph "
+                                      "uses the carried bone (draw the source bone to choose another)"));
+    } else {
+      skeleton.warnings.push_back(cat("the bones you drew for meta-bone ", name, " point ", std::lround(degrees),
+                                      " degrees apart once the correspondence carries one onto the other: the morph "
+                                      "turns that component over; draw one of them the other way round"));
+    }
+  }
+}
+
+void fit_skeleton_to_meta_mesh(MetaSkeleton& skeleton, const MetaMesh& meta, const Document& doc,
+                               const GlobalStage& global) {
+  place_null_bones(skeleton, meta, doc, global);
+  orient_bones_by_map(skeleton, meta);
 }
 
 SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global) {

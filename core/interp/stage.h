@@ -33,6 +33,20 @@ MetaSkeleton meta_skeleton(const Document& doc, const GlobalStage& global, const
 // merged into its neighbour's pair is carried by that pair's map, so its bone follows it there. The
 // frame view and `metamorph-cli morph` use it; the skeleton preview, before any meta-mesh, cannot.
 void place_null_bones(MetaSkeleton& skeleton, const MetaMesh& meta, const Document& doc, const GlobalStage& global);
+// Once a meta-mesh exists (issue 17, item 1): per meta-bone with both sides real, the best
+// similarity (Kabsch rotation, uniform scale, translation; source-area weights) of the component
+// pair's meta-vertices from source to target. An automatic bone that points more than
+// kAgainstMapDegrees away from where that similarity carries the other side's bone (an anchor
+// whose principal axis came out reversed: on SHREC'07 fourleg 381 -> 383 the body bone turned by
+// 180 degrees and the body flattened to 1 % of its volume at t = 0.5) is replaced by the carried
+// bone, so the morph turns the component the way the correspondence does. A bone the user drew
+// is left as it is. Each replacement and each disagreement left standing is added to
+// skeleton.warnings, which the skeleton morph reports.
+inline constexpr double kAgainstMapDegrees = 90;
+void orient_bones_by_map(MetaSkeleton& skeleton, const MetaMesh& meta);
+// place_null_bones, then orient_bones_by_map: what the frame view and `metamorph-cli morph` run.
+void fit_skeleton_to_meta_mesh(MetaSkeleton& skeleton, const MetaMesh& meta, const Document& doc,
+                               const GlobalStage& global);
 // The skeleton morph with the project's bones, keyframes and settings.
 SkeletonMorph skeleton_morph(const Document& doc, const GlobalStage& global);
 

@@ -188,7 +188,8 @@ SkeletonMorph SkeletonMorph::with_keyframes(const KeyframeSpec& keyframes) const
 
 SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframes, SkeletonMorphOptions options,
                              std::vector<double> end_rolls)
-    : skeleton_(std::move(skeleton)), keyframes_(keyframes), options_(options), end_rolls_(std::move(end_rolls)) {
+    : skeleton_(std::move(skeleton)), keyframes_(keyframes), options_(options), end_rolls_(std::move(end_rolls)),
+      warnings_(skeleton_.warnings) {
   const auto ends = parameterize(skeleton_, end_rolls_);
   const size_t n = skeleton_.bones.size();
   std::vector<std::vector<const BoneKeyframe*>> keys(n);

@@ -77,7 +77,7 @@ struct SkeletonMorphOptions {
 };
 
 // Precomputes the parameter tracks of a meta-skeleton (frames 0 and 1 and the keyframes); evaluates a
-// pose per frame. Keyframes naming a meta-bone that G_st no longer has, or giving a segment list of the
+// pose per frame. warnings() starts with the meta-skeleton's own (MetaSkeleton::warnings). Keyframes naming a meta-bone that G_st no longer has, or giving a segment list of the
 // wrong length, are ignored with a warning; a meta-bone whose first segment turns by more than
 // kLargeTurnDegrees between the ends is named in a warning (issue 17). At a keyframe's frame the
 // keyed parameters are reproduced exactly, and at frames 0 and 1 the source and target skeletons (up
