@@ -13,8 +13,6 @@
 
 namespace mm {
 
-namespace {
-
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                const Eigen::Vector3d& c) {
   const Eigen::Vector3d n = (b - a).cross(c - a);
@@ -31,6 +29,8 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   }
   return std::min({segment(a, b), segment(b, c), segment(c, a)});
 }
+
+namespace {
 
 // The Morton code of p in the box [lo, lo + (2^21 - 1) / scale]: 21 bits per axis, interleaved, so
 // that sorting by it puts nearby points next to each other.

@@ -9,6 +9,10 @@
 
 namespace mm {
 
+// The distance from p to the triangle (a, b, c) (to its nearest edge when it is degenerate).
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c);
+
 // Largest distance from `points` to the triangles of `mesh` (the same units as the positions): for
 // every point the smallest point-triangle distance (double precision) over all triangles, found
 // through a bounding-volume hierarchy of the triangles, so the cost grows as (points + triangles)

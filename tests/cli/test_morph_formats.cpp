@@ -75,3 +75,29 @@ TEST(CliMorphFormats, MapsOptionIsCheckedAndReported) {
   EXPECT_GE(report["param"]["distortion"].get<double>(), 1.0);
   EXPECT_EQ(report["param"]["flipped_triangles"], 0);
 }
+
+// `--mesh remeshed` (issue 16): report.json "remesh" gives the overlay's and the remesh's size and
+// shape and the two-sided distance; wrong values are refused before anything is written.
+TEST(CliMorphFormats, RemeshedMeshIsReportedAndBadSettingsAreRefused) {
+  const auto dir = test::scratch_dir("cli-morph-remesh");
+  const std::string project = test::quoted(test::asset("T-U.mmproj"));
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--mesh smooth", "unknown --mesh `smooth`"},
+           {"--mesh remeshed --tolerance 0", "--tolerance 0: give a fraction"},
+           {"--mesh remeshed --mode resample", "--mesh remeshed needs --mode overlay"}}) {
+    const auto r = test::run(test::cli() + " morph " + project + " " + args + " --out " + test::quoted(dir));
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << args;
+  }
+  const auto s = test::run(test::cli() + " morph " + project + " --mesh remeshed --frames 2 --out " + test::quoted(dir));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const auto report = nlohmann::json::parse(std::ifstream(dir / "report.json"));
+  const auto& remesh = report["remesh"];
+  EXPECT_EQ(remesh["mesh"], "remeshed");
+  EXPECT_EQ(remesh["budget"], 164);  // the larger input's vertex count (U)
+  EXPECT_LT(remesh["remeshed"]["vertices"].get<int>(), remesh["exact"]["vertices"].get<int>());
+  EXPECT_EQ(report["meta_mesh"]["vertices"], remesh["remeshed"]["vertices"]);
+  EXPECT_LE(remesh["source_distance"].get<double>(), 0.002);
+  EXPECT_LE(remesh["target_distance"].get<double>(), 0.002);
+}
