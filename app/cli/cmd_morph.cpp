@@ -22,17 +22,17 @@
 #include "core/interp/settings.h"
 #include "core/project/frame_image.h"
 #include "core/project/gltf_export.h"
-#include "core/param/remesh.h"
 #include "core/project/morph.h"
 
 namespace {
 
 struct Options {
   // method, binding, blend: "" keeps the project's interpolation settings.
-  std::string project, out, method, binding, blend, mode = "overlay", maps, mesh = "exact", format = "obj", size = "960x720";
+  std::string project, out, method, binding, blend, mode = "overlay", maps, mesh, format = "obj", size = "960x720";
   int frames = 30;
-  int vertices = 0;          // remesh budget; 0: the larger input's vertex count
-  double tolerance = 0.002;  // remesh tolerance, fraction of each end's bounding-box diagonal
+  // The remesh (issue 16): "" and negative keep the project's meta_mesh settings.
+  int vertices = -1;
+  double tolerance = -1;
   double duration = 2;  // seconds (glb)
 };
 
@@ -73,10 +73,10 @@ void run(const Options& o) {
   // Options are checked before the project is read (the project's own settings after).
   if (o.mode != "overlay" && o.mode != "resample")
     throw mm::Error(mm::cat("unknown --mode `", o.mode, "`; use overlay (exact) or resample (fast preview)"));
-  if (o.mesh != "exact" && o.mesh != "remeshed")
+  if (!o.mesh.empty() && o.mesh != "exact" && o.mesh != "remeshed")
     throw mm::Error(mm::cat("unknown --mesh `", o.mesh, "`; use exact (the overlay of both meshes) or remeshed"));
-  if (o.vertices < 0) throw mm::Error("--vertices must be positive (0: the larger input's vertex count)");
-  if (!(o.tolerance > 0) || o.tolerance >= 0.1)
+  if (o.vertices < -1) throw mm::Error("--vertices must be positive (0: the larger input's vertex count)");
+  if (o.tolerance != -1 && (!(o.tolerance > 0) || o.tolerance >= 0.1))
     throw mm::Error(mm::cat("--tolerance ", o.tolerance, ": give a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002"));
   if (o.mesh == "remeshed" && o.mode != "overlay") throw mm::Error("--mesh remeshed needs --mode overlay (it coarsens the exact overlay)");
   if (!o.maps.empty() && o.maps != "low-distortion" && o.maps != "harmonic")
@@ -86,39 +86,14 @@ void run(const Options& o) {
   auto doc = mm::Document::open(o.project);
   // A one-off override for this run; the project file is not written.
   if (!o.maps.empty()) doc.mutable_project().maps = o.maps;
+  if (!o.mesh.empty()) doc.mutable_project().meta_mesh.mesh = o.mesh;
+  if (o.vertices >= 0) doc.mutable_project().meta_mesh.vertices = o.vertices;
+  if (o.tolerance != -1) doc.mutable_project().meta_mesh.tolerance = o.tolerance;
   const auto settings = mm::settings_with_overrides(mm::interpolation_settings(doc.project(), o.project), o.method,
                                                     o.binding, o.blend);
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   auto stage = mm::compute_morph(doc, progress_bar, o.mode == "overlay" ? mm::MetaMeshMode::kOverlay : mm::MetaMeshMode::kResample);
   stage.timings.load = load_ms;
-  // The compatible remesh (issue 16): figures of the exact overlay first, then the remesh replaces it.
-  std::vector<char> null_node;
-  for (const auto& n : stage.global.common.nodes) null_node.push_back(n.null());
-  auto shape = [&](const mm::MetaMesh& m) {
-    nlohmann::ordered_json j;
-    j["vertices"] = m.n_vertices();
-    j["triangles"] = m.n_faces();
-    for (int end = 0; end < 2; ++end) {
-      const auto a = mm::angle_stats(m, end, null_node);
-      j[end == 0 ? "source" : "target"] = {{"under_20_degrees", a.under_20}, {"smallest_angle", a.smallest}};
-    }
-    return j;
-  };
-  nlohmann::ordered_json remesh_report = {{"mesh", o.mesh}, {"exact", shape(stage.result.meta)}};
-  if (o.mesh == "remeshed") {
-    const auto t = std::chrono::steady_clock::now();
-    const int budget = o.vertices > 0 ? o.vertices
-                                      : static_cast<int>(std::max(doc.model(mm::Side::kSource).decomposition.mesh().n_vertices(),
-                                                                  doc.model(mm::Side::kTarget).decomposition.mesh().n_vertices()));
-    auto r = mm::remesh_meta_mesh(stage.result.meta, null_node, {budget, o.tolerance});
-    stage.result.meta = std::move(r.meta);
-    remesh_report["budget"] = budget;
-    remesh_report["tolerance"] = o.tolerance;
-    remesh_report["collapses"] = r.collapses;
-    remesh_report["flips"] = r.flips;
-    remesh_report["remeshed"] = shape(stage.result.meta);
-    remesh_report["ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-  }
   const auto& meta = stage.result.meta;
   const auto check = mm::check_meta_mesh(meta, doc.model(mm::Side::kSource).decomposition.mesh(),
                                          doc.model(mm::Side::kTarget).decomposition.mesh());
@@ -181,11 +156,6 @@ void run(const Options& o) {
     report["method"] = method;
     report["interpolation"] = frames.report();
     report["mode"] = o.mode;
-    // Two-sided distance of the remesh at its ends: its vertices lie on the surfaces (fidelity's
-    // max distances), the inputs' vertices within coverage_error of it.
-    remesh_report["source_distance"] = std::max(check.source_max_distance, check.source_coverage_error);
-    remesh_report["target_distance"] = std::max(check.target_max_distance, check.target_coverage_error);
-    report["remesh"] = remesh_report;
     report["format"] = o.format;
     // Everything degraded, in one list (the correspondence's, then the frames'): never silent.
     for (const auto& w : frames.frame_warnings(stage.node_names)) report["warnings"].push_back(w);
@@ -226,12 +196,12 @@ void add_morph_command(CLI::App& app) {
                   "slivers in the exact overlay). Default: the project's \"maps\" (harmonic unless it says otherwise)");
   cmd->add_option("--mesh", o->mesh,
                   "exact: the overlay of both meshes (every edge crossing a vertex); remeshed: that overlay coarsened to about\n"
-                  "the inputs' resolution, one connectivity on both surfaces (issue 16; report.json \"remesh\")")
-      ->capture_default_str();
-  cmd->add_option("--vertices", o->vertices, "Vertex budget of --mesh remeshed (default: the larger input's vertex count)");
+                  "the inputs' resolution, one connectivity on both surfaces (issue 16; report.json \"remesh\").\n"
+                  "Default: the project's meta_mesh.mesh (exact unless it says otherwise)");
+  cmd->add_option("--vertices", o->vertices,
+                  "Vertex budget of the remesh; 0: the larger input's vertex count (default: the project's, else 0)");
   cmd->add_option("--tolerance", o->tolerance,
-                  "Distance bound of --mesh remeshed, a fraction of each end's bounding-box diagonal")
-      ->capture_default_str();
+                  "Distance bound of the remesh, a fraction of each end's bounding-box diagonal (default: the project's, else 0.002)");
   cmd->add_option("--format", o->format,
                   "obj: DIR/frame_0000.obj ...; glb: DIR/morph.glb, a glTF 2.0 binary with the frames as morph targets and a\n"
                   "weights animation (Blender, three.js); png: DIR/frame_0000.png ... rendered without a GPU")

@@ -16,12 +16,16 @@ namespace {
 constexpr double kMaxTurn = 0.7071067811865476;  // cos 45 degrees
 const double kAngleFloor = 1.0 * M_PI / 180.0;  // collapses may not make a fan's angles smaller than this
 
+// The smallest angle lies opposite the shortest edge.
 double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   auto angle = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& z) {
     const Eigen::Vector3d u = y - x, v = z - x;
     return std::atan2(u.cross(v).norm(), u.dot(v));
   };
-  return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+  const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+  if (bc <= ab && bc <= ca) return angle(a, b, c);
+  if (ca <= ab) return angle(b, c, a);
+  return angle(c, a, b);
 }
 
 Eigen::Vector3d normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
@@ -204,10 +208,10 @@ class Remesher {
       if (!try_collapse(h)) continue;
       ++out.collapses;
       --alive;
+      // The edges around v changed length; entries of other edges stay valid (a collapse there
+      // that was refused is tried again only when it becomes an edge around a later v).
       ++stamp[v.idx()];
-      for (auto w : m_.vv_range(v)) ++stamp[w.idx()];
       push_around(v);
-      for (auto w : m_.vv_range(v)) push_around(w);
     }
   }
 

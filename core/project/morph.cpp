@@ -8,6 +8,7 @@
 #include "core/base/error.h"
 #include "core/local/layout_input.h"
 #include "core/param/distortion.h"
+#include "core/param/remesh.h"
 
 namespace mm {
 
@@ -171,6 +172,39 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
         user_features < 3 ? cat(" and ", user_features, " feature pair", user_features == 1 ? "" : "s") : std::string(),
         "; cut both meshes into corresponding parts and pair them (object view), and pair at least three features at "
         "matching points such as the tips of limbs (component view)"));
+  // The compatible remesh (issue 16): the exact overlay's figures first, then the remesh replaces it.
+  const auto& spec = doc.project().meta_mesh;
+  std::vector<char> null_node;
+  for (const auto& n : stage.global.common.nodes) null_node.push_back(n.null());
+  auto shape = [&](const MetaMesh& m) {
+    nlohmann::ordered_json j;
+    j["vertices"] = m.n_vertices();
+    j["triangles"] = m.n_faces();
+    for (int end = 0; end < 2; ++end) {
+      const auto a = angle_stats(m, end, null_node);
+      j[end == 0 ? "source" : "target"] = {{"under_20_degrees", a.under_20}, {"smallest_angle", a.smallest}};
+    }
+    return j;
+  };
+  stage.remesh = {{"mesh", mode == MetaMeshMode::kOverlay ? spec.mesh : std::string("exact")},
+                  {"exact", shape(stage.result.meta)}};
+  if (spec.mesh == "remeshed" && mode == MetaMeshMode::kOverlay) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int budget =
+        spec.vertices > 0 ? spec.vertices
+                          : static_cast<int>(std::max(doc.model(Side::kSource).decomposition.mesh().n_vertices(),
+                                                      doc.model(Side::kTarget).decomposition.mesh().n_vertices()));
+    if (progress) progress("remesh", 0, 1);
+    auto r = remesh_meta_mesh(stage.result.meta, null_node, {budget, spec.tolerance});
+    stage.result.meta = std::move(r.meta);
+    if (progress) progress("remesh", 1, 1);
+    stage.remesh["budget"] = budget;
+    stage.remesh["tolerance"] = spec.tolerance;
+    stage.remesh["collapses"] = r.collapses;
+    stage.remesh["flips"] = r.flips;
+    stage.remesh["remeshed"] = shape(stage.result.meta);
+    stage.timings.remesh = ms_since(t0);
+  }
   stage.timings.patches = stage.result.patches_ms;
   stage.timings.param = stage.result.param_ms;
   stage.timings.merge = stage.result.merge_ms;
@@ -196,6 +230,11 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
                 {"degenerate_at_target", check.degenerate_target},
                 {"patches", stage.result.stats.patches},
                 {"uniform_fallbacks", stage.result.stats.uniform_fallbacks}};
+  j["remesh"] = stage.remesh;
+  // Two-sided distance of the mesh at its ends: its vertices lie on the surfaces (the fidelity
+  // max distances), the inputs' vertices within the coverage errors of it.
+  j["remesh"]["source_distance"] = std::max(check.source_max_distance, check.source_coverage_error);
+  j["remesh"]["target_distance"] = std::max(check.target_max_distance, check.target_coverage_error);
   j["fidelity"] = {{"source_max_distance", check.source_max_distance}, {"target_max_distance", check.target_max_distance},
                    {"source_coverage_error", check.source_coverage_error},
                    {"target_coverage_error", check.target_coverage_error},
@@ -220,7 +259,7 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
   j["warnings"] = stage.warnings;
   const auto& t = stage.timings;
   j["timings_ms"] = {{"load", t.load},       {"global", t.global}, {"local", t.local}, {"patches", t.patches},
-                     {"param", t.param},     {"merge", t.merge},   {"frames", t.frames}};
+                     {"param", t.param},     {"merge", t.merge},   {"remesh", t.remesh}, {"frames", t.frames}};
   return j;
 }
 

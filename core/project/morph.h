@@ -16,7 +16,7 @@
 namespace mm {
 
 struct MorphTimings {
-  double load = 0, global = 0, local = 0, patches = 0, param = 0, merge = 0, frames = 0;  // milliseconds
+  double load = 0, global = 0, local = 0, patches = 0, param = 0, merge = 0, remesh = 0, frames = 0;  // milliseconds
 };
 
 // A component pair that the morph treats as null components (ours, issue 21), and why.
@@ -38,6 +38,9 @@ struct MorphStage {
   // local stage refused, nulled for the morph (issue 21), and a correspondence that is a guess.
   std::vector<std::string> warnings;
   std::vector<RefusedPair> refused;  // in the order they were nulled; their warnings are in `warnings`
+  // report.json "remesh" (issue 16): the setting, the exact overlay's size and shape, and, when the
+  // project's meta_mesh is "remeshed", the remesh's (which then replaced result.meta).
+  nlohmann::ordered_json remesh;
 };
 
 // The local stage of `global` after nulling, one by one, every component pair with a boundary that

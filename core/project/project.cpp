@@ -213,6 +213,8 @@ nlohmann::json project_to_json(const Project& p) {
     j["layout_links"] = links;
   }
   if (p.maps != Project{}.maps) j["maps"] = p.maps;
+  if (p.meta_mesh != Project::MetaMeshSpec{})
+    j["meta_mesh"] = {{"mesh", p.meta_mesh.mesh}, {"vertices", p.meta_mesh.vertices}, {"tolerance", p.meta_mesh.tolerance}};
   if (!p.skeleton.is_null()) j["skeleton"] = p.skeleton;
   if (!p.keyframes.is_null()) j["keyframes"] = p.keyframes;
   if (!p.interpolation.is_null()) j["interpolation"] = p.interpolation;
@@ -222,7 +224,7 @@ nlohmann::json project_to_json(const Project& p) {
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
   JsonReader r(j, file_name);
   r.expect_object();
-  r.keys({"format", "version", "source", "target", "constraints", "features", "layout_links", "maps", "skeleton",
+  r.keys({"format", "version", "source", "target", "constraints", "features", "layout_links", "maps", "meta_mesh", "skeleton",
           "keyframes", "interpolation"});
   if (r.at("format").string() != "metamorph-project")
     r.at("format").fail("this is not a Metamorph project (expected \"metamorph-project\")");
@@ -278,6 +280,24 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
     p.maps = m->string();
     if (p.maps != "low-distortion" && p.maps != "harmonic")
       m->fail(cat("unknown patch maps \"", p.maps, "\"; use \"harmonic\" (the default) or \"low-distortion\""));
+  }
+  if (auto mm = r.optional("meta_mesh")) {
+    mm->expect_object();
+    mm->keys({"mesh", "vertices", "tolerance"});
+    if (auto k = mm->optional("mesh")) {
+      p.meta_mesh.mesh = k->string();
+      if (p.meta_mesh.mesh != "exact" && p.meta_mesh.mesh != "remeshed")
+        k->fail(cat("unknown mesh \"", p.meta_mesh.mesh, "\"; use \"exact\" (the default) or \"remeshed\""));
+    }
+    if (auto k = mm->optional("vertices")) {
+      p.meta_mesh.vertices = k->integer();
+      if (p.meta_mesh.vertices < 0) k->fail("the vertex budget is positive (0: the larger input's vertex count)");
+    }
+    if (auto k = mm->optional("tolerance")) {
+      p.meta_mesh.tolerance = k->number();
+      if (!(p.meta_mesh.tolerance > 0) || p.meta_mesh.tolerance >= 0.1)
+        k->fail("the tolerance is a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002");
+    }
   }
   if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);
   if (auto k = r.optional("keyframes")) p.keyframes = verbatim(*k);

@@ -133,6 +133,15 @@ struct Project {
   // for the distortion of the map between the two surfaces. Not the default yet: on the demos its
   // overlay has more slivers and the mid-frames more folds (docs/performance.md).
   std::string maps = "harmonic";
+  // The mesh the morph uses (issue 16): "exact", the overlay of 4.2.5 (default), or "remeshed", that
+  // overlay coarsened to `vertices` (0: the larger input's vertex count) within `tolerance` of each
+  // end's bounding-box diagonal (core/param/remesh.h).
+  struct MetaMeshSpec {
+    std::string mesh = "exact";
+    int vertices = 0;
+    double tolerance = 0.002;
+    bool operator==(const MetaMeshSpec&) const = default;
+  } meta_mesh;
   // Sections filled by later stages (skeletons, keyframes, interpolation settings); kept verbatim so
   // that a project round-trips even when this build does not interpret them yet.
   nlohmann::json skeleton, keyframes, interpolation;

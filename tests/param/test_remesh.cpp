@@ -111,3 +111,36 @@ TEST(Remesh, RefusesABudgetOrToleranceThatIsNotPositive) {
   EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {0, 0.002}), Error);
   EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {100, 0.0}), Error);
 }
+
+TEST(Remesh, TheProjectSettingRoundTripsAndBadValuesAreRefused) {
+  Project p;
+  p.source.mesh = "a.obj";
+  p.target.mesh = "b.obj";
+  EXPECT_FALSE(project_to_json(p).contains("meta_mesh"));  // the default is not written
+  p.meta_mesh = {"remeshed", 5000, 0.001};
+  EXPECT_EQ(project_from_json(project_to_json(p), "x.mmproj").meta_mesh, p.meta_mesh);
+  for (const auto& [key, value, message] : std::vector<std::tuple<std::string, nlohmann::json, std::string>>{
+           {"mesh", "smooth", "x.mmproj: meta_mesh.mesh: unknown mesh \"smooth\""},
+           {"vertices", -3, "x.mmproj: meta_mesh.vertices: the vertex budget is positive"},
+           {"tolerance", 0.5, "x.mmproj: meta_mesh.tolerance: the tolerance is a fraction"}}) {
+    auto j = project_to_json(p);
+    j["meta_mesh"][key] = value;
+    try {
+      project_from_json(j, "x.mmproj");
+      ADD_FAILURE() << key << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The project's setting reaches compute_morph (and so the frame view and every export).
+TEST(Remesh, ComputeMorphRemeshesWhenTheProjectSaysSo) {
+  auto project = read_project_file(test::asset("T-U.mmproj"));
+  project.meta_mesh.mesh = "remeshed";
+  const auto stage = compute_morph(Document::from_project(project, test::asset(""), "T-U"));
+  EXPECT_EQ(stage.remesh["mesh"], "remeshed");
+  EXPECT_EQ(stage.remesh["budget"], 164);
+  EXPECT_EQ(stage.remesh["remeshed"]["vertices"].get<size_t>(), stage.result.meta.n_vertices());
+  EXPECT_LT(stage.result.meta.n_vertices(), stage.remesh["exact"]["vertices"].get<size_t>());
+}
