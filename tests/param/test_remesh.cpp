@@ -88,7 +88,7 @@ TEST(Remesh, TUKeepsItsShapeAndFeaturesWithAFifthOfTheVertices) {
   const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002});
   EXPECT_GT(r.collapses, 0);
   check_remesh(doc, stage, r);
-  // 2026-12-19: 2908 -> 433 vertices; mid-frame folds of the default method 196 -> 14.
+  // 2026-12-19: 2908 -> 445 vertices; mid-frame folds of the default method 196 -> 14.
   EXPECT_LT(mid_frame_folds(doc, stage, r.meta), mid_frame_folds(doc, stage, stage.result.meta) / 4);
 }
 
@@ -101,7 +101,7 @@ TEST(Remesh, CowTriceratopsHasFewerSliversAndFolds) {
   check_remesh(doc, stage, r);
   for (int end = 0; end < 2; ++end)
     EXPECT_LT(angle_stats(r.meta, end, nulls).under_20, angle_stats(stage.result.meta, end, nulls).under_20 - 0.15) << end;
-  // 2026-12-19: 31787 -> 6952 vertices; folds at t = .25/.5/.75: 277 -> 98.
+  // 2026-12-19: 31787 -> 7230 vertices; folds at t = .25/.5/.75: 277 -> 114.
   EXPECT_LT(mid_frame_folds(doc, stage, r.meta), mid_frame_folds(doc, stage, stage.result.meta) / 2);
 }
 
