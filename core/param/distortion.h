@@ -1,18 +1,20 @@
-// Low-distortion patch maps (issue 15): the convex-combination map of 4.2.5 is bijective, but a long
-// protrusion inside one patch (a leg, an ear, a tail with no feature vertex on it) is squeezed
-// exponentially towards the boundary: on SHREC'07 fourleg 383 the smallest triangles of a
-// mean-value map have 1e-30 of the disk's area, below the resolution of the exact overlay's grid
-// (2^-40), so snapping folds them. This module moves the interior vertices of such a map to
-// minimise the symmetric Dirichlet energy of the map against the surface, which is infinite for a
-// degenerate triangle, so crowded triangles are spread out first, and keeps the map injective with
-// a flip-free line search. The boundary stays where it is, so both maps of a patch still share it.
-//
-// The optimiser is the scalable locally injective mapping of Rabinovich, Poranne, Panozzo and
-// Sorkine-Hornung 2017 (SLIM): per triangle the Jacobian's closest rotation and a weight matrix
-// from its singular values (the reweighting that makes the quadratic proxy's gradient equal the
-// energy's), one sparse positive-definite solve per iteration over the free vertices, and a line
-// search that never leaves the set of maps with every triangle counter-clockwise (Smith and Schaefer
-// 2015: the largest step before any triangle's signed area, a quadratic in the step, reaches zero).
+// Map distortion (issue 15). The convex-combination map of 4.2.5 is bijective, but a long protrusion
+// inside one patch (a leg, an ear, a tail with no feature vertex on it) is squeezed exponentially:
+// on SHREC'07 fourleg 383 the smallest triangles of a mean-value map hold 1e-30 of the disk, below
+// the exact overlay's grid (2^-40), so snapping folded them. map_patch spreads such a map by stretch
+// reweighting, with vertex_stretch below. This module also holds:
+//   - the symmetric Dirichlet energy |J|^2 + |J^-1|^2 of a planar map against its surface;
+//   - minimise_distortion, the optimiser of the low-distortion maps: the scalable locally injective
+//     mapping of Rabinovich, Poranne, Panozzo and Sorkine-Hornung 2017 (SLIM): per triangle the
+//     Jacobian's closest rotation and a weight matrix from its singular values (the reweighting
+//     that makes the quadratic proxy's gradient equal the energy's), one sparse positive-definite
+//     solve per iteration over the free vertices, and a line search that never leaves the maps with
+//     every triangle counter-clockwise (Smith and Schaefer 2015: the largest step before any
+//     triangle's signed area, a quadratic in the step, reaches zero). With a ReferenceMap it lowers
+//     the energy of the composed map between the two surfaces, which is what the morph uses;
+//     optimising each map against the disk alone made the composed map worse;
+//   - map_distortion, the peer benchmark's figure for a whole meta-mesh.
+// The boundary never moves, so both maps of a patch keep sharing it.
 #pragma once
 
 #include <Eigen/Core>

@@ -66,12 +66,12 @@ PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& 
 
 namespace {
 
-// tan(theta / 2) of the angle between a and b.
 // Maps whose smallest triangle holds less than this share of the disk are spread before snapping
-// (the grid cell is 2^-80 of the square; a share of 1e-14 leaves ten orders of magnitude).
+// (a cell of the exact grid holds about 1e-25 of it; 1e-14 leaves ten orders of magnitude).
 constexpr double kCrowdedShare = 1e-14;
 const double kGrid = std::ldexp(1.0, exact::kGridBits);
 
+// tan(theta / 2) of the angle between a and b.
 double half_tan(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double denom = a.norm() * b.norm() + a.dot(b);
   return denom > 0 ? a.cross(b).norm() / denom : std::numeric_limits<double>::infinity();
