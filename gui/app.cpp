@@ -320,7 +320,8 @@ void App::install(std::unique_ptr<Document> doc, std::string text) {
   shown_revision_ = doc_->revision();
   recovered_autosave_.clear();
   schedule_.emplace(autosave_policy(), doc_->revision(), clock());
-  view_ = ViewKind::kObject;
+  view_ = view_after_open_.value_or(ViewKind::kObject);
+  view_after_open_.reset();
   message(text);
   update_title();
 }

@@ -106,6 +106,9 @@ class App {
   FrameView& frame_view() { return *frame_view_; }
   ViewKind view() const { return view_; }
   void set_view(ViewKind v) { view_ = v; }
+  // The view to show once the project being opened is installed (opening shows the object view
+  // otherwise): the editor's --view.
+  void set_view_after_open(ViewKind v) { view_after_open_ = v; }
   const std::string& status() const { return status_; }
   bool status_is_error() const { return status_error_; }
   // Unsaved work: modified since the last save, or recovered from an autosave and not saved yet.
@@ -172,6 +175,7 @@ class App {
   std::unique_ptr<Worker> worker_;
 
   ViewKind view_ = ViewKind::kObject;
+  std::optional<ViewKind> view_after_open_;
   std::vector<Action> actions_;
   std::vector<InputEvent> pending_input_;
   std::vector<CommandRecord> command_log_;

@@ -931,6 +931,36 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
   }
   ImGui::BeginDisabled(!ready);
 
+  // The mesh the morph uses (issues 15 and 16): a change is a command, and the meta-mesh is built again.
+  if (ctx.doc) {
+    section("Meta-mesh");
+    const Project& project = ctx.doc->project();
+    auto set = [&](std::string maps, Project::MetaMeshSpec mesh) {
+      if (maps != project.maps || mesh != project.meta_mesh)
+        ctx.push(Action::execute(std::make_unique<SetMetaMeshSettingsCommand>(std::move(maps), std::move(mesh))));
+    };
+    const bool remeshed = project.meta_mesh.mesh == "remeshed";
+    if (ImGui::RadioButton("Exact overlay", !remeshed)) set(project.maps, {"exact", project.meta_mesh.vertices, project.meta_mesh.tolerance});
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The common refinement of both meshes (thesis 4.2.5): every crossing of a source and a target\n"
+                        "edge is a vertex, so it is exact at both ends but large and full of thin triangles.");
+    probe(ctx, "frame/mesh/exact");
+    ImGui::SameLine();
+    if (ImGui::RadioButton("Remeshed", remeshed)) set(project.maps, {"remeshed", project.meta_mesh.vertices, project.meta_mesh.tolerance});
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("The overlay coarsened to about the inputs' resolution (ours, issue 16): every vertex still on\n"
+                        "both surfaces, both meshes within the tolerance of it (0.2 %% of the size unless the project\n"
+                        "says otherwise), feature vertices, feature lines and component boundaries kept. Fewer\n"
+                        "folds mid-morph; exports use it too.");
+    probe(ctx, "frame/mesh/remeshed");
+    bool low = project.maps == "low-distortion";
+    if (ImGui::Checkbox("Low-distortion maps", &low)) set(low ? "low-distortion" : "harmonic", project.meta_mesh);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Optimise each component pair's maps for the distortion of the map between the two surfaces\n"
+                        "(ours, issue 15; report.json param.distortion); off: the thesis's convex-combination maps.");
+    probe(ctx, "frame/maps/low-distortion");
+  }
+
   section("Method");
   InterpolationSettings s = project_settings_;
   const bool linear = s.method == InterpolationMethod::kLinear;

@@ -48,9 +48,12 @@ int main(int argc, char** argv) {
     }
     mm::gui::App app(options);
     app.object_view().display().names = names;
-    app.set_view(view == "component" ? mm::gui::ViewKind::kComponent
-                 : view == "frame"   ? mm::gui::ViewKind::kFrame
-                                     : mm::gui::ViewKind::kObject);
+    // Opening installs the document later, on a step, and shows this view then.
+    const auto kind = view == "component" ? mm::gui::ViewKind::kComponent
+                      : view == "frame"   ? mm::gui::ViewKind::kFrame
+                                          : mm::gui::ViewKind::kObject;
+    app.set_view(kind);
+    if (!files.empty()) app.set_view_after_open(kind);
     if (files.size() == 1)
       app.open(files[0]);
     else if (files.size() == 2)

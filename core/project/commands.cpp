@@ -437,4 +437,20 @@ void SetInterpolationSettingsCommand::apply(Document& doc) {
 
 void SetInterpolationSettingsCommand::revert(Document& doc) { doc.mutable_project().interpolation = before_; }
 
+std::string SetMetaMeshSettingsCommand::name() const { return "Change the meta-mesh settings"; }
+
+void SetMetaMeshSettingsCommand::apply(Document& doc) {
+  if (auto problem = maps_problem(maps_)) throw Error(*problem);
+  if (auto problem = meta_mesh_problem(mesh_)) throw Error(*problem);
+  maps_before_ = doc.project().maps;
+  mesh_before_ = doc.project().meta_mesh;
+  doc.mutable_project().maps = maps_;
+  doc.mutable_project().meta_mesh = mesh_;
+}
+
+void SetMetaMeshSettingsCommand::revert(Document& doc) {
+  doc.mutable_project().maps = maps_before_;
+  doc.mutable_project().meta_mesh = mesh_before_;
+}
+
 }  // namespace mm

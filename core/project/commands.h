@@ -246,6 +246,22 @@ class RemoveVertexKeyframeCommand : public Command {
   nlohmann::json before_;
 };
 
+// Replaces the patch-map and meta-mesh settings (issues 15 and 16: Project::maps, meta_mesh).
+// Refused with the reason (maps_problem, meta_mesh_problem) when they break the project's rules.
+class SetMetaMeshSettingsCommand : public Command {
+ public:
+  SetMetaMeshSettingsCommand(std::string maps, Project::MetaMeshSpec mesh) : maps_(std::move(maps)), mesh_(std::move(mesh)) {}
+  std::string name() const override;
+  void apply(Document& doc) override;
+  void revert(Document& doc) override;
+
+ private:
+  std::string maps_;
+  Project::MetaMeshSpec mesh_;
+  std::string maps_before_;
+  Project::MetaMeshSpec mesh_before_;
+};
+
 // Replaces the interpolation settings (method, binding, blending, curves, time warps).
 class SetInterpolationSettingsCommand : public Command {
  public:

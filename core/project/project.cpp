@@ -221,6 +221,20 @@ nlohmann::json project_to_json(const Project& p) {
   return j;
 }
 
+std::optional<std::string> maps_problem(const std::string& maps) {
+  if (maps == "harmonic" || maps == "low-distortion") return std::nullopt;
+  return cat("unknown patch maps \"", maps, "\"; use \"harmonic\" (the default) or \"low-distortion\"");
+}
+
+std::optional<std::string> meta_mesh_problem(const Project::MetaMeshSpec& spec) {
+  if (spec.mesh != "exact" && spec.mesh != "remeshed")
+    return cat("unknown mesh \"", spec.mesh, "\"; use \"exact\" (the default) or \"remeshed\"");
+  if (spec.vertices < 0) return std::string("the vertex budget is positive (0: the larger input's vertex count)");
+  if (!(spec.tolerance > 0) || spec.tolerance >= 0.1)
+    return std::string("the tolerance is a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002");
+  return std::nullopt;
+}
+
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
   JsonReader r(j, file_name);
   r.expect_object();
@@ -278,26 +292,22 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
   }
   if (auto m = r.optional("maps")) {
     p.maps = m->string();
-    if (p.maps != "low-distortion" && p.maps != "harmonic")
-      m->fail(cat("unknown patch maps \"", p.maps, "\"; use \"harmonic\" (the default) or \"low-distortion\""));
+    if (auto problem = maps_problem(p.maps)) m->fail(*problem);
   }
   if (auto mm = r.optional("meta_mesh")) {
     mm->expect_object();
     mm->keys({"mesh", "vertices", "tolerance"});
-    if (auto k = mm->optional("mesh")) {
-      p.meta_mesh.mesh = k->string();
-      if (p.meta_mesh.mesh != "exact" && p.meta_mesh.mesh != "remeshed")
-        k->fail(cat("unknown mesh \"", p.meta_mesh.mesh, "\"; use \"exact\" (the default) or \"remeshed\""));
-    }
-    if (auto k = mm->optional("vertices")) {
-      p.meta_mesh.vertices = k->integer();
-      if (p.meta_mesh.vertices < 0) k->fail("the vertex budget is positive (0: the larger input's vertex count)");
-    }
-    if (auto k = mm->optional("tolerance")) {
-      p.meta_mesh.tolerance = k->number();
-      if (!(p.meta_mesh.tolerance > 0) || p.meta_mesh.tolerance >= 0.1)
-        k->fail("the tolerance is a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002");
-    }
+    // Each key checked alone, so that the message names the one at fault.
+    auto check = [&](const char* key) {
+      Project::MetaMeshSpec alone;
+      if (std::string(key) == "mesh") alone.mesh = p.meta_mesh.mesh;
+      if (std::string(key) == "vertices") alone.vertices = p.meta_mesh.vertices;
+      if (std::string(key) == "tolerance") alone.tolerance = p.meta_mesh.tolerance;
+      if (auto problem = meta_mesh_problem(alone)) mm->at(key).fail(*problem);
+    };
+    if (auto k = mm->optional("mesh")) p.meta_mesh.mesh = k->string(), check("mesh");
+    if (auto k = mm->optional("vertices")) p.meta_mesh.vertices = k->integer(), check("vertices");
+    if (auto k = mm->optional("tolerance")) p.meta_mesh.tolerance = k->number(), check("tolerance");
   }
   if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);
   if (auto k = r.optional("keyframes")) p.keyframes = verbatim(*k);

@@ -151,6 +151,11 @@ struct Project {
   bool operator==(const Project&) const = default;
 };
 
+// The rules of the patch-map and meta-mesh settings (`maps`, `meta_mesh`), as a message naming the
+// setting, or nothing if they hold. The project reader and SetMetaMeshSettingsCommand share them.
+std::optional<std::string> maps_problem(const std::string& maps);
+std::optional<std::string> meta_mesh_problem(const Project::MetaMeshSpec& spec);
+
 inline constexpr int kProjectVersion = 1;
 
 // JSON conversion. Parsing throws mm::Error naming the file and the JSON path of the problem, e.g.

@@ -220,6 +220,42 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   EXPECT_LT(max_distance(v.shown_positions(), skeleton), 1e-9);
 }
 
+// The meta-mesh settings (issues 15 and 16) are commands: the remesh replaces the overlay in the view,
+// low-distortion maps change the maps, and undo brings the overlay back.
+TEST(FrameView, RemeshAndMapsAreUndoableMetaMeshSettings) {
+  Driver d("frame-view-remesh");
+  d.open(asset("T-U.mmproj"));
+  d.app().set_view(ViewKind::kFrame);
+  FrameView& v = d.app().frame_view();
+  v.set_time(0.5);
+  wait_for_frame(d);
+  const size_t exact = v.meta()->n_vertices();
+  const size_t commands = d.app().command_log().size();
+
+  d.click_widget("frame/mesh/remeshed");
+  ASSERT_EQ(d.app().command_log().size(), commands + 1);
+  EXPECT_EQ(d.app().command_log().back().name, "Change the meta-mesh settings");
+  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "remeshed");
+  wait_for_frame(d);
+  ASSERT_TRUE(v.meta_ready());
+  const size_t remeshed = v.meta()->n_vertices();
+  EXPECT_LT(remeshed, exact / 4);
+  EXPECT_EQ(v.shown_positions().size(), remeshed);
+
+  d.click_widget("frame/maps/low-distortion");
+  EXPECT_EQ(d.doc().project().maps, "low-distortion");
+  wait_for_frame(d);
+  ASSERT_TRUE(v.meta_ready());
+
+  for (int i = 0; i < 2; ++i) d.key('Z', Modifiers{.ctrl = true});
+  d.frames(2);
+  EXPECT_EQ(d.doc().project().maps, "harmonic");
+  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "exact");
+  wait_for_frame(d);
+  ASSERT_TRUE(v.meta_ready());
+  EXPECT_EQ(v.meta()->n_vertices(), exact);
+}
+
 TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
   Driver d("frame-view-export");
   d.open(asset("T-U.mmproj"));
@@ -376,6 +412,7 @@ TEST(FrameView, QualityPlotsHaveUnitsAndExplanations) {
   while (v.quality().empty()) d.frames(1);
   d.frames(2);
   ASSERT_TRUE(d.has_widget("frame/plot/flips"));
+  scroll_into_view(d, "frame/plot/flips");  // the panel is taller than the window
   d.move(glm::dvec2(d.app().widget_rect("frame/plot/flips")->centre()));
   d.frames(30);
   EXPECT_TRUE(d.app().tooltip_shown()) << "no tooltip over the plot";

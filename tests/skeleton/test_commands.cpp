@@ -135,3 +135,24 @@ TEST(SettingsCommand, ReplacesAndValidates) {
 
 }  // namespace
 }  // namespace mm
+
+namespace mm {
+
+// The meta-mesh settings command (issues 15 and 16): applied and reverted, and refused with the
+// project's own message when a value breaks its rules, leaving the project as it was.
+TEST(MetaMeshSettingsCommand, AppliesRevertsAndRefusesBadValues) {
+  auto doc = Document::open(test::asset("T-U.mmproj"));
+  const Project before = doc.project();
+  doc.execute(std::make_unique<SetMetaMeshSettingsCommand>("low-distortion", Project::MetaMeshSpec{"remeshed", 500, 0.001}));
+  EXPECT_EQ(doc.project().maps, "low-distortion");
+  EXPECT_EQ(doc.project().meta_mesh, (Project::MetaMeshSpec{"remeshed", 500, 0.001}));
+  doc.undo();
+  EXPECT_EQ(doc.project(), before);
+  EXPECT_THAT([&] { doc.execute(std::make_unique<SetMetaMeshSettingsCommand>("conformal", Project::MetaMeshSpec{})); },
+              testing::ThrowsMessage<Error>(testing::HasSubstr("unknown patch maps \"conformal\"")));
+  EXPECT_THAT([&] { doc.execute(std::make_unique<SetMetaMeshSettingsCommand>("harmonic", Project::MetaMeshSpec{"exact", 0, 0.5})); },
+              testing::ThrowsMessage<Error>(testing::HasSubstr("the tolerance is a fraction")));
+  EXPECT_EQ(doc.project(), before);
+}
+
+}  // namespace mm
