@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/base/error.h"
+#include "core/interp/fit.h"
 #include "core/mesh/mesh.h"
 
 namespace mm {
@@ -54,29 +55,6 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return m;
 }
 
-// Best rotation taking the centred points p onto q (Kabsch); identity when the points span no
-// plane at either end (a null component collapsed to its attachment).
-Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q) {
-  if (p.size() < 3) return Eigen::Matrix3d::Identity();
-  Eigen::Vector3d cp = Eigen::Vector3d::Zero(), cq = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < p.size(); ++i) cp += p[i], cq += q[i];
-  cp /= static_cast<double>(p.size());
-  cq /= static_cast<double>(q.size());
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  double sp = 0, sq = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    h += (p[i] - cp) * (q[i] - cq).transpose();
-    sp += (p[i] - cp).squaredNorm();
-    sq += (q[i] - cq).squaredNorm();
-  }
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d s = svd.singularValues();
-  if (!(sp > 0 && sq > 0) || s(1) < 1e-9 * std::sqrt(sp * sq)) return Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixV() * d * svd.matrixU().transpose();
-}
-
 }  // namespace
 
 GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solver_(std::make_unique<Solver>()) {
@@ -117,7 +95,7 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
       }
   }
   component_rotation_.resize(components);
-  for (int c = 0; c < components; ++c) component_rotation_[c] = Eigen::Quaterniond(best_rotation(ps[c], qs[c])).normalized();
+  for (int c = 0; c < components; ++c) component_rotation_[c] = Eigen::Quaterniond(best_similarity(ps[c], qs[c]).rotation).normalized();
 
   relative_.resize(faces_.size());
   stretch_.resize(faces_.size());

@@ -1,10 +1,10 @@
 #include "core/interp/stage.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/interp/fit.h"
 
 namespace mm {
 
@@ -90,30 +90,18 @@ void orient_bones_by_map(MetaSkeleton& skeleton, const MetaMesh& meta) {
     const Eigen::Vector3d d0 = p0.back() - p0.front(), d1 = p1.back() - p1.front();
     if (!(d0.norm() > 0) || !(d1.norm() > 0)) continue;
     // The best similarity of the pair's meta-vertices (Kabsch, weighted).
-    double total = 0;
-    Eigen::Vector3d cs = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> from, to;
+    std::vector<double> weights;
     for (const auto& [v, w] : members[b]) {
-      cs += w * meta.source_position[v];
-      ct += w * meta.target_position[v];
-      total += w;
+      from.push_back(meta.source_position[v]);
+      to.push_back(meta.target_position[v]);
+      weights.push_back(w);
     }
-    if (!(total > 0)) continue;
-    cs /= total;
-    ct /= total;
-    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-    double vs = 0, vt = 0;
-    for (const auto& [v, w] : members[b]) {
-      const Eigen::Vector3d a = meta.source_position[v] - cs, z = meta.target_position[v] - ct;
-      h += w * a * z.transpose();
-      vs += w * a.squaredNorm();
-      vt += w * z.squaredNorm();
-    }
-    if (!(vs > 0) || !(vt > 0)) continue;
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-    fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-    const Eigen::Matrix3d r = svd.matrixV() * fix * svd.matrixU().transpose();
-    const double scale = std::sqrt(vt / vs);
+    const Similarity fit = best_similarity(from, to, weights);
+    if (!fit.spans_plane) continue;
+    const Eigen::Matrix3d& r = fit.rotation;
+    const double scale = fit.scale;
+    const Eigen::Vector3d &cs = fit.source_centroid, &ct = fit.target_centroid;
     const double degrees =
         std::acos(std::clamp((r * d0).normalized().dot(d1.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
     if (degrees <= kAgainstMapDegrees) continue;
