@@ -4,8 +4,7 @@ add_library(metamorph_core STATIC)
 add_library(metamorph::core ALIAS metamorph_core)
 target_include_directories(metamorph_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(metamorph_core
-  PUBLIC OpenMeshCore Eigen3::Eigen nlohmann_json::nlohmann_json metamorph::options Threads::Threads
-  PRIVATE tinyobjloader::tinyobjloader_double)
+  PUBLIC OpenMeshCore Eigen3::Eigen nlohmann_json::nlohmann_json metamorph::options Threads::Threads)
 # glTF export (core/project/gltf_export.cpp) and PNG frames (core/project/frame_image.cpp).
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(metamorph_core PRIVATE TinyGLTF::TinyGLTF stb)

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/cli/command.h"
+#include "app/common/large_pages.h"
 #include "core/base/error.h"
 
 namespace mm::cli {
@@ -27,6 +28,7 @@ const std::string& emitted() { return pending_output(); }
 }  // namespace mm::cli
 
 int main(int argc, char** argv) {
+  mm::app::use_large_pages(argv);
   CLI::App app{"metamorph-cli: component-based mesh morphing from the command line.\n"
                "Every subcommand has --help. Output is JSON on stdout; errors go to stderr with exit code 1."};
   app.require_subcommand(1);

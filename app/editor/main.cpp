@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include "app/common/large_pages.h"
 #include "core/base/error.h"
 #include "gui/app.h"
 #include "gui/object_view.h"
 
 int main(int argc, char** argv) {
+  mm::app::use_large_pages(argv);
   CLI::App cli{"Metamorph: component-based 3D mesh morphing (the editor)", "metamorph"};
   std::vector<std::string> files;
   std::string screenshot, size = "1600x1000", view = "object";

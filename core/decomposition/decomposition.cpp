@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
+#include <thread>
 
 #include "core/base/error.h"
 #include "core/mesh/limits.h"
@@ -127,12 +129,13 @@ bool is_component_boundary(const TriMesh& mesh, const std::vector<ComponentId>& 
 
 // Boundary loops of one component under `labels`: from each unvisited boundary halfedge, walk to the
 // next boundary halfedge by rotating around its end vertex through the component's faces.
+// `faces` are the component's faces in face order.
 std::vector<std::vector<HalfedgeHandle>> component_loops(const TriMesh& mesh, const std::vector<ComponentId>& labels,
-                                                         ComponentId id, std::vector<char>& visited) {
+                                                         ComponentId id, const std::vector<FaceHandle>& faces,
+                                                         std::vector<char>& visited) {
   std::vector<std::vector<HalfedgeHandle>> loops;
-  for (size_t f = 0; f < labels.size(); ++f) {
-    if (labels[f] != id) continue;
-    for (auto h : mesh.fh_range(mesh.face_handle(static_cast<int>(f)))) {
+  for (auto f : faces) {
+    for (auto h : mesh.fh_range(f)) {
       if (visited[h.idx()] || !is_component_boundary(mesh, labels, id, h)) continue;
       std::vector<HalfedgeHandle> loop;
       auto cur = h;
@@ -162,11 +165,26 @@ ComponentId across(const std::vector<ComponentId>& labels, OpenMesh::SmartHalfed
 
 }  // namespace
 
+std::vector<std::vector<FaceHandle>> Decomposition::faces_by_component() const {
+  ComponentId largest = -1;
+  for (const auto& c : components_) largest = std::max(largest, c.id);
+  std::vector<int> slot(static_cast<size_t>(largest + 1), -1);
+  for (size_t i = 0; i < components_.size(); ++i) slot[components_[i].id] = static_cast<int>(i);
+  std::vector<std::vector<FaceHandle>> faces(components_.size());
+  for (size_t f = 0; f < labels_.size(); ++f) {
+    const ComponentId c = labels_[f];
+    if (c >= 0 && c <= largest && slot[c] >= 0) faces[slot[c]].push_back(mesh_->face_handle(static_cast<int>(f)));
+  }
+  return faces;
+}
+
 void Decomposition::rebuild_derived() {
   connections_.clear();
   std::vector<char> visited(mesh_->n_halfedges(), 0);
-  for (const auto& comp : components_) {
-    for (auto& loop : component_loops(*mesh_, labels_, comp.id, visited)) {
+  const auto faces = faces_by_component();
+  for (size_t i = 0; i < components_.size(); ++i) {
+    const auto& comp = components_[i];
+    for (auto& loop : component_loops(*mesh_, labels_, comp.id, faces[i], visited)) {
       const size_t n = loop.size();
       // Rotate so that the loop starts where the neighbour changes (if it ever does).
       size_t start = 0;
@@ -211,7 +229,7 @@ std::vector<BoundaryLoop> Decomposition::boundary_loops(ComponentId id) const {
       connection_of_halfedge[h.opp().idx()] = c.index;
     }
   std::vector<BoundaryLoop> out;
-  for (auto& loop : component_loops(*mesh_, labels_, id, visited)) {
+  for (auto& loop : component_loops(*mesh_, labels_, id, faces_of(id), visited)) {
     BoundaryLoop b;
     for (auto h : loop) {
       auto it = connection_of_halfedge.find(h.idx());
@@ -228,9 +246,56 @@ std::vector<BoundaryLoop> Decomposition::boundary_loops(ComponentId id) const {
   return out;
 }
 
+// Scratch of the statistics, shared by the components of one all_stats() call: a half-edge or a
+// face belongs to one component, so their marks need no clearing between components; vertices are
+// shared, so theirs are stamps.
+struct Decomposition::StatsScratch {
+  std::vector<char> halfedge_visited, face_seen;
+  std::vector<int> vertex_stamp;
+  std::vector<FaceHandle> stack;
+  int stamp = 0;
+};
+
 ComponentStats Decomposition::stats(ComponentId id) const {
+  StatsScratch scratch;
+  return stats_of(id, faces_of(id), scratch);
+}
+
+std::vector<ComponentStats> Decomposition::all_stats() const {
+  const auto faces = faces_by_component();
+  std::vector<ComponentStats> out(components_.size());
+  // On a large mesh the components are shared between two threads (the larger ones first, each to
+  // the thread with fewer faces so far). Each component's figures depend on its faces alone, so the
+  // result is the same with either thread.
+  std::vector<int> order(components_.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return faces[a].size() > faces[b].size(); });
+  std::vector<int> thread_of(components_.size(), 0);
+  const bool two = labels_.size() >= 200000 && components_.size() > 1;
+  if (two) {
+    size_t load[2] = {0, 0};
+    for (int i : order) {
+      thread_of[i] = load[1] < load[0] ? 1 : 0;
+      load[thread_of[i]] += faces[i].size();
+    }
+  }
+  auto run = [&](int thread) {
+    StatsScratch scratch;
+    for (int i : order)
+      if (thread_of[i] == thread) out[i] = stats_of(components_[i].id, faces[i], scratch);
+  };
+  if (two) {
+    std::thread second(run, 1);
+    run(0);
+    second.join();
+  } else {
+    run(0);
+  }
+  return out;
+}
+
+ComponentStats Decomposition::stats_of(ComponentId id, const std::vector<FaceHandle>& faces, StatsScratch& scratch) const {
   ComponentStats s;
-  const auto faces = faces_of(id);
   s.triangles = static_cast<int>(faces.size());
   if (faces.empty()) return s;
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
@@ -251,16 +316,45 @@ ComponentStats Decomposition::stats(ComponentId id) const {
     }
     if (s.axes.determinant() < 0) s.axes.col(2) *= -1;
   }
-  // Genus from the component's own Euler characteristic: chi = V - E + F = 2p - 2g - b.
-  std::set<int> vertices, edges;
-  for (auto f : faces) {
-    for (auto v : mesh_->fv_range(f)) vertices.insert(v.idx());
-    for (auto e : mesh_->fe_range(f)) edges.insert(e.idx());
+  // Genus from the component's own Euler characteristic: chi = V - E + F = 2p - 2g - b. Counted
+  // without node containers (two std::sets were a fifth of `info` on 1.49M triangles, issue 19): a
+  // vertex at its first corner met, an edge from the smaller of its two half-edges when both of
+  // its faces are the component's.
+  if (scratch.vertex_stamp.empty()) {
+    scratch.vertex_stamp.assign(mesh_->n_vertices(), -1);
+    scratch.halfedge_visited.assign(mesh_->n_halfedges(), 0);
+    scratch.face_seen.assign(mesh_->n_faces(), 0);
   }
-  std::vector<char> visited(mesh_->n_halfedges(), 0);
-  s.boundaries = static_cast<int>(component_loops(*mesh_, labels_, id, visited).size());
-  s.pieces = static_cast<int>(pieces_of(id, labels_).size());
-  const int chi = static_cast<int>(vertices.size()) - static_cast<int>(edges.size()) + s.triangles;
+  const int stamp = scratch.stamp++;
+  int vertices = 0, edges = 0;
+  for (auto f : faces) {
+    for (auto h : mesh_->fh_range(f)) {
+      if (int& mark = scratch.vertex_stamp[h.to().idx()]; mark != stamp) {
+        mark = stamp;
+        ++vertices;
+      }
+      const auto g = h.opp().face();
+      if (!g.is_valid() || labels_[g.idx()] != id || h.idx() < h.opp().idx()) ++edges;
+    }
+  }
+  s.boundaries = static_cast<int>(component_loops(*mesh_, labels_, id, faces, scratch.halfedge_visited).size());
+  // Face-connected pieces.
+  for (auto f : faces) {
+    if (scratch.face_seen[f.idx()]) continue;
+    ++s.pieces;
+    scratch.face_seen[f.idx()] = 1;
+    scratch.stack.assign(1, f);
+    while (!scratch.stack.empty()) {
+      const auto g = scratch.stack.back();
+      scratch.stack.pop_back();
+      for (auto n : mesh_->ff_range(g))
+        if (labels_[n.idx()] == id && !scratch.face_seen[n.idx()]) {
+          scratch.face_seen[n.idx()] = 1;
+          scratch.stack.push_back(n);
+        }
+    }
+  }
+  const int chi = vertices - edges + s.triangles;
   s.genus = (2 * s.pieces - chi - s.boundaries) / 2;
   return s;
 }
@@ -286,15 +380,18 @@ std::vector<VertexHandle> Decomposition::junction_vertices() const {
   return out;
 }
 
-std::vector<std::string> Decomposition::problems() const {
+std::vector<std::string> Decomposition::problems() const { return problems(all_stats()); }
+
+std::vector<std::string> Decomposition::problems(const std::vector<ComponentStats>& stats) const {
   std::vector<std::string> out;
   const auto junctions = junction_vertices();
   if (!junctions.empty())
     out.push_back(cat(junctions.size(), " vertices are shared by three or more components (the first: vertex ",
                       file_index(*mesh_, junctions.front()) + 1,
                       "); the connections there are not closed loops, which later stages need. Move a cut"));
-  for (const auto& c : components_) {
-    const auto pieces = pieces_of(c.id, labels_).size();
+  for (size_t i = 0; i < components_.size(); ++i) {
+    const auto& c = components_[i];
+    const auto pieces = stats[i].pieces;
     if (pieces > 1)
       out.push_back(cat("component `", c.name, "` is made of ", pieces, " separate pieces; split it into its connected parts"));
   }

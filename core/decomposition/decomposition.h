@@ -106,10 +106,14 @@ class Decomposition {
   std::vector<ComponentId> neighbours(ComponentId id) const;
   std::vector<BoundaryLoop> boundary_loops(ComponentId id) const;
   ComponentStats stats(ComponentId id) const;
+  // stats() of every component, in the order of components(), in one pass over the faces.
+  std::vector<ComponentStats> all_stats() const;
   // Vertices where three or more components meet (their connections cannot all be closed loops).
   std::vector<VertexHandle> junction_vertices() const;
   // Human-readable warnings about the decomposition (junctions, components in several pieces).
   std::vector<std::string> problems() const;
+  // The same, given all_stats() (which it would compute).
+  std::vector<std::string> problems(const std::vector<ComponentStats>& stats) const;
 
   // --- Edits (Appendix). Each either succeeds and returns what changed, or throws mm::Error with a
   // message naming the problem and leaves the decomposition exactly as it was.
@@ -158,6 +162,10 @@ class Decomposition {
   // Replaces the labels and recomputes everything derived; computes the connection changes.
   void commit(std::vector<ComponentId> labels, std::vector<Component> components, EditReport& report);
   void rebuild_derived();
+  // The faces of each component (in the order of components_), each list in face order.
+  std::vector<std::vector<FaceHandle>> faces_by_component() const;
+  struct StatsScratch;
+  ComponentStats stats_of(ComponentId id, const std::vector<FaceHandle>& faces, StatsScratch& scratch) const;
   std::vector<std::vector<FaceHandle>> pieces_of(ComponentId id, const std::vector<ComponentId>& labels) const;
   // Faces reachable from `seeds` within component `c`'s faces under `labels`, not crossing the
   // edges marked in `blocked` (by edge index).

@@ -1,6 +1,6 @@
-// Readers: OBJ through tinyobjloader, STL through OpenMesh IO, OFF (ASCII) and PLY by readers of our
-// own (OpenMesh's OFF and PLY readers trust their input: a header claiming 4 billion faces hangs
-// them, a malformed PLY header crashes them; found by the fuzz targets), all into a polygon soup; then
+// Readers: STL through OpenMesh IO; OBJ, OFF (ASCII) and PLY by readers of our own (OpenMesh's OFF
+// and PLY readers trust their input: a header claiming 4 billion faces hangs them, a malformed PLY
+// header crashes them; found by the fuzz targets), all into a polygon soup; then
 // validate_and_build (validate.cpp). The limits of core/mesh/limits.h are checked before the
 // memory they guard is allocated.
 #include "core/mesh/load.h"
@@ -9,7 +9,6 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <charconv>
@@ -57,113 +56,239 @@ std::string lower(std::string s) {
   return s;
 }
 
-// Per-line facts tinyobjloader does not keep: the file line of every `v` and `f` record, and
-// non-finite coordinates (tinyobjloader silently reads "nan" as a number).
-struct ObjLines {
-  std::vector<int> vertex_line;
-  std::vector<int> face_line;
-};
+// The OBJ reader: one pass over the text, the statements a surface needs (`v`, `f`, `g`, `o`);
+// every other statement (vt, vn, vp, s, usemtl, mtllib, l, p, ...) and `#` comments are skipped.
+// Numbers are read by std::from_chars, correctly rounded, so a frame written with `%.17g` reads
+// back bit for bit. (tinyobjloader, used before, summed the digits one by one and missed the last
+// bits of most such coordinates, 64 % of random ones; it read "nan" as a number; and it took 1.3 s
+// of the 4.7 s `info` of a 1.49M-triangle mesh, issue 19.) A line ends at "\n", "\r\n" or a lone "\r".
+//
+// Groups as the OBJ format has them: `g a b` names the group "a b" (the names joined by one
+// space), `g` followed by nothing ends the current name, `o name` names the group by the rest of
+// the line. Faces of the same name form one group, numbered in the order the names first have a
+// face. Faces without a name form "ungrouped" when other faces are named, otherwise one group
+// named after the file (`stem`).
+class ObjReader {
+ public:
+  ObjReader(std::string_view text, const std::string& name) : p_(text.data()), end_(text.data() + text.size()), name_(name) {}
 
-ObjLines scan_obj_lines(std::string_view text, const std::string& name) {
-  ObjLines lines;
-  size_t pos = 0;
-  int number = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++number;
-    size_t i = 0;
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    if (i + 1 >= line.size() || (line[i + 1] != ' ' && line[i + 1] != '\t')) continue;
-    if (line[i] == 'v') {
-      if (static_cast<std::int64_t>(lines.vertex_line.size()) >= limits::kMaxVertices)
-        refuse_vertex_count(cat(name, ":", number, ": "), std::nullopt);
-      lines.vertex_line.push_back(number);
-      // strtod needs a terminated string: the rest of the line, copied into a buffer on the stack
-      // when it fits (one allocation per vertex line was a tenth of the loading time).
-      const std::string_view rest_view = line.substr(i + 1);
-      char buffer[256];
-      std::string long_rest;
-      const char* cursor = buffer;
-      if (rest_view.size() < sizeof buffer) {
-        std::memcpy(buffer, rest_view.data(), rest_view.size());
-        buffer[rest_view.size()] = '\0';
-      } else {
-        long_rest.assign(rest_view);
-        cursor = long_rest.c_str();
-      }
-      for (int k = 0; k < 3; ++k) {
-        char* after = nullptr;
-        const double value = std::strtod(cursor, &after);
-        if (after == cursor) {
-          throw Error(cat(name, ":", number, ": vertex ", lines.vertex_line.size(), " needs three coordinates, found `",
-                          std::string(line), "`; write it as `v x y z`"));
-        }
-        if (!std::isfinite(value)) {
-          throw Error(cat(name, ":", number, ": vertex ", lines.vertex_line.size(), " has a non-finite coordinate (`",
-                          std::string(line), "`); replace it with a real position or delete the vertex"));
-        }
-        cursor = after;
-      }
-    } else if (line[i] == 'f') {
-      if (static_cast<std::int64_t>(lines.face_line.size()) >= limits::kMaxTriangles)
-        refuse_face_count(cat(name, ":", number, ": "), std::nullopt);
-      lines.face_line.push_back(number);
-      std::int64_t corners = 0;
-      for (size_t k = i + 1; k < line.size() && line[k] != '#'; ++k)
-        if (line[k] != ' ' && line[k] != '\t' && line[k] != '\r' && (line[k - 1] == ' ' || line[k - 1] == '\t')) ++corners;
-      if (corners > limits::kMaxPolygonCorners) refuse_polygon(cat(name, ":", number, ": "), corners);
+  PolygonSoup read(const std::string& stem) {
+    // Sizes guessed from the length (about 40 bytes a vertex line, 25 a triangle line) and trimmed
+    // by the vectors themselves: fewer reallocations of the largest arrays.
+    const size_t guess = static_cast<size_t>(end_ - p_) / 64;
+    soup_.positions.reserve(guess);
+    soup_.position_line.reserve(guess);
+    soup_.corners.reserve(3 * guess);
+    soup_.polygon_start.reserve(guess + 1);
+    soup_.polygon_line.reserve(guess);
+    soup_.polygon_group.reserve(guess);
+    while (p_ < end_) {
+      ++line_;
+      line_begin_ = p_;
+      statement();
+      skip_to_next_line();
+    }
+    name_groups(stem);
+    return std::move(soup_);
+  }
+
+ private:
+  static bool blank(char c) { return c == ' ' || c == '\t'; }
+  bool at_line_end() const { return p_ == end_ || *p_ == '\n' || *p_ == '\r'; }
+  void skip_blanks() {
+    while (p_ < end_ && blank(*p_)) ++p_;
+  }
+  void skip_to_next_line() {
+    while (p_ < end_ && *p_ != '\n' && *p_ != '\r') ++p_;
+    if (p_ < end_ && *p_ == '\r') {
+      ++p_;
+      if (p_ < end_ && *p_ == '\n') ++p_;
+    } else if (p_ < end_) {
+      ++p_;
     }
   }
-  return lines;
-}
+  // The current line as it is in the file, for messages.
+  std::string line_text() const {
+    const char* e = line_begin_;
+    while (e < end_ && *e != '\n' && *e != '\r') ++e;
+    return std::string(line_begin_, e);
+  }
+  std::string where() const { return cat(name_, ":", line_, ": "); }
+  // The token at p_ (up to a blank or the line's end).
+  std::string_view token() const {
+    const char* e = p_;
+    while (e < end_ && !blank(*e) && *e != '\n' && *e != '\r') ++e;
+    return {p_, static_cast<size_t>(e - p_)};
+  }
 
-// `whole` is `text` as a std::string when the caller has one (tinyobjloader parses only strings),
-// saving a copy of the file.
-PolygonSoup read_obj(std::string_view text, const std::string* whole, const std::string& name, const std::string& stem) {
-  const ObjLines lines = scan_obj_lines(text, name);
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;  // ear clipping of our own, see triangulate.cpp
-  config.vertex_color = false;
-  tinyobj::ObjReader reader;
-  std::string copy;
-  if (!whole) {
-    copy.assign(text);
-    whole = &copy;
+  void statement() {
+    skip_blanks();
+    if (at_line_end() || *p_ == '#') return;
+    const std::string_view keyword = token();
+    p_ += keyword.size();
+    // A keyword needs a blank after it ("v" alone on a line is skipped, as every OBJ reader does).
+    if (p_ == end_ || !blank(*p_)) return;
+    if (keyword == "v") {
+      vertex();
+    } else if (keyword == "f") {
+      face();
+    } else if (keyword == "g") {
+      group();
+    } else if (keyword == "o") {
+      ++p_;
+      const char* e = p_;
+      while (e < end_ && *e != '\n' && *e != '\r') ++e;
+      set_name(std::string(p_, e));
+      p_ = e;
+    }
   }
-  if (!reader.ParseFromString(*whole, std::string(), config)) {
-    std::string message = reader.Error();
-    while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) message.pop_back();
-    throw Error(cat(name, ": not a readable OBJ file: ", message.empty() ? "unknown parse error" : message));
-  }
-  const auto& attrib = reader.GetAttrib();
-  PolygonSoup soup;
-  const size_t nv = attrib.vertices.size() / 3;
-  soup.positions.resize(nv);
-  for (size_t i = 0; i < nv; ++i)
-    soup.positions[i] = {attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]};
-  if (lines.vertex_line.size() == nv) soup.position_line = lines.vertex_line;
 
-  // Groups: shapes with the same name are one group; unnamed faces form "ungrouped", or, when the
-  // file has no groups at all, one group named after the file.
-  std::map<std::string, int> group_of;
-  bool any_named = false;
-  for (const auto& shape : reader.GetShapes()) any_named |= !shape.name.empty() && !shape.mesh.num_face_vertices.empty();
-  for (const auto& shape : reader.GetShapes()) {
-    if (shape.mesh.num_face_vertices.empty()) continue;
-    const std::string group = shape.name.empty() ? (any_named ? std::string("ungrouped") : stem) : shape.name;
-    auto [it, inserted] = group_of.emplace(group, static_cast<int>(soup.group_names.size()));
-    if (inserted) soup.group_names.push_back(group);
-    soup.corners.reserve(soup.corners.size() + shape.mesh.indices.size());
-    soup.polygon_start.reserve(soup.polygon_start.size() + shape.mesh.num_face_vertices.size());
-    for (const auto& index : shape.mesh.indices) soup.corners.push_back(index.vertex_index);
-    for (auto count : shape.mesh.num_face_vertices) soup.polygon_start.push_back(soup.polygon_start.back() + count);
-    soup.polygon_group.insert(soup.polygon_group.end(), shape.mesh.num_face_vertices.size(), it->second);
+  void vertex() {
+    if (static_cast<std::int64_t>(soup_.positions.size()) >= limits::kMaxVertices) refuse_vertex_count(where(), std::nullopt);
+    const size_t number = soup_.positions.size() + 1;
+    Eigen::Vector3d position;
+    for (int k = 0; k < 3; ++k) {
+      skip_blanks();
+      const std::string_view t = token();
+      double value = 0;
+      if (t.empty() || !parse_double(t, value))
+        throw Error(cat(where(), "vertex ", number, " needs three coordinates, found `", line_text(), "`; write it as `v x y z`"));
+      if (!std::isfinite(value))
+        throw Error(cat(where(), "vertex ", number, " has a non-finite coordinate (`", line_text(),
+                        "`); replace it with a real position or delete the vertex"));
+      position[k] = value;
+      p_ += t.size();
+    }
+    // A weight or a colour after x y z is not used.
+    soup_.positions.push_back(position);
+    soup_.position_line.push_back(line_);
   }
-  if (lines.face_line.size() == soup.n_polygons()) soup.polygon_line = lines.face_line;
-  return soup;
+
+  // A number as strtod reads one (a leading '+' too), the whole token.
+  static bool parse_double(std::string_view t, double& value) {
+    const char* b = t.data();
+    const char* e = t.data() + t.size();
+    if (e - b > 1 && *b == '+' && b[1] != '-' && b[1] != '+') ++b;
+    const auto [ptr, ec] = std::from_chars(b, e, value);
+    if (ec == std::errc::result_out_of_range) {
+      // Beyond the range of a double: strtod's answer (infinity, or zero and the denormals).
+      const std::string copy(b, e);
+      char* after = nullptr;
+      value = std::strtod(copy.c_str(), &after);
+      return after == copy.c_str() + copy.size();
+    }
+    return ec == std::errc() && ptr == e;
+  }
+
+  void face() {
+    if (static_cast<std::int64_t>(soup_.n_polygons()) >= limits::kMaxTriangles) refuse_face_count(where(), std::nullopt);
+    std::int64_t corners = 0;
+    for (;;) {
+      skip_blanks();
+      if (at_line_end() || *p_ == '#') break;
+      const std::string_view t = token();
+      if (++corners > limits::kMaxPolygonCorners) refuse_polygon(where(), count_corners());
+      soup_.corners.push_back(corner(t));
+      p_ += t.size();
+    }
+    soup_.polygon_start.push_back(soup_.corners.size());
+    soup_.polygon_line.push_back(line_);
+    if (group_ < 0) group_ = group_index(current_name_);
+    soup_.polygon_group.push_back(group_);
+  }
+
+  // All corners of the current face line, for the refusal of a polygon over the limit.
+  std::int64_t count_corners() const {
+    std::int64_t n = 0;
+    const char* q = line_begin_;
+    while (q < end_ && *q != '\n' && *q != '\r' && *q != '#') {
+      if (!blank(*q) && (q == line_begin_ || blank(q[-1]))) ++n;
+      ++q;
+    }
+    return n - 1;  // the `f`
+  }
+
+  // One face corner: `i`, `i/t`, `i//n` or `i/t/n`, 1-based, or negative counting back from the last
+  // vertex read so far. Returns the 0-based vertex index (validation checks that it exists).
+  int corner(std::string_view t) const {
+    const char* b = t.data();
+    const char* e = t.data() + t.size();
+    const char* slash = std::find(b, e, '/');
+    if (slash - b > 1 && *b == '+') ++b;
+    long long index = 0;
+    const auto [ptr, ec] = std::from_chars(b, slash, index);
+    bool well_formed = ec == std::errc() && ptr == slash && b != slash;
+    // What follows the vertex index, the texture and normal indices, is not used but must be numbers.
+    for (const char* q = slash; well_formed && q < e; ++q) well_formed = *q == '/' || *q == '-' || (*q >= '0' && *q <= '9');
+    if (!well_formed || std::count(slash, e, '/') > 2)
+      throw Error(cat(where(), "face corner `", t, "` is not a vertex index; write a face as `f 1 2 3` (1-based vertex "
+                      "indices, each optionally followed by /texture/normal indices)"));
+    if (index == 0)
+      throw Error(cat(where(), "face corner `", t, "` refers to vertex 0, but OBJ vertex indices start at 1 (negative ones "
+                      "count back from the last vertex); fix the index"));
+    const long long n = static_cast<long long>(soup_.positions.size());
+    if (index < 0 && n + index < 0)
+      throw Error(cat(where(), "face corner `", t, "` counts back ", -index, " vertices, but only ", n,
+                      " come before this line; fix the index"));
+    const long long v = index > 0 ? index - 1 : n + index;
+    if (v >= limits::kMaxVertices)
+      throw Error(cat(where(), "face corner `", t, "` refers to vertex ", v + 1, ", but Metamorph reads meshes of up to ",
+                      limits::kMaxVertices, " vertices (see docs/limits.md); fix the index"));
+    return static_cast<int>(v);
+  }
+
+  void group() {
+    std::string joined;
+    for (;;) {
+      skip_blanks();
+      if (at_line_end()) break;
+      const std::string_view t = token();
+      if (!joined.empty()) joined += ' ';
+      joined += t;
+      p_ += t.size();
+    }
+    set_name(std::move(joined));
+  }
+
+  void set_name(std::string name) {
+    current_name_ = std::move(name);
+    group_ = -1;  // numbered by its first face
+  }
+
+  int group_index(const std::string& name) {
+    for (size_t g = 0; g < raw_names_.size(); ++g)
+      if (raw_names_[g] == name) return static_cast<int>(g);
+    raw_names_.push_back(name);
+    return static_cast<int>(raw_names_.size()) - 1;
+  }
+
+  // The names as groups: unnamed faces become "ungrouped" or `stem`, and equal names one group.
+  void name_groups(const std::string& stem) {
+    const bool any_named = std::any_of(raw_names_.begin(), raw_names_.end(), [](const auto& n) { return !n.empty(); });
+    std::vector<int> final_index(raw_names_.size());
+    for (size_t g = 0; g < raw_names_.size(); ++g) {
+      const std::string name = raw_names_[g].empty() ? (any_named ? std::string("ungrouped") : stem) : raw_names_[g];
+      const auto it = std::find(soup_.group_names.begin(), soup_.group_names.end(), name);
+      final_index[g] = static_cast<int>(it - soup_.group_names.begin());
+      if (it == soup_.group_names.end()) soup_.group_names.push_back(name);
+    }
+    if (soup_.group_names.size() != raw_names_.size())
+      for (int& g : soup_.polygon_group) g = final_index[g];
+  }
+
+  const char* p_;
+  const char* end_;
+  const char* line_begin_ = nullptr;
+  const std::string& name_;
+  int line_ = 0;
+  PolygonSoup soup_;
+  std::string current_name_;
+  int group_ = -1;  // the group of current_name_, -1 before its first face
+  std::vector<std::string> raw_names_;
+};
+
+PolygonSoup read_obj(std::string_view text, const std::string& name, const std::string& stem) {
+  return ObjReader(text, name).read(stem);
 }
 
 // ASCII OFF (Geomview): an optional keyword line ([ST][C][N]OFF), the counts "vertices faces edges",
@@ -652,29 +777,28 @@ MeshFormat mesh_format_from_path(const std::filesystem::path& path) {
 
 namespace {
 
-LoadedMesh load_contents(std::string_view contents, const std::string* whole, MeshFormat format,
-                         const std::string& display_name) {
+PolygonSoup read_soup(std::string_view contents, MeshFormat format, const std::string& display_name) {
   if (contents.size() > kMaxFileBytes)
     throw Error(cat(display_name, ": the mesh is ", contents.size() >> 20, " MiB; Metamorph reads meshes up to ",
                     kMaxFileBytes >> 20, " MiB (see docs/limits.md). Decimate the mesh first"));
   std::string stem = std::filesystem::path(display_name).stem().string();
   if (stem.empty()) stem = "mesh";
-  PolygonSoup soup;
   switch (format) {
-    case MeshFormat::kObj: soup = read_obj(contents, whole, display_name, stem); break;
-    case MeshFormat::kOff: soup = read_off(contents, display_name, stem); break;
-    case MeshFormat::kPly: soup = read_ply(contents, display_name, stem); break;
-    case MeshFormat::kStl: soup = read_stl(contents, display_name, stem); break;
+    case MeshFormat::kObj: return read_obj(contents, display_name, stem);
+    case MeshFormat::kOff: return read_off(contents, display_name, stem);
+    case MeshFormat::kPly: return read_ply(contents, display_name, stem);
+    case MeshFormat::kStl: return read_stl(contents, display_name, stem);
   }
-  LoadedMesh mesh = validate_and_build(std::move(soup), display_name);
-  mesh.path = display_name;
-  return mesh;
+  MM_ASSERT(false, "unknown mesh format");
+  return {};
 }
 
 }  // namespace
 
 LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, const std::string& display_name) {
-  return load_contents(contents, nullptr, format, display_name);
+  LoadedMesh mesh = validate_and_build(read_soup(contents, format, display_name), display_name);
+  mesh.path = display_name;
+  return mesh;
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& path) {
@@ -702,7 +826,9 @@ LoadedMesh load_mesh(const std::filesystem::path& path) {
     contents.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   if (in.bad()) throw Error(cat(path.string(), ": read error"));
-  LoadedMesh mesh = load_contents(contents, &contents, format, name);
+  PolygonSoup soup = read_soup(contents, format, name);
+  std::string().swap(contents);  // the text's memory back before validation allocates its own
+  LoadedMesh mesh = validate_and_build(std::move(soup), name);
   mesh.path = path.string();
   return mesh;
 }

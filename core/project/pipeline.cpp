@@ -38,7 +38,9 @@ Frame anchor_frame(const Decomposition& d, const std::vector<ComponentId>& ancho
 global::ConnectivityGraph connectivity_graph(const Decomposition& d, const std::vector<ComponentId>& anchors) {
   const Frame frame = anchor_frame(d, anchors);
   global::ConnectivityGraph g;
-  for (const auto& c : d.components()) g.add_component(c.id, c.name, frame.apply(d.stats(c.id).centroid));
+  const auto stats = d.all_stats();
+  for (size_t i = 0; i < d.components().size(); ++i)
+    g.add_component(d.components()[i].id, d.components()[i].name, frame.apply(stats[i].centroid));
   for (const auto& c : d.connections()) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (auto h : c.halfedges) centroid += to_eigen(d.mesh().point(d.mesh().from_vertex_handle(h)));

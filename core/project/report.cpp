@@ -6,7 +6,11 @@ nlohmann::json mesh_report(const MeshModel& model) {
   using nlohmann::json;
   const auto& mesh = *model.loaded.mesh;
   const auto& d = model.decomposition;
-  const auto topo = topology_summary(mesh);
+  // The validated mesh's topology as the loader found it (a hand-built LoadedMesh has none).
+  const auto topo = model.loaded.topology.faces == static_cast<int>(mesh.n_faces()) &&
+                            model.loaded.topology.vertices == static_cast<int>(mesh.n_vertices())
+                        ? model.loaded.topology
+                        : topology_summary(mesh);
   json j;
   j["file"] = model.loaded.display_name;
   j["vertices"] = mesh.n_vertices();
@@ -19,8 +23,10 @@ nlohmann::json mesh_report(const MeshModel& model) {
   j["repairs"] = repairs;
   j["notes"] = model.loaded.notes;
   json components = json::array();
-  for (const auto& c : d.components()) {
-    const auto s = d.stats(c.id);
+  const auto stats = d.all_stats();
+  for (size_t i = 0; i < d.components().size(); ++i) {
+    const auto& c = d.components()[i];
+    const auto& s = stats[i];
     components.push_back({{"name", c.name},
                           {"triangles", s.triangles},
                           {"boundaries", s.boundaries},
@@ -36,7 +42,7 @@ nlohmann::json mesh_report(const MeshModel& model) {
                            {"edges", c.halfedges.size()},
                            {"closed", c.closed}});
   j["connections"] = connections;
-  j["problems"] = d.problems();
+  j["problems"] = d.problems(stats);
   return j;
 }
 

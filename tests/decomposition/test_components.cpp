@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <set>
 
+#include "core/mesh/shapes.h"
 #include "core/project/document.h"
 #include "tests/support.h"
 
@@ -130,4 +131,38 @@ TEST(Components, PrincipalAxesOfABarFollowItsLength) {
   EXPECT_NEAR(s.axes.determinant(), 1.0, 1e-9);
   EXPECT_GE(s.spread[0], s.spread[1]);
   EXPECT_GE(s.spread[1], s.spread[2]);
+}
+
+// all_stats (one pass, on two threads from 200k faces; issue 19) gives exactly what stats gives
+// component by component, also for a component in two pieces and for a genus-1 one.
+TEST(ComponentStats, AllAtOnceEqualsOneByOne) {
+  for (const auto& [text, rings] : {std::pair{sphere_obj(300, 400), 300}, std::pair{torus_obj(40, 30), 40}}) {
+    const auto loaded = load_mesh_from_memory(text, MeshFormat::kObj, "shape.obj");
+    const auto& mesh = *loaded.mesh;
+    // Bands by height, the middle band's label also given to the top cap (two pieces).
+    std::vector<int> labels(mesh.n_faces());
+    for (auto f : mesh.faces()) {
+      const double z = face_centroid(mesh, f).z();
+      labels[f.idx()] = z > 0.8 ? 2 : z > 0.3 ? 1 : z > -0.3 ? 2 : 3;
+    }
+    const Decomposition d(loaded.mesh, labels, {"a", "b", "c", "d"});
+    const auto all = d.all_stats();
+    ASSERT_EQ(all.size(), d.components().size());
+    for (size_t i = 0; i < all.size(); ++i) {
+      const auto one = d.stats(d.components()[i].id);
+      SCOPED_TRACE(d.components()[i].name);
+      EXPECT_EQ(all[i].triangles, one.triangles);
+      EXPECT_EQ(all[i].area, one.area);
+      EXPECT_EQ(all[i].centroid, one.centroid);
+      EXPECT_EQ(all[i].axes, one.axes);
+      EXPECT_EQ(all[i].genus, one.genus);
+      EXPECT_EQ(all[i].boundaries, one.boundaries);
+      EXPECT_EQ(all[i].pieces, one.pieces);
+    }
+    if (mesh.n_faces() >= 200000) {
+      EXPECT_EQ(d.stats(d.require("c").id).pieces, 2);
+      EXPECT_EQ(d.problems(all), d.problems());
+      EXPECT_EQ(d.problems().size(), 1u);
+    }
+  }
 }
