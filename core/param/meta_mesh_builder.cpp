@@ -2,10 +2,16 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <limits>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include "core/base/error.h"
+#include "core/param/overlay.h"
 
 namespace mm {
 
@@ -17,6 +23,91 @@ Eigen::Vector3d along(const TriMesh& m, const std::vector<VertexHandle>& path, c
   const double w = t[k + 1] > t[k] ? std::clamp((u - t[k]) / (t[k + 1] - t[k]), 0.0, 1.0) : 0.0;
   return to_eigen(m.point(path[k])) * (1 - w) + to_eigen(m.point(path[k + 1])) * w;
 }
+
+// What one patch pair contributes before assembly (4.2.5): its boundary, both maps, their overlay.
+struct PatchWork {
+  PatchBoundary boundary;
+  PatchMap smap, tmap;
+  Overlay overlay;  // empty in kResample mode or when a map folds
+};
+
+// Computes PatchWork for patches 0 .. n-1 on the calling thread and one worker, while the caller
+// takes them in order. The worker stays at most kAhead patches ahead of the caller, so only a few
+// patches' maps and overlays are held at once. An exception of a patch is rethrown by take() of that
+// patch, as computing patch by patch would have thrown it.
+class PatchPipeline {
+ public:
+  static constexpr int kAhead = 2;
+
+  PatchPipeline(int n, std::function<PatchWork(int)> compute)
+      : compute_(std::move(compute)), slots_(static_cast<size_t>(n)), ready_(static_cast<size_t>(n), 0), errors_(n) {
+    if (n > 1) worker_ = std::thread([this] { work(); });
+  }
+  ~PatchPipeline() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    if (worker_.joinable()) worker_.join();
+  }
+  PatchPipeline(const PatchPipeline&) = delete;
+  PatchPipeline& operator=(const PatchPipeline&) = delete;
+
+  PatchWork take(int p) {
+    std::unique_lock lock(mutex_);
+    if (next_ <= p) {
+      // Not started yet: compute it here (the worker takes the ones after it).
+      next_ = p + 1;
+      lock.unlock();
+      run(p);
+      lock.lock();
+    }
+    changed_.wait(lock, [&] { return ready_[p] != 0; });
+    taken_ = p + 1;
+    lock.unlock();
+    changed_.notify_all();
+    if (errors_[p]) std::rethrow_exception(errors_[p]);
+    return std::move(slots_[p]);
+  }
+
+ private:
+  void run(int p) {
+    try {
+      slots_[p] = compute_(p);
+    } catch (...) {
+      errors_[p] = std::current_exception();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      ready_[p] = 1;
+    }
+    changed_.notify_all();
+  }
+  void work() {
+    for (;;) {
+      int p;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return stop_ || next_ >= static_cast<int>(slots_.size()) || next_ - taken_ < kAhead; });
+        if (stop_ || next_ >= static_cast<int>(slots_.size())) return;
+        p = next_++;
+      }
+      run(p);
+    }
+  }
+
+  std::function<PatchWork(int)> compute_;
+  std::vector<PatchWork> slots_;
+  std::vector<char> ready_;
+  std::vector<std::exception_ptr> errors_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int next_ = 0;   // the first patch nobody has started
+  int taken_ = 0;  // patches the caller has taken
+  bool stop_ = false;
+  std::thread worker_;
+};
 
 // The merged parameters of a side walked backwards; the indices refer to the reversed paths, of
 // `source_size` and `target_size` vertices.
@@ -37,15 +128,19 @@ MergedSide reversed(const MergedSide& m, int source_size, int target_size) {
 int MetaMeshBuilder::vertex(const Key& key, const Eigen::Vector3d& source, const Eigen::Vector3d& target,
                             MetaVertexOrigin origin, int source_vertex, int target_vertex, bool on_feature) {
   auto [it, inserted] = index_.emplace(key, static_cast<int>(source_position_.size()));
-  if (inserted) {
-    source_position_.push_back(source);
-    target_position_.push_back(target);
-    origin_.push_back(origin);
-    source_vertex_.push_back(source_vertex);
-    target_vertex_.push_back(target_vertex);
-    on_feature_.push_back(on_feature);
-  }
+  if (inserted) new_vertex(source, target, origin, source_vertex, target_vertex, on_feature);
   return it->second;
+}
+
+int MetaMeshBuilder::new_vertex(const Eigen::Vector3d& source, const Eigen::Vector3d& target, MetaVertexOrigin origin,
+                                int source_vertex, int target_vertex, bool on_feature) {
+  source_position_.push_back(source);
+  target_position_.push_back(target);
+  origin_.push_back(origin);
+  source_vertex_.push_back(source_vertex);
+  target_vertex_.push_back(target_vertex);
+  on_feature_.push_back(on_feature);
+  return static_cast<int>(source_position_.size()) - 1;
 }
 
 void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::string& name) {
@@ -171,10 +266,24 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     return key;
   };
 
+  // Each patch's maps and overlay depend on the layouts alone; they are computed on two threads
+  // (PatchPipeline) and assembled here in patch order, so the meta-mesh is the one computed patch
+  // by patch (issue 19).
+  const MetaMeshMode mode = mode_;
+  const bool low_distortion = low_distortion_;
+  PatchPipeline pipeline(static_cast<int>(l.source.patches.size()), [&](int p) {
+    PatchWork w;
+    w.boundary = patch_boundary(l.source.patches[p], merged);
+    w.smap = map_patch(l.source, p, w.boundary, merged, 0);
+    w.tmap = map_patch(l.target, p, w.boundary, merged, 1, &w.smap, low_distortion);
+    if (mode == MetaMeshMode::kOverlay && !w.smap.flipped && !w.tmap.flipped) w.overlay = overlay_maps(w.smap.map, w.tmap.map);
+    return w;
+  });
   for (size_t p = 0; p < l.source.patches.size(); ++p) {
-    const auto boundary = patch_boundary(l.source.patches[p], merged);
-    const auto smap = map_patch(l.source, static_cast<int>(p), boundary, merged, 0);
-    const auto tmap = map_patch(l.target, static_cast<int>(p), boundary, merged, 1, &smap, low_distortion_);
+    PatchWork work = pipeline.take(static_cast<int>(p));
+    const auto& boundary = work.boundary;
+    const auto& smap = work.smap;
+    const auto& tmap = work.tmap;
     ++stats_.patches;
     stats_.uniform_fallbacks += !smap.mean_value + !tmap.mean_value;
     stats_.flipped_triangles += smap.flipped + tmap.flipped;
@@ -198,8 +307,8 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
         for (int k = 0; k < 3; ++k)
           if (loc.vertices[k] >= 0) tpos += loc.weights[k] * tmap.position[loc.vertices[k]];
         const int so = parent_id(0, l.source.region.mesh().vertex_handle(rv));
-        meta_of[rv] = vertex({6, node, rv, 0, 0}, smap.position[i], tpos,
-                             so >= 0 ? MetaVertexOrigin::kSourceVertex : MetaVertexOrigin::kRefinement, so, -1, false);
+        meta_of[rv] = new_vertex(smap.position[i], tpos, so >= 0 ? MetaVertexOrigin::kSourceVertex : MetaVertexOrigin::kRefinement,
+                                 so, -1, false);
       }
       const auto& rm = l.source.region.mesh();
       for (size_t f = 0; f < l.source.face_patch.size(); ++f) {
@@ -212,7 +321,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
       }
       continue;
     }
-    const auto ov = overlay_maps(smap.map, tmap.map);
+    const auto& ov = work.overlay;
     std::vector<int> ids(ov.vertices.size());
     for (size_t i = 0; i < ov.vertices.size(); ++i) {
       const auto& v = ov.vertices[i];
@@ -241,7 +350,7 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
                  : to >= 0                             ? MetaVertexOrigin::kTargetVertex
                                                        : MetaVertexOrigin::kRefinement;
       }
-      ids[i] = vertex({3, node, static_cast<int>(p), static_cast<int>(i), 0}, spos, tpos, origin, so, to, false);
+      ids[i] = new_vertex(spos, tpos, origin, so, to, false);
     }
     for (const auto& t : ov.triangles) {
       faces_.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});

@@ -58,8 +58,12 @@ class MetaMeshBuilder {
 
  private:
   using Key = std::tuple<int, int, int, int, int>;
+  // The meta-vertex of `key`, added with these attributes when the key is new.
   int vertex(const Key& key, const Eigen::Vector3d& source, const Eigen::Vector3d& target, MetaVertexOrigin origin,
              int source_vertex, int target_vertex, bool on_feature);
+  // A meta-vertex no other patch shares (inside a patch's overlay): added without a key.
+  int new_vertex(const Eigen::Vector3d& source, const Eigen::Vector3d& target, MetaVertexOrigin origin, int source_vertex,
+                 int target_vertex, bool on_feature);
 
   const TriMesh& source_;
   const TriMesh& target_;
