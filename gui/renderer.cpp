@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 #include <Eigen/Geometry>
@@ -34,71 +35,67 @@ void PointBuffer::draw(GLenum mode) const {
   glBindVertexArray(0);
 }
 
-void MeshGpu::upload_geometry(const TriMesh& mesh) {
-  // Area-weighted vertex normals (smooth shading).
-  std::vector<Eigen::Vector3d> vertex_normal(mesh.n_vertices(), Eigen::Vector3d::Zero());
-  for (auto f : mesh.faces()) {
-    const Eigen::Vector3d n = face_normal(mesh, f) * face_area(mesh, f);
-    for (auto v : mesh.fv_range(f)) vertex_normal[v.idx()] += n;
+std::vector<glm::vec3> corner_normals(std::span<const Eigen::Vector3d> positions, const std::vector<std::array<int, 3>>& faces,
+                                      double crease_degrees) {
+  const size_t n_faces = faces.size();
+  // Per face: twice the area times the unit normal, and the unit normal.
+  std::vector<Eigen::Vector3d> weighted(n_faces), unit(n_faces);
+  for (size_t f = 0; f < n_faces; ++f) {
+    const auto& t = faces[f];
+    weighted[f] = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    const double length = weighted[f].norm();
+    unit[f] = length > 0 ? Eigen::Vector3d(weighted[f] / length) : Eigen::Vector3d::Zero();
   }
-  std::vector<glm::vec3> positions, normals;
-  positions.reserve(mesh.n_faces() * 3);
-  normals.reserve(mesh.n_faces() * 3);
-  for (auto f : mesh.faces()) {
-    for (auto v : mesh.fv_range(f)) {
-      const auto& p = mesh.point(v);
-      positions.emplace_back(p[0], p[1], p[2]);
-      const Eigen::Vector3d n = vertex_normal[v.idx()].normalized();
-      normals.emplace_back(n.x(), n.y(), n.z());
-    }
-  }
-  if (!vao_) {
-    vao_ = gl::make_vertex_array();
-    positions_ = gl::make_buffer();
-    normals_ = gl::make_buffer();
-    glBindVertexArray(vao_.get());
-    glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
-    glBindBuffer(GL_ARRAY_BUFFER, normals_.get());
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
-    glBindVertexArray(0);
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * sizeof(glm::vec3)), positions.data(),
-               GL_STATIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, normals_.get());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(normals.size() * sizeof(glm::vec3)), normals.data(),
-               GL_STATIC_DRAW);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-  faces_ = static_cast<int>(mesh.n_faces());
-  ++geometry_version_;
-}
-
-MeshGpu::Corners MeshGpu::corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions) {
-  MM_ASSERT(positions.size() == mesh.n_vertices());
-  std::vector<Eigen::Vector3d> vertex_normal(mesh.n_vertices(), Eigen::Vector3d::Zero());
-  const std::vector<std::array<int, 3>> faces = triangle_indices(mesh);
-  for (const auto& t : faces) {
-    // Twice the area times the unit normal.
-    const Eigen::Vector3d n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    for (int v : t) vertex_normal[v] += n;
-  }
-  Corners out;
-  out.positions.reserve(faces.size() * 3);
-  out.normals.reserve(faces.size() * 3);
+  // The faces around each vertex (counting sort of the corners).
+  std::vector<int> start(positions.size() + 1, 0);
   for (const auto& t : faces)
-    for (int v : t) {
-      const Eigen::Vector3d& p = positions[v];
-      out.positions.emplace_back(p.x(), p.y(), p.z());
-      const Eigen::Vector3d n = vertex_normal[v].normalized();
-      out.normals.emplace_back(n.x(), n.y(), n.z());
+    for (int v : t) ++start[v + 1];
+  for (size_t v = 0; v < positions.size(); ++v) start[v + 1] += start[v];
+  std::vector<int> around(3 * n_faces);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < n_faces; ++f)
+      for (int v : faces[f]) around[fill[v]++] = static_cast<int>(f);
+  }
+  const double min_cos = std::cos(crease_degrees * M_PI / 180.0);
+  std::vector<glm::vec3> out;
+  out.reserve(3 * n_faces);
+  for (size_t f = 0; f < n_faces; ++f)
+    for (int v : faces[f]) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero(), all = Eigen::Vector3d::Zero();
+      for (int i = start[v]; i < start[v + 1]; ++i) {
+        const int g = around[i];
+        all += weighted[g];
+        if (unit[g].dot(unit[f]) >= min_cos) sum += weighted[g];
+      }
+      // A face without a direction (zero area) takes the plain smooth normal; a vertex of zero-area
+      // faces only (nothing of it is drawn) some unit normal.
+      const Eigen::Vector3d n = sum.squaredNorm() > 0 ? sum.normalized()
+                                : all.squaredNorm() > 0 ? all.normalized()
+                                                        : Eigen::Vector3d::UnitZ();
+      out.emplace_back(n.x(), n.y(), n.z());
     }
   return out;
 }
 
-void MeshGpu::upload_corners(const Corners& corners) {
+void MeshGpu::upload_geometry(const TriMesh& mesh) {
+  std::vector<Eigen::Vector3d> points(mesh.n_vertices());
+  for (auto v : mesh.vertices()) points[v.idx()] = to_eigen(mesh.point(v));
+  upload_corners(corners(mesh, points), GL_STATIC_DRAW);
+}
+
+MeshGpu::Corners MeshGpu::corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions) {
+  MM_ASSERT(positions.size() == mesh.n_vertices());
+  const std::vector<std::array<int, 3>> faces = triangle_indices(mesh);
+  Corners out;
+  out.normals = corner_normals(positions, faces, kCreaseDegrees);
+  out.positions.reserve(faces.size() * 3);
+  for (const auto& t : faces)
+    for (int v : t) out.positions.emplace_back(positions[v].x(), positions[v].y(), positions[v].z());
+  return out;
+}
+
+void MeshGpu::upload_corners(const Corners& corners, GLenum usage) {
   MM_ASSERT(corners.positions.size() == corners.normals.size() && corners.positions.size() % 3 == 0);
   if (!vao_) {
     vao_ = gl::make_vertex_array();
@@ -115,10 +112,10 @@ void MeshGpu::upload_corners(const Corners& corners) {
   }
   glBindBuffer(GL_ARRAY_BUFFER, positions_.get());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.positions.size() * sizeof(glm::vec3)),
-               corners.positions.data(), GL_STREAM_DRAW);
+               corners.positions.data(), usage);
   glBindBuffer(GL_ARRAY_BUFFER, normals_.get());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.normals.size() * sizeof(glm::vec3)),
-               corners.normals.data(), GL_STREAM_DRAW);
+               corners.normals.data(), usage);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   faces_ = static_cast<int>(corners.positions.size() / 3);
   ++geometry_version_;

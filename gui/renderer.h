@@ -3,6 +3,7 @@
 // screenshots and tests read exactly what was shown) and then copied to the window.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -38,6 +39,14 @@ class PointBuffer {
   int count_ = 0;
 };
 
+// A normal per triangle corner (3 per face, in face order): the area-weighted normals of the faces
+// around the corner's vertex that turn by at most `crease_degrees` from the corner's own face. Smooth
+// across gentle edges, sharp at creases: a meta-mesh's long thin triangles would otherwise carry the
+// averaged normal of a box edge far into the flat faces beside it (the shading streaks on T-U,
+// issue 16). A face of zero area takes the plain smooth normal; every normal has unit length.
+std::vector<glm::vec3> corner_normals(std::span<const Eigen::Vector3d> positions, const std::vector<std::array<int, 3>>& faces,
+                                      double crease_degrees);
+
 // One mesh on the GPU: three vertices per face in face order (so gl_PrimitiveID is the face index),
 // a face -> slot table and a per-slot style table (colour and flags, see mesh.frag.glsl).
 class MeshGpu {
@@ -45,15 +54,18 @@ class MeshGpu {
   // Flags of a slot style (alpha channel).
   static constexpr int kNull = 1, kDimmed = 2;
 
+  // Faces that turn by more than this from each other are shaded as meeting at a crease.
+  static constexpr double kCreaseDegrees = 45;
+
   void upload_geometry(const TriMesh& mesh);
   // The same for `mesh`'s connectivity with other vertex positions (by vertex index), in two steps so
   // that the arrays can be built off the UI thread (the frame view's frames): three corners per face
-  // in face order, with area-weighted vertex normals.
+  // in face order, with crease-aware normals (corner_normals).
   struct Corners {
     std::vector<glm::vec3> positions, normals;
   };
   static Corners corners(const TriMesh& mesh, std::span<const Eigen::Vector3d> positions);
-  void upload_corners(const Corners& corners);
+  void upload_corners(const Corners& corners, GLenum usage = GL_STREAM_DRAW);
   void upload_face_slots(const std::vector<int>& slot_of_face);
   void upload_styles(const std::vector<glm::vec4>& styles);
   int faces() const { return faces_; }

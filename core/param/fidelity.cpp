@@ -5,9 +5,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <thread>
 
 #include "core/base/error.h"
 
@@ -283,10 +285,6 @@ MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const
       for (auto w : meta.mesh.vv_range(meta.mesh.vertex_handle(queue[q])))
         if (near[w.idx()] < 0) near[w.idx()] = near[queue[q]], queue.push_back(w.idx());
   };
-  spread(near_source);
-  spread(near_target);
-  c.source_max_distance = max_distance_to_surface(meta.source_position, source, near_source) / (ds > 0 ? ds : 1);
-  c.target_max_distance = max_distance_to_surface(meta.target_position, target, near_target) / (dt > 0 ? dt : 1);
   // Frames 0 and 1 are the meta-mesh with the source and target positions (exactly those of
   // linear_frame at 0 and 1), read in place instead of copying the mesh twice.
   MM_ASSERT(meta.source_position.size() == meta.n_vertices() && meta.target_position.size() == meta.n_vertices(),
@@ -296,10 +294,32 @@ MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const
     for (auto v : m.vertices()) out.push_back(to_eigen(m.point(v)));
     return out;
   };
-  c.source_coverage_error = max_distance_impl(vertices_of(source), meta.mesh, reinterpret_cast<const double*>(meta.source_position.data()),
-                                              near_meta_of_source) / (ds > 0 ? ds : 1);
-  c.target_coverage_error = max_distance_impl(vertices_of(target), meta.mesh, reinterpret_cast<const double*>(meta.target_position.data()),
-                                              near_meta_of_target) / (dt > 0 ? dt : 1);
+  // Each side's two distances (the meta-mesh at that end to the input, and back), the source side on
+  // this thread and the target side on a second one: four maxima, each the same whichever thread
+  // computes it (issue 19).
+  auto side = [&](const TriMesh& mesh, const std::vector<Eigen::Vector3d>& position, std::vector<int>& near,
+                  const std::vector<int>& near_meta, double diagonal, double& max_distance, double& coverage) {
+    spread(near);
+    const double d = diagonal > 0 ? diagonal : 1;
+    max_distance = max_distance_to_surface(position, mesh, near) / d;
+    coverage = max_distance_impl(vertices_of(mesh), meta.mesh, reinterpret_cast<const double*>(position.data()), near_meta) / d;
+  };
+  std::exception_ptr target_error;
+  std::thread target_side([&] {
+    try {
+      side(target, meta.target_position, near_target, near_meta_of_target, dt, c.target_max_distance, c.target_coverage_error);
+    } catch (...) {
+      target_error = std::current_exception();
+    }
+  });
+  try {
+    side(source, meta.source_position, near_source, near_meta_of_source, ds, c.source_max_distance, c.source_coverage_error);
+  } catch (...) {
+    target_side.join();
+    throw;
+  }
+  target_side.join();
+  if (target_error) std::rethrow_exception(target_error);
   for (auto f : meta.mesh.faces()) {
     const double a0 = area_of(meta.mesh, meta.source_position, f), a1 = area_of(meta.mesh, meta.target_position, f);
     c.source_area += a0;

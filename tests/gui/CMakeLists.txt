@@ -16,7 +16,7 @@ function(mm_add_gui_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "gui" TIMEOUT 300)
 endfunction()
 
-mm_add_gui_test(test_gui_units test_camera.cpp test_colours.cpp test_text.cpp test_worker.cpp)
+mm_add_gui_test(test_gui_units test_camera.cpp test_colours.cpp test_normals.cpp test_text.cpp test_worker.cpp)
 mm_add_gui_test(test_gui_editor gui_driver.cpp test_demos.cpp test_tools.cpp test_undo_redo.cpp test_shell.cpp
                 test_docs_screenshots.cpp test_frame_view.cpp)
 add_dependencies(test_gui_editor metamorph)
