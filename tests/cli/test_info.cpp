@@ -229,3 +229,23 @@ TEST(CliCorrespond, LayoutsOfEveryPair) {
     EXPECT_TRUE(l["refinement_vertices"].contains("source"));
   }
 }
+
+// Both programs run themselves again once with glibc's huge-page tunables (app/common/large_pages,
+// issue 19): the answers, and the refusals, are the same with them, without them
+// (METAMORPH_SMALL_PAGES) and with tunables of the user's own (then left as they are).
+TEST(CliInfo, TheSameWithAndWithoutLargePages) {
+  const std::string mesh = test::quoted(test::asset("T.obj"));
+  const auto large = test::run(test::cli() + " info " + mesh);
+  const auto small = test::run("METAMORPH_SMALL_PAGES=1 " + test::cli() + " info " + mesh);
+  const auto own = test::run("GLIBC_TUNABLES=glibc.malloc.tcache_count=0 " + test::cli() + " info " + mesh);
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_EQ(small.exit_code, 0);
+  EXPECT_EQ(own.exit_code, 0);
+  EXPECT_EQ(large.out, small.out);
+  EXPECT_EQ(large.out, own.out);
+  const auto refused = test::run(test::cli() + " info /nonexistent/mesh.obj");
+  const auto refused_small = test::run("METAMORPH_SMALL_PAGES=1 " + test::cli() + " info /nonexistent/mesh.obj");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err, refused_small.err);
+  EXPECT_THAT(refused.err, HasSubstr("no such file"));
+}
