@@ -39,6 +39,8 @@ struct MetaMeshResult {
   MetaMesh meta;
   MetaMeshStats stats;
   std::vector<PairReport> pairs;
+  // patches_ms sums the pairs' layout times; they run beside the previous pair's maps (param_ms),
+  // so the two overlap in wall time.
   double patches_ms = 0, param_ms = 0, merge_ms = 0;
 };
 
