@@ -448,7 +448,10 @@ void MetaMeshBuilder::add_null(int node, Side side, const std::vector<FaceHandle
 
 MetaMesh MetaMeshBuilder::finish() {
   MetaMesh out;
+  // A closed triangle mesh has 3/2 edges per face; reserving saves regrowing every property array.
+  out.mesh.reserve(source_position_.size(), faces_.size() * 3 / 2 + 3, faces_.size());
   for (const auto& p : source_position_) out.mesh.add_vertex(to_om(p));
+  out.face_component.reserve(faces_.size());
   int failed = 0;
   for (size_t f = 0; f < faces_.size(); ++f) {
     const auto& t = faces_[f];
@@ -462,13 +465,12 @@ MetaMesh MetaMeshBuilder::finish() {
   if (failed > 0)
     throw Error(cat("the meta-mesh does not glue into a manifold surface: ", failed, " of ", faces_.size(),
                     " triangles could not be added (an internal error of the overlay; please report it)"));
-  out.source_position = source_position_;
-  out.target_position = target_position_;
-  out.origin = origin_;
-  out.source_vertex = source_vertex_;
-  out.target_vertex = target_vertex_;
-  out.on_feature = on_feature_;
-  // Degenerate triangles outside null components (which may collapse by design).
+  out.source_position = std::move(source_position_);
+  out.target_position = std::move(target_position_);
+  out.origin = std::move(origin_);
+  out.source_vertex = std::move(source_vertex_);
+  out.target_vertex = std::move(target_vertex_);
+  out.on_feature = std::move(on_feature_);
   return out;
 }
 

@@ -51,7 +51,8 @@ class MetaMeshBuilder {
   // the counterpart of its nearest boundary vertex.
   void add_null(int node, Side side, const std::vector<FaceHandle>& faces, const std::string& name);
 
-  // The meta-mesh; throws mm::Error if the pieces do not glue into a manifold surface.
+  // The meta-mesh; throws mm::Error if the pieces do not glue into a manifold surface. Called once:
+  // the vertex arrays move into the result.
   MetaMesh finish();
 
   const MetaMeshStats& stats() const { return stats_; }

@@ -270,6 +270,7 @@ class Remesher {
   // The surviving vertices and faces as a new mesh, with the overlay's attributes.
   MetaMesh finish() {
     MetaMesh out;
+    out.mesh.reserve(m_.n_vertices(), m_.n_edges(), m_.n_faces());
     std::vector<int> index(m_.n_vertices(), -1);
     for (auto v : m_.vertices()) {
       if (m_.status(v).deleted()) continue;
