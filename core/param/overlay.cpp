@@ -8,6 +8,7 @@
 #include "core/param/overlay.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -44,6 +45,18 @@ struct PointHash {
   size_t operator()(const Point& p) const { return std::hash<int64_t>()(p.x) * 1000003u ^ std::hash<int64_t>()(p.y); }
 };
 
+// Up to three edges of a triangle (those bounding a clipped edge at one end), without allocating:
+// clipping runs for every candidate pair of triangles.
+struct EdgeList {
+  int n = 0;
+  std::array<int, 3> e{};
+  void assign_one(int j) { n = 1, e[0] = j; }
+  void push_back(int j) { e[n++] = j; }
+  bool empty() const { return n == 0; }
+  size_t size() const { return static_cast<size_t>(n); }
+  int operator[](int i) const { return e[i]; }
+};
+
 // A piece of an edge of one triangle inside the other triangle, from `start` to `end`.
 struct Piece {
   Key start, end;
@@ -74,7 +87,7 @@ class Overlayer {
   bool clip(const Point& p, const Point& q, const Key& p_key, const Key& q_key, const std::array<Point, 3>& other,
             CornerKey&& corner_key, CrossingKey&& crossing_key, Piece* piece) const {
     Fraction lo{0, 1}, hi{1, 1};
-    std::vector<int> lo_edges, hi_edges;
+    EdgeList lo_edges, hi_edges;
     for (int j = 0; j < 3; ++j) {
       const Point& b0 = other[j];
       const Point& b1 = other[(j + 1) % 3];
@@ -85,16 +98,16 @@ class Overlayer {
       if (f.den < 0) f.num = -f.num, f.den = -f.den;
       if (op < 0) {  // p outside this edge's half-plane: t >= f
         const int c = exact::compare(f, lo);
-        if (c > 0) lo = f, lo_edges.assign(1, j);
+        if (c > 0) lo = f, lo_edges.assign_one(j);
         else if (c == 0) lo_edges.push_back(j);
       } else {  // q outside: t <= f
         const int c = exact::compare(f, hi);
-        if (c < 0) hi = f, hi_edges.assign(1, j);
+        if (c < 0) hi = f, hi_edges.assign_one(j);
         else if (c == 0) hi_edges.push_back(j);
       }
     }
     if (exact::compare(lo, hi) >= 0) return false;
-    auto end_key = [&](const Fraction& t, const std::vector<int>& edges, const Key& at_end) -> Key {
+    auto end_key = [&](const Fraction& t, const EdgeList& edges, const Key& at_end) -> Key {
       if (edges.empty()) return at_end;
       if (edges.size() >= 2) {
         // Two edges of the other triangle meet here: their shared corner.
@@ -125,20 +138,19 @@ class Overlayer {
     const std::array<Point, 3> pb = {T.points[B[0]], T.points[B[1]], T.points[B[2]]};
     std::vector<Piece> pieces;
     Piece piece;
+    // Edge ids are looked up only for the crossings that need them (most candidate pairs are disjoint).
     for (int k = 0; k < 3; ++k) {
       const int p = A[k], q = A[(k + 1) % 3];
-      const int se = source_edge(p, q);
       if (clip(pa[k], pa[(k + 1) % 3], source_vertex(p), source_vertex(q), pb,
                [&](int c) { return target_vertex(B[c]); },
-               [&](int j) { return Key{2, se, target_edge(B[j], B[(j + 1) % 3])}; }, &piece))
+               [&](int j) { return Key{2, source_edge(p, q), target_edge(B[j], B[(j + 1) % 3])}; }, &piece))
         pieces.push_back(piece);
     }
     for (int k = 0; k < 3; ++k) {
       const int r = B[k], s = B[(k + 1) % 3];
-      const int te = target_edge(r, s);
       if (clip(pb[k], pb[(k + 1) % 3], target_vertex(r), target_vertex(s), pa,
                [&](int c) { return source_vertex(A[c]); },
-               [&](int j) { return Key{2, source_edge(A[j], A[(j + 1) % 3]), te}; }, &piece))
+               [&](int j) { return Key{2, source_edge(A[j], A[(j + 1) % 3]), target_edge(r, s)}; }, &piece))
         pieces.push_back(piece);
     }
     // Collinear overlapping parts appear once from each triangle.
@@ -266,6 +278,14 @@ Overlay overlay_maps(const PlanarMap& source, const PlanarMap& target) {
       for (int x = x0; x <= x1; ++x) grid[static_cast<size_t>(y) * cells + x].push_back(static_cast<int>(b));
   }
 
+  // The first target point on each source point (-1 if none): target_merged_ inverted once, where a
+  // scan of all target points per source vertex made the overlay quadratic in the patch size.
+  std::vector<int> target_of_source(source.points.size(), -1);
+  for (size_t j = 0; j < target.points.size(); ++j) {
+    const int a = o.target_merged_[j];
+    if (a >= 0 && target_of_source[a] < 0) target_of_source[a] = static_cast<int>(j);
+  }
+
   Overlay out;
   std::map<Key, int> index;
   std::vector<int> stamp(target.triangles.size(), -1);
@@ -292,9 +312,7 @@ Overlay overlay_maps(const PlanarMap& source, const PlanarMap& target) {
                 v.kind = OverlayVertex::Kind::kSource;
                 v.on_source.vertices = {key.a, -1, -1};
                 v.on_source.weights = {1, 0, 0};
-                int merged = -1;
-                for (size_t j = 0; j < target.points.size() && merged < 0; ++j)
-                  if (o.target_merged_[j] == key.a) merged = static_cast<int>(j);
+                const int merged = target_of_source[key.a];
                 if (merged >= 0) {
                   v.kind = OverlayVertex::Kind::kBoth;
                   v.on_target.vertices = {merged, -1, -1};
