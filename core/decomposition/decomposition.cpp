@@ -6,9 +6,9 @@
 #include <map>
 #include <numeric>
 #include <set>
-#include <thread>
 
 #include "core/base/error.h"
+#include "core/base/two_threads.h"
 #include "core/mesh/limits.h"
 #include "core/mesh/paths.h"
 
@@ -285,9 +285,7 @@ std::vector<ComponentStats> Decomposition::all_stats() const {
       if (thread_of[i] == thread) out[i] = stats_of(components_[i].id, faces[i], scratch);
   };
   if (two) {
-    std::thread second(run, 1);
-    run(0);
-    second.join();
+    on_two_threads([&] { run(0); }, [&] { run(1); });
   } else {
     run(0);
   }

@@ -5,13 +5,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <thread>
 
 #include "core/base/error.h"
+#include "core/base/two_threads.h"
 
 namespace mm {
 
@@ -304,22 +303,9 @@ MetaMeshCheck check_meta_mesh(const MetaMesh& meta, const TriMesh& source, const
     max_distance = max_distance_to_surface(position, mesh, near) / d;
     coverage = max_distance_impl(vertices_of(mesh), meta.mesh, reinterpret_cast<const double*>(position.data()), near_meta) / d;
   };
-  std::exception_ptr target_error;
-  std::thread target_side([&] {
-    try {
-      side(target, meta.target_position, near_target, near_meta_of_target, dt, c.target_max_distance, c.target_coverage_error);
-    } catch (...) {
-      target_error = std::current_exception();
-    }
-  });
-  try {
-    side(source, meta.source_position, near_source, near_meta_of_source, ds, c.source_max_distance, c.source_coverage_error);
-  } catch (...) {
-    target_side.join();
-    throw;
-  }
-  target_side.join();
-  if (target_error) std::rethrow_exception(target_error);
+  on_two_threads(
+      [&] { side(source, meta.source_position, near_source, near_meta_of_source, ds, c.source_max_distance, c.source_coverage_error); },
+      [&] { side(target, meta.target_position, near_target, near_meta_of_target, dt, c.target_max_distance, c.target_coverage_error); });
   for (auto f : meta.mesh.faces()) {
     const double a0 = area_of(meta.mesh, meta.source_position, f), a1 = area_of(meta.mesh, meta.target_position, f);
     c.source_area += a0;

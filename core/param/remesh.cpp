@@ -119,12 +119,13 @@ class Remesher {
     for (size_t i = 0; i < pts.size(); ++i) {
       double best_sum = INFINITY;
       for (size_t k = 0; k < tris.size(); ++k) {
+        // The target end only where the source end is within the tolerance.
+        const auto& t = tris[k];
         double d[2];
-        for (int e = 0; e < 2; ++e) {
-          const auto& t = tris[k];
-          d[e] = point_triangle_distance(pos_[e][pts[i]], pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]);
-        }
-        if (!(d[0] <= tolerance_[0]) || !(d[1] <= tolerance_[1])) continue;
+        d[0] = point_triangle_distance(pos_[0][pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]);
+        if (!(d[0] <= tolerance_[0])) continue;
+        d[1] = point_triangle_distance(pos_[1][pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]);
+        if (!(d[1] <= tolerance_[1])) continue;
         const double sum = d[0] / tolerance_[0] + d[1] / tolerance_[1];
         if (sum < best_sum) {
           best_sum = sum;
