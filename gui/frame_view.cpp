@@ -542,15 +542,10 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
           const std::vector<std::array<int, 3>> triangles = triangle_indices(meta.mesh);
           char name[32];
           if (format == ExportFormat::kObj) {
-            TriMesh mesh = meta.mesh;
             for (int i = 0; i < frames; ++i) {
               check_cancelled();
-              for (auto v : mesh.vertices()) {
-                const Eigen::Vector3d& p = positions[i][v.idx()];
-                mesh.set_point(v, OpenMesh::Vec3d(p.x(), p.y(), p.z()));
-              }
               std::snprintf(name, sizeof name, "frame_%04d.obj", i);
-              write_obj(temp / name, mesh, names, meta.face_component,
+              write_obj(temp / name, meta.mesh, positions[i], names, meta.face_component,
                         cat("Metamorph frame ", i, " of ", frames, " (t = ", static_cast<double>(i) / (frames - 1),
                             ", method ", method_name(eval->settings.method), ")"));
               written.push_back(name);

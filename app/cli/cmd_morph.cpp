@@ -145,7 +145,7 @@ void run(const Options& o) {
       const double f = static_cast<double>(i) / (o.frames - 1);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04d.obj", i);
-      mm::write_obj(temp / name, frames.mesh(f), stage.group_names, meta.face_component,
+      mm::write_obj(temp / name, meta.mesh, frames.positions(f), stage.group_names, meta.face_component,
                     mm::cat("Metamorph frame ", i, " of ", o.frames, " (t = ", f, ", method ", method, ")"));
       written.push_back(name);
       progress_bar("frames", i + 1, o.frames);

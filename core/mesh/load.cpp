@@ -838,8 +838,8 @@ namespace {
 // OBJ text written in pieces of about 64 KiB to `sink` (a callable taking a std::string_view), so a
 // large frame never exists as one string. Numbers as `%.17g` (std::to_chars, the same digits as the
 // stream with setprecision(17) this replaced, without its per-number cost).
-template <typename Sink>
-void write_obj_text(Sink&& sink, const TriMesh& mesh, const std::vector<std::string>& group_names,
+template <typename Sink, typename Position>
+void write_obj_text(Sink&& sink, const TriMesh& mesh, Position&& position, const std::vector<std::string>& group_names,
                     const std::vector<int>& face_group, const std::string& header_comment) {
   std::string buffer;
   buffer.reserve(1 << 17);
@@ -866,7 +866,7 @@ void write_obj_text(Sink&& sink, const TriMesh& mesh, const std::vector<std::str
     pos = end + 1;
   }
   for (auto v : mesh.vertices()) {
-    const auto& p = mesh.point(v);
+    const auto& p = position(v.idx());
     buffer.append("v ");
     append_double(p[0]);
     buffer.push_back(' ');
@@ -913,7 +913,8 @@ void write_obj_text(Sink&& sink, const TriMesh& mesh, const std::vector<std::str
 std::string obj_text(const TriMesh& mesh, const std::vector<std::string>& group_names, const std::vector<int>& face_group,
                      const std::string& header_comment) {
   std::string text;
-  write_obj_text([&](std::string_view piece) { text.append(piece); }, mesh, group_names, face_group, header_comment);
+  write_obj_text([&](std::string_view piece) { text.append(piece); }, mesh,
+                 [&](int v) { return mesh.point(mesh.vertex_handle(v)); }, group_names, face_group, header_comment);
   return text;
 }
 
@@ -922,7 +923,19 @@ void write_obj(const std::filesystem::path& path, const TriMesh& mesh, const std
   std::ofstream out(path, std::ios::binary);
   if (!out) throw Error(cat(path.string(), ": cannot be opened for writing"));
   write_obj_text([&](std::string_view piece) { out.write(piece.data(), static_cast<std::streamsize>(piece.size())); }, mesh,
-                 group_names, face_group, header_comment);
+                 [&](int v) { return mesh.point(mesh.vertex_handle(v)); }, group_names, face_group, header_comment);
+  if (!out) throw Error(cat(path.string(), ": write failed (disk full?)"));
+}
+
+void write_obj(const std::filesystem::path& path, const TriMesh& connectivity, std::span<const Eigen::Vector3d> positions,
+               const std::vector<std::string>& group_names, const std::vector<int>& face_group,
+               const std::string& header_comment) {
+  MM_ASSERT(positions.size() == connectivity.n_vertices(), "frame positions do not match the mesh's vertices");
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Error(cat(path.string(), ": cannot be opened for writing"));
+  write_obj_text([&](std::string_view piece) { out.write(piece.data(), static_cast<std::streamsize>(piece.size())); },
+                 connectivity, [&](int v) -> const Eigen::Vector3d& { return positions[v]; }, group_names, face_group,
+                 header_comment);
   if (!out) throw Error(cat(path.string(), ": write failed (disk full?)"));
 }
 

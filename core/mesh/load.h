@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -60,6 +61,11 @@ LoadedMesh load_mesh_from_memory(std::string_view contents, MeshFormat format, c
 // in vertex-index order, so a loaded mesh written back keeps its file indices where it had no repairs.
 void write_obj(const std::filesystem::path& path, const TriMesh& mesh, const std::vector<std::string>& group_names,
                const std::vector<int>& face_group, const std::string& header_comment = {});
+// The same with `connectivity`'s faces and other vertex positions (by vertex index; a frame of the
+// meta-mesh), without a copy of the mesh.
+void write_obj(const std::filesystem::path& path, const TriMesh& connectivity, std::span<const Eigen::Vector3d> positions,
+               const std::vector<std::string>& group_names, const std::vector<int>& face_group,
+               const std::string& header_comment = {});
 std::string obj_text(const TriMesh& mesh, const std::vector<std::string>& group_names, const std::vector<int>& face_group,
                      const std::string& header_comment = {});
 
