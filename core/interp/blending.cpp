@@ -10,6 +10,7 @@
 #include <queue>
 
 #include "core/base/error.h"
+#include "core/base/two_threads.h"
 
 namespace mm {
 
@@ -193,7 +194,10 @@ BlendWeights blend_weights_of(const MetaMesh& mm, BlendMode blend, int blend_hop
     if (n > 0) diagonal = (hi - lo).norm();
   }
   const std::vector<Eigen::Vector3d>* positions[2] = {&mm.source_position, &mm.target_position};
-  for (int e = 0; e < 2; ++e) {
+  std::array<std::vector<double>, 2> u;
+  std::array<std::vector<int>, 2> labels;
+  // The two ends are independent (each its own widths, search and distances): on two threads.
+  auto end = [&](int e) {
     std::vector<double> area(components, 0.0);
     for (auto f : mm.mesh.faces()) {
       Eigen::Vector3d p[3];
@@ -203,18 +207,16 @@ BlendWeights blend_weights_of(const MetaMesh& mm, BlendMode blend, int blend_hop
     }
     width[e].resize(components);
     for (int c = 0; c < components; ++c) width[e][c] = blend_distance * std::sqrt(area[c]);
-  }
-  std::array<std::vector<double>, 2> u;
-  std::array<std::vector<int>, 2> labels;
-  for (int e = 0; e < 2; ++e) {
-    propagate(mm, inc, positions[e], dist, labels[e]);
+    std::vector<double> distance;
+    propagate(mm, inc, positions[e], distance, labels[e]);
     u[e].assign(n, 1.0);
     for (size_t v = 0; v < n; ++v) {
       if (inc.boundary[v] || labels[e][v] < 0) continue;
       const double wd = width[e][inc.home[v]];
-      u[e][v] = wd > 1e-9 * diagonal ? std::min(1.0, dist[v] / wd) : -1.0;  // -1: no width at this end
+      u[e][v] = wd > 1e-9 * diagonal ? std::min(1.0, distance[v] / wd) : -1.0;  // -1: no width at this end
     }
-  }
+  };
+  on_two_threads([&] { end(0); }, [&] { end(1); });
   for (size_t v = 0; v < n; ++v) {
     if (inc.boundary[v]) continue;
     const int c = inc.home[v];
