@@ -82,6 +82,8 @@ class ObjReader {
     soup_.polygon_start.reserve(guess + 1);
     soup_.polygon_line.reserve(guess);
     soup_.polygon_group.reserve(guess);
+    // A UTF-8 byte order mark, which some exporters write first, is not part of the first line.
+    if (end_ - p_ >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;
     while (p_ < end_) {
       ++line_;
       line_begin_ = p_;

@@ -51,7 +51,8 @@ TEST(ObjReader, ReadsEveryCornerForm) {
 
 TEST(ObjReader, LineEndingsCommentsAndSignsAsWritten) {
   // CRLF, a lone CR (old Mac files), a comment after a face, blanks and tabs, `+` signs, statements
-  // it does not use (s, usemtl, mtllib, l) and an exponent: all the same tetrahedron.
+  // it does not use (s, usemtl, mtllib, l), an exponent and a byte order mark: all the same
+  // tetrahedron.
   const auto plain = read(tetra(kFaces));
   std::string crlf = tetra(kFaces);
   for (size_t i = crlf.find('\n'); i != std::string::npos; i = crlf.find('\n', i + 2)) crlf.replace(i, 1, "\r\n");
@@ -60,7 +61,8 @@ TEST(ObjReader, LineEndingsCommentsAndSignsAsWritten) {
   const std::string odd =
       "# a comment\nmtllib x.mtl\n\tv +0 0 0\nv 1e0 0 0 1\nv 0 +1.0 0\nv 0 0 10e-1\ns off\nusemtl red\nl 1 2\n"
       "f 1 3 2 # first\n  f\t1 2 4\nf 2 3 4\nf 1 4 3";
-  for (const auto& text : {crlf, cr, odd}) {
+  const std::string bom = "\xEF\xBB\xBF" + tetra(kFaces);  // a UTF-8 byte order mark first
+  for (const auto& text : {crlf, cr, odd, bom}) {
     const auto m = read(text);
     ASSERT_EQ(m.mesh->n_vertices(), plain.mesh->n_vertices());
     ASSERT_EQ(m.mesh->n_faces(), plain.mesh->n_faces());
