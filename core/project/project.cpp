@@ -226,13 +226,28 @@ std::optional<std::string> maps_problem(const std::string& maps) {
   return cat("unknown patch maps \"", maps, "\"; use \"harmonic\" (the default) or \"low-distortion\"");
 }
 
+namespace {
+
+// The rule of each meta-mesh setting on its own, so that the project reader can name the key at fault.
+std::optional<std::string> mesh_kind_problem(const std::string& mesh) {
+  if (mesh == "exact" || mesh == "remeshed") return std::nullopt;
+  return cat("unknown mesh \"", mesh, "\"; use \"exact\" (the default) or \"remeshed\"");
+}
+std::optional<std::string> vertex_budget_problem(int vertices) {
+  if (vertices >= 0) return std::nullopt;
+  return std::string("the vertex budget is positive (0: the larger input's vertex count)");
+}
+std::optional<std::string> tolerance_problem(double tolerance) {
+  if (tolerance > 0 && tolerance < 0.1) return std::nullopt;
+  return std::string("the tolerance is a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002");
+}
+
+}  // namespace
+
 std::optional<std::string> meta_mesh_problem(const Project::MetaMeshSpec& spec) {
-  if (spec.mesh != "exact" && spec.mesh != "remeshed")
-    return cat("unknown mesh \"", spec.mesh, "\"; use \"exact\" (the default) or \"remeshed\"");
-  if (spec.vertices < 0) return std::string("the vertex budget is positive (0: the larger input's vertex count)");
-  if (!(spec.tolerance > 0) || spec.tolerance >= 0.1)
-    return std::string("the tolerance is a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002");
-  return std::nullopt;
+  if (auto problem = mesh_kind_problem(spec.mesh)) return problem;
+  if (auto problem = vertex_budget_problem(spec.vertices)) return problem;
+  return tolerance_problem(spec.tolerance);
 }
 
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {
@@ -297,17 +312,18 @@ Project project_from_json(const nlohmann::json& j, const std::string& file_name)
   if (auto mm = r.optional("meta_mesh")) {
     mm->expect_object();
     mm->keys({"mesh", "vertices", "tolerance"});
-    // Each key checked alone, so that the message names the one at fault.
-    auto check = [&](const char* key) {
-      Project::MetaMeshSpec alone;
-      if (std::string(key) == "mesh") alone.mesh = p.meta_mesh.mesh;
-      if (std::string(key) == "vertices") alone.vertices = p.meta_mesh.vertices;
-      if (std::string(key) == "tolerance") alone.tolerance = p.meta_mesh.tolerance;
-      if (auto problem = meta_mesh_problem(alone)) mm->at(key).fail(*problem);
-    };
-    if (auto k = mm->optional("mesh")) p.meta_mesh.mesh = k->string(), check("mesh");
-    if (auto k = mm->optional("vertices")) p.meta_mesh.vertices = k->integer(), check("vertices");
-    if (auto k = mm->optional("tolerance")) p.meta_mesh.tolerance = k->number(), check("tolerance");
+    if (auto k = mm->optional("mesh")) {
+      p.meta_mesh.mesh = k->string();
+      if (auto problem = mesh_kind_problem(p.meta_mesh.mesh)) k->fail(*problem);
+    }
+    if (auto k = mm->optional("vertices")) {
+      p.meta_mesh.vertices = k->integer();
+      if (auto problem = vertex_budget_problem(p.meta_mesh.vertices)) k->fail(*problem);
+    }
+    if (auto k = mm->optional("tolerance")) {
+      p.meta_mesh.tolerance = k->number();
+      if (auto problem = tolerance_problem(p.meta_mesh.tolerance)) k->fail(*problem);
+    }
   }
   if (auto s = r.optional("skeleton")) p.skeleton = verbatim(*s);
   if (auto k = r.optional("keyframes")) p.keyframes = verbatim(*k);
