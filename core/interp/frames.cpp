@@ -9,8 +9,7 @@ namespace mm {
 
 MorphFrames::MorphFrames(const MetaMesh& meta, const SkeletonMorph& morph, const InterpolationSettings& settings,
                          const KeyframeSpec& keyframes, int threads)
-    : meta_(&meta),
-      evaluator_(meta, morph, settings, keyframes, threads),
+    : evaluator_(meta, morph, settings, keyframes, threads),
       meter_(meta.mesh, meta.source_position, meta.target_position, meta.face_component),
       current_(meta.n_vertices()),
       previous_(meta.n_vertices()) {}
@@ -32,13 +31,6 @@ std::span<const Eigen::Vector3d> MorphFrames::positions(double t) {
                                                          : std::span<const Eigen::Vector3d>()));
   has_previous_ = true;
   return current_;
-}
-
-TriMesh MorphFrames::mesh(double t) {
-  const auto p = positions(t);
-  TriMesh m = meta_->mesh;
-  for (auto v : m.vertices()) m.set_point(v, to_om(p[v.idx()]));
-  return m;
 }
 
 nlohmann::ordered_json MorphFrames::report() const {

@@ -28,8 +28,6 @@ class MorphFrames {
   // Positions at time t in [0, 1], by meta-mesh vertex (a view of a buffer reused by the next call).
   // Each call is measured, flips against the previous call's positions.
   std::span<const Eigen::Vector3d> positions(double t);
-  // The meta-mesh with the positions at time t (also measured).
-  TriMesh mesh(double t);
 
   const FrameEvaluator& evaluator() const { return evaluator_; }
   // {"method", "binding", "blend", "fit_twist" (null for the linear method), "warnings": [...],
@@ -45,7 +43,6 @@ class MorphFrames {
   static constexpr double kMinVolumeKept = 0.7;
 
  private:
-  const MetaMesh* meta_;
   FrameEvaluator evaluator_;
   QualityMeter meter_;
   std::vector<Eigen::Vector3d> current_, previous_;
