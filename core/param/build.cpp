@@ -13,9 +13,10 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
                                const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress,
-                               MetaMeshMode mode, bool low_distortion) {
+                               MetaMeshMode mode, bool low_distortion, bool keep_charts) {
   MetaMeshResult out;
   MetaMeshBuilder builder(source, target, mode, low_distortion);
+  if (keep_charts && mode == MetaMeshMode::kOverlay) builder.keep_charts();
   const int total = static_cast<int>(pairs.size() + nulls.size());
   int done = 0;
   // The compatible layouts of the next pair are built on a thread of their own while this pair's

@@ -52,10 +52,12 @@ class PairBuildError : public Error {
   int node;
 };
 
-// Builds the meta-mesh. `progress(done, total)` is called after each pair (may be empty). Throws
+// Builds the meta-mesh; `keep_charts` keeps the patch maps' domains in it (MetaMesh::charts), for the
+// compatible remesh. `progress(done, total)` is called after each pair (may be empty). Throws
 // mm::Error naming the component pair that failed and why (PairBuildError when its layouts failed).
 MetaMeshResult build_meta_mesh(const TriMesh& source, const TriMesh& target, const std::vector<PairJob>& pairs,
                                const std::vector<NullJob>& nulls, const std::function<void(int, int)>& progress = {},
-                               MetaMeshMode mode = MetaMeshMode::kOverlay, bool low_distortion = false);
+                               MetaMeshMode mode = MetaMeshMode::kOverlay, bool low_distortion = false,
+                               bool keep_charts = false);
 
 }  // namespace mm

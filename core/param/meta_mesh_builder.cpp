@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -323,6 +324,19 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     }
     const auto& ov = work.overlay;
     std::vector<int> ids(ov.vertices.size());
+    // Each overlay vertex's point of the common domain, for the charts.
+    std::vector<Eigen::Vector2d> uv;
+    if (charts_) {
+      const double unit = std::ldexp(1.0, -exact::kGridBits);
+      uv.resize(ov.vertices.size(), Eigen::Vector2d::Zero());
+      for (size_t i = 0; i < ov.vertices.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+          const int mv = ov.vertices[i].on_source.vertices[k];
+          if (mv < 0) continue;
+          const auto& q = smap.map.points[mv];
+          uv[i] += ov.vertices[i].on_source.weights[k] * unit * Eigen::Vector2d(static_cast<double>(q.x), static_cast<double>(q.y));
+        }
+    }
     for (size_t i = 0; i < ov.vertices.size(); ++i) {
       const auto& v = ov.vertices[i];
       const bool on_source_vertex = v.on_source.vertices[1] < 0;
@@ -355,6 +369,19 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     for (const auto& t : ov.triangles) {
       faces_.push_back({ids[t[0]], ids[t[1]], ids[t[2]]});
       face_component_.push_back(node);
+    }
+    if (charts_) {
+      const int chart = static_cast<int>(charts_->charts.size());
+      for (const auto& t : ov.triangles) {
+        charts_->face_chart.push_back(chart);
+        std::array<MetaCharts::Corner, 3> c;
+        for (int k = 0; k < 3; ++k) c[k] = {ids[t[k]], uv[t[k]]};
+        charts_->face_corners.push_back(c);
+      }
+      MetaChart mc;
+      mc.map = {std::move(work.smap.map), std::move(work.tmap.map)};
+      mc.position = {std::move(work.smap.position), std::move(work.tmap.position)};
+      charts_->charts.push_back(std::move(mc));
     }
   }
 }
@@ -443,6 +470,11 @@ void MetaMeshBuilder::add_null(int node, Side side, const std::vector<FaceHandle
       for (size_t i = 0; i < polygon.size(); ++i) faces_.push_back({centre, polygon[i], polygon[(i + 1) % polygon.size()]});
     }
     while (face_component_.size() < faces_.size()) face_component_.push_back(node);
+    if (charts_)
+      while (charts_->face_chart.size() < faces_.size()) {
+        charts_->face_chart.push_back(-1);
+        charts_->face_corners.push_back({});
+      }
   }
 }
 
@@ -471,6 +503,7 @@ MetaMesh MetaMeshBuilder::finish() {
   out.source_vertex = std::move(source_vertex_);
   out.target_vertex = std::move(target_vertex_);
   out.on_feature = std::move(on_feature_);
+  out.charts = std::move(charts_);
   return out;
 }
 

@@ -43,6 +43,10 @@ class MetaMeshBuilder {
 
   // Maps and overlays every patch pair of a component pair; `node` is its G_st node index. Throws
   // mm::Error naming the pair if a map folds over.
+  // Keep the patch maps' domains in the meta-mesh (MetaMesh::charts) for the compatible remesh; call
+  // before add_pair (overlay mode only).
+  void keep_charts() { charts_ = std::make_shared<MetaCharts>(); }
+
   void add_pair(int node, const CompatibleLayouts& layouts, const std::string& name);
 
   // A component without counterpart (thesis 4.2.6, first case): `faces` of the `side` mesh, every
@@ -82,6 +86,7 @@ class MetaMeshBuilder {
   std::map<int, int> boundary_vertex_[2];
   std::map<std::pair<int, int>, std::vector<int>> boundary_edge_[2];
   MetaMeshStats stats_;
+  std::shared_ptr<MetaCharts> charts_;  // null unless keep_charts()
 };
 
 }  // namespace mm

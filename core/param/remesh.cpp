@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <queue>
 
 #include "core/base/error.h"
@@ -32,16 +33,38 @@ Eigen::Vector3d normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   return (b - a).cross(c - a);
 }
 
+using Mat32 = Eigen::Matrix<double, 3, 2>;
+
+// Twice the signed area of a triangle of a chart's domain.
+double orient2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  const Eigen::Vector2d u = b - a, v = c - a;
+  return u.x() * v.y() - u.y() * v.x();
+}
+
 class Remesher {
  public:
   Remesher(const MetaMesh& exact, const std::vector<char>& null_node, const RemeshOptions& options)
-      : exact_(exact), m_(exact.mesh) {
+      : exact_(exact), m_(exact.mesh), n_exact_(static_cast<int>(exact.n_vertices())) {
     const size_t nv = exact.n_vertices(), nf = exact.n_faces();
     pos_[0] = exact.source_position;
     pos_[1] = exact.target_position;
+    on_feature_ = exact.on_feature;
+    moved_.assign(nv, 0);
     locked_.assign(nv, 0);
     null_face_.assign(nf, 0);
+    component_ = exact.face_component;
     points_.resize(nf);
+    const MetaCharts* charts = exact.charts.get();
+    if (charts && charts->face_chart.size() == nf && charts->face_corners.size() == nf) {
+      charts_ = charts;
+      chart_ = charts->face_chart;
+      corner_ = charts->face_corners;
+      for (const auto& c : charts->charts)
+        for (int e = 0; e < 2; ++e) locator_[e].push_back(std::make_unique<PointLocator>(c.map[e]));
+    } else {
+      chart_.assign(nf, -1);
+      corner_.resize(nf);
+    }
     for (int e = 0; e < 2; ++e) {
       Eigen::Vector3d lo = pos_[e][0], hi = lo;
       for (const auto& p : pos_[e]) {
@@ -65,6 +88,7 @@ class Remesher {
     // The target edge length of an equilateral mesh with the budget's vertex count (2 triangles
     // per vertex), per end.
     for (int e = 0; e < 2; ++e) length_[e] = std::sqrt(2 * area[e] / (std::sqrt(3.0) * std::max(options.vertices, 4)));
+    for (int e = 0; e < 2; ++e) area_[e] = area[e] > 0 ? area[e] : 1.0;
     for (auto v : m_.vertices()) {
       int component = -2;
       bool several = false, null = false;
@@ -81,11 +105,47 @@ class Remesher {
       locked_[v.idx()] = corner || (several && !exact.on_feature[v.idx()]) || null || m_.is_boundary(v);
     }
     budget_ = options.vertices;
+    alive_ = static_cast<int>(nv);
   }
 
   RemeshResult run() {
     RemeshResult out;
-    collapse_pass(out);
+    // Down to the budget from the overlay's resolution, then rounds in the manner of isotropic
+    // remeshing (Botsch and Kobbelt 2004), every operation judged at both ends: long edges split
+    // inside a chart, short ones collapsed, flips towards larger angles, tangential relaxation
+    // inside each chart's domain.
+    //
+    // First the density the two ends need together: where a region is larger at one end (relative
+    // to that end's whole area) than at the other, its edges are longer there, and at the budget's
+    // target length the mesh would need more vertices than the budget; the lengths grow to make
+    // room.
+    {
+      double need = 0;
+      for (auto f : m_.faces()) {
+        const auto t = corners(f);
+        double a[2];
+        for (int e = 0; e < 2; ++e) a[e] = 0.5 * normal(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]).norm() / area_[e];
+        need += std::max(a[0], a[1]);
+      }
+      for (int e = 0; e < 2; ++e) length_[e] *= std::sqrt(std::max(1.0, need));
+    }
+    collapse_pass(out, true);
+    // Where the two ends differ in scale or stretch, an edge short enough at one end is long at the
+    // other, and the mesh stays above the budget: the target length grows until the budget is met
+    // (a few times at most).
+    for (int k = 0; k < 4 && alive_ > budget_ + budget_ / 10; ++k) {
+      const double grow = std::sqrt(static_cast<double>(alive_) / budget_);
+      length_[0] *= grow;
+      length_[1] *= grow;
+      collapse_pass(out, true);
+    }
+    for (int round = 0; round < 4; ++round) {
+      if (charts_) out.splits += split_pass();
+      collapse_pass(out, false);
+      out.flips += flip_pass();
+      if (charts_)
+        for (int k = 0; k < 2; ++k) out.relaxed += relax_pass();
+    }
     for (int round = 0; round < 3; ++round) {
       const int flips = flip_pass();
       out.flips += flips;
@@ -103,28 +163,124 @@ class Remesher {
     return t;
   }
 
+  // The point of vertex v in face f's chart (f has v as a corner).
+  const Eigen::Vector2d* uv_of(int f, int v) const {
+    for (const auto& c : corner_[f])
+      if (c.vertex == v) return &c.uv;
+    return nullptr;
+  }
+
+  // The corners in its chart of face `f` about to hold the vertices `t`, each taken from a face of
+  // `from` in the same chart that has it.
+  bool chart_corners(int f, const std::array<int, 3>& t, std::initializer_list<int> from,
+                     std::array<MetaCharts::Corner, 3>& c) const {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d* uv = nullptr;
+      for (int g : from)
+        if (chart_[g] == chart_[f] && (uv = uv_of(g, t[k]))) break;
+      if (!uv) return false;
+      c[k] = {t[k], *uv};
+    }
+    return true;
+  }
+
+  // Whether the triangle t, in this vertex order (the mesh's), is counter-clockwise in the chart.
+  // `moved`/`to`: a vertex of t placed elsewhere.
+  bool ccw_in_chart(int f, const std::array<int, 3>& t, int moved = -1, const Eigen::Vector2d* to = nullptr,
+                    std::initializer_list<int> from = {}) const {
+    Eigen::Vector2d p[3];
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] == moved) {
+        p[k] = *to;
+        continue;
+      }
+      const Eigen::Vector2d* uv = uv_of(f, t[k]);
+      for (int g : from)
+        if (!uv && chart_[g] == chart_[f]) uv = uv_of(g, t[k]);
+      if (!uv) return false;
+      p[k] = *uv;
+    }
+    const double scale = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm(), (p[0] - p[2]).squaredNorm()});
+    return orient2(p[0], p[1], p[2]) > 1e-12 * scale;
+  }
+
+  // The point `uv` of a chart on both surfaces, with the map's derivative there (per end).
+  bool evaluate(int chart, const Eigen::Vector2d& uv, Eigen::Vector3d x[2], Mat32 jacobian[2]) const {
+    if (!(std::abs(uv.x()) <= 1.0) || !(std::abs(uv.y()) <= 1.0)) return false;
+    const auto p = exact::snap(uv.x(), uv.y());
+    const double unit = std::ldexp(1.0, -exact::kGridBits);
+    for (int e = 0; e < 2; ++e) {
+      const auto loc = locator_[e][chart]->locate(p);
+      if (loc.vertices[0] < 0 || loc.vertices[1] < 0 || loc.vertices[2] < 0) return false;
+      const auto& c = charts_->charts[chart];
+      x[e].setZero();
+      for (int k = 0; k < 3; ++k) x[e] += loc.weights[k] * c.position[e][loc.vertices[k]];
+      auto q = [&](int k) {
+        const auto& a = c.map[e].points[loc.vertices[k]];
+        return Eigen::Vector2d(static_cast<double>(a.x) * unit, static_cast<double>(a.y) * unit);
+      };
+      Eigen::Matrix2d Q;
+      Q.col(0) = q(1) - q(0);
+      Q.col(1) = q(2) - q(0);
+      Mat32 P;
+      P.col(0) = c.position[e][loc.vertices[1]] - c.position[e][loc.vertices[0]];
+      P.col(1) = c.position[e][loc.vertices[2]] - c.position[e][loc.vertices[0]];
+      if (!(std::abs(Q.determinant()) > 0)) return false;
+      jacobian[e] = P * Q.inverse();
+    }
+    return true;
+  }
+
   // The edge's length against the target, in the end where it is longer.
   double relative_length(int a, int b) const {
     return std::max((pos_[0][a] - pos_[0][b]).norm() / length_[0], (pos_[1][a] - pos_[1][b]).norm() / length_[1]);
   }
 
-  // Whether every removed vertex of `pts` lies within the tolerance of one of the triangles `tris`
-  // at both ends; `owner` gets that triangle (the nearest by the sum of relative distances).
+  // Whether a triangle of the new shape `n` may stand where face `f` (its overlay normal) was, at
+  // both ends: not degenerate and turned by at most 45 degrees.
+  bool turns_little(const std::array<int, 3>& n, int f) const {
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector3d nn = normal(pos_[e][n[0]], pos_[e][n[1]], pos_[e][n[2]]);
+      if (!(nn.norm() > 0) || nn.normalized().dot(original_normal_[e][f]) < kMaxTurn) return false;
+    }
+    return true;
+  }
+
+  double smallest_of(const std::array<int, 3>& t) const {
+    double s = M_PI;
+    for (int e = 0; e < 2; ++e) s = std::min(s, smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]));
+    return s;
+  }
+
+  // Whether every overlay vertex of `pts` (a sample of both inputs, at its exact position) lies
+  // within the tolerance of one of the triangles `tris` at both ends; `owner` gets that triangle
+  // (the nearest by the sum of relative distances).
+  // `hint` (empty, or per point a triangle index or -1): a triangle to try first, usually the one
+  // that replaces the point's owner; it keeps the point when it holds it.
   bool within_tolerance(const std::vector<int>& pts, const std::vector<std::array<int, 3>>& tris,
-                        std::vector<int>& owner) const {
+                        std::vector<int>& owner, const std::vector<int>& hint = {}) const {
     // One triangle must hold the point at both ends: it owns the point, and any later change of
     // that triangle checks the point again (nearest per end could be two triangles, and a change
     // of the one that does not own it would go unchecked).
+    const std::vector<Eigen::Vector3d>* sample[2] = {&exact_.source_position, &exact_.target_position};
     owner.assign(pts.size(), -1);
+    auto holds = [&](int i, const std::array<int, 3>& t) {
+      return point_triangle_distance((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]) <= tolerance_[0] &&
+             point_triangle_distance((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]) <= tolerance_[1];
+    };
     for (size_t i = 0; i < pts.size(); ++i) {
+      if (i < hint.size() && hint[i] >= 0 && holds(static_cast<int>(i), tris[hint[i]])) {
+        owner[i] = hint[i];
+        continue;
+      }
       double best_sum = INFINITY;
       for (size_t k = 0; k < tris.size(); ++k) {
         // The target end only where the source end is within the tolerance.
         const auto& t = tris[k];
         double d[2];
-        d[0] = point_triangle_distance(pos_[0][pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]);
+        d[0] = point_triangle_distance((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]);
         if (!(d[0] <= tolerance_[0])) continue;
-        d[1] = point_triangle_distance(pos_[1][pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]);
+        d[1] = point_triangle_distance((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]);
         if (!(d[1] <= tolerance_[1])) continue;
         const double sum = d[0] / tolerance_[0] + d[1] / tolerance_[1];
         if (sum < best_sum) {
@@ -137,36 +293,42 @@ class Remesher {
     return true;
   }
 
+  // The overlay vertex v as a sample still to cover, if it is one: an overlay vertex that has not
+  // moved (a moved one was handed to a face when it moved).
+  bool is_sample(int v) const { return v < n_exact_ && !moved_[v]; }
+
   // Half-edge collapse of h (its start vertex into its end vertex), if every check passes.
   bool try_collapse(OpenMesh::HalfedgeHandle h) {
     const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
     if (locked_[u.idx()] || !m_.is_collapse_ok(h)) return false;
-    if (exact_.on_feature[u.idx()]) {
+    if (on_feature_[u.idx()]) {
       // Along its side only: into one of exactly two feature neighbours (the side's own).
-      if (!exact_.on_feature[v.idx()]) return false;
+      if (!on_feature_[v.idx()]) return false;
       int along = 0;
-      for (auto w : m_.vv_range(u)) along += exact_.on_feature[w.idx()];
+      for (auto w : m_.vv_range(u)) along += on_feature_[w.idx()];
       if (along != 2) return false;
     }
+    const int gone[2] = {m_.face_handle(h).idx(), m_.face_handle(m_.opposite_halfedge_handle(h)).idx()};
     std::vector<std::array<int, 3>> fan;
     std::vector<FaceHandle> fan_faces;
-    std::vector<int> pts = {u.idx()};
+    std::vector<int> pts, hint;
+    if (is_sample(u.idx())) pts.push_back(u.idx()), hint.push_back(-1);
     double old_smallest[2] = {M_PI, M_PI};
     for (auto f : m_.vf_range(u)) {
       const auto t = corners(f);
+      const bool removed = std::find(t.begin(), t.end(), v.idx()) != t.end();
       pts.insert(pts.end(), points_[f.idx()].begin(), points_[f.idx()].end());
+      hint.resize(pts.size(), removed ? -1 : static_cast<int>(fan.size()));
       for (int e = 0; e < 2; ++e)
         old_smallest[e] = std::min(old_smallest[e], smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]));
-      if (std::find(t.begin(), t.end(), v.idx()) != t.end()) continue;  // removed by the collapse
+      if (removed) continue;  // removed by the collapse
       auto n = t;
       for (auto& x : n)
         if (x == u.idx()) x = v.idx();
       for (int k = 0; k < 3; ++k)
         if (n[k] == v.idx() && relative_length(n[k], n[(k + 1) % 3]) > 4.0 / 3.0) return false;
-      for (int e = 0; e < 2; ++e) {
-        const Eigen::Vector3d nn = normal(pos_[e][n[0]], pos_[e][n[1]], pos_[e][n[2]]);
-        if (!(nn.norm() > 0) || nn.normalized().dot(original_normal_[e][f.idx()]) < kMaxTurn) return false;
-      }
+      if (!turns_little(n, f.idx())) return false;
+      if (charts_ && !ccw_in_chart(f.idx(), n, -1, nullptr, {gone[0], gone[1]})) return false;
       fan.push_back(n);
       fan_faces.push_back(f);
     }
@@ -177,14 +339,25 @@ class Remesher {
           return false;
     if (fan.empty()) return false;
     std::vector<int> owner;
-    if (!within_tolerance(pts, fan, owner)) return false;
+    if (!within_tolerance(pts, fan, owner, hint)) return false;
+    // The fan's corners in its charts (v's point from the faces the collapse removes), all found
+    // before anything changes.
+    std::vector<std::array<MetaCharts::Corner, 3>> fan_corners(fan.size());
+    if (charts_)
+      for (size_t i = 0; i < fan.size(); ++i)
+        if (!chart_corners(fan_faces[i].idx(), fan[i], {fan_faces[i].idx(), gone[0], gone[1]}, fan_corners[i])) return false;
+    if (charts_)
+      for (size_t i = 0; i < fan.size(); ++i) corner_[fan_faces[i].idx()] = fan_corners[i];
     m_.collapse(h);
+    --alive_;
     for (auto f : fan_faces) points_[f.idx()].clear();
     for (size_t i = 0; i < pts.size(); ++i) points_[fan_faces[owner[i]].idx()].push_back(pts[i]);
     return true;
   }
 
-  void collapse_pass(RemeshResult& out) {
+  // Collapses edges shorter than 0.8 of the target, shortest first: the first time (`to_budget`)
+  // until the budget is reached, later all of them.
+  void collapse_pass(RemeshResult& out, bool to_budget) {
     using Item = std::tuple<double, int, int>;  // relative length, halfedge, stamp of its start vertex
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
     std::vector<int> stamp(m_.n_vertices(), 0);
@@ -197,9 +370,9 @@ class Remesher {
         queue.emplace(l, m_.opposite_halfedge_handle(h).idx(), stamp[b.idx()]);
       }
     };
-    for (auto v : m_.vertices()) push_around(v);
-    int alive = static_cast<int>(m_.n_vertices());
-    while (!queue.empty() && alive > budget_) {
+    for (auto v : m_.vertices())
+      if (!m_.status(v).deleted()) push_around(v);
+    while (!queue.empty() && (!to_budget || alive_ > budget_)) {
       const auto [l, hi, s] = queue.top();
       queue.pop();
       const auto h = m_.halfedge_handle(hi);
@@ -208,12 +381,221 @@ class Remesher {
       if (m_.status(u).deleted() || stamp[u.idx()] != s) continue;
       if (!try_collapse(h)) continue;
       ++out.collapses;
-      --alive;
       // The edges around v changed length; entries of other edges stay valid (a collapse there
       // that was refused is tried again only when it becomes an edge around a later v).
       ++stamp[v.idx()];
       push_around(v);
     }
+  }
+
+  // Splits edges longer than 4/3 of the target at the midpoint of their chart (a point of the map,
+  // on both surfaces), while the mesh stays under 1.25 times the budget.
+  int split_pass() {
+    int splits = 0;
+    const int limit = budget_ + budget_ / 4;
+    const size_t n_edges = m_.n_edges();
+    for (size_t ei = 0; ei < n_edges && alive_ < limit; ++ei) {
+      const auto e = m_.edge_handle(static_cast<int>(ei));
+      if (m_.status(e).deleted() || m_.is_boundary(e)) continue;
+      const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
+      const int a = m_.from_vertex_handle(h).idx(), b = m_.to_vertex_handle(h).idx();
+      if (relative_length(a, b) <= 4.0 / 3.0) continue;
+      const int f0 = m_.face_handle(h).idx(), f1 = m_.face_handle(o).idx();
+      const int chart = chart_[f0];
+      if (chart < 0 || chart_[f1] != chart || null_face_[f0] || null_face_[f1]) continue;
+      const int c = m_.to_vertex_handle(m_.next_halfedge_handle(h)).idx();
+      const int d = m_.to_vertex_handle(m_.next_halfedge_handle(o)).idx();
+      const Eigen::Vector2d* ua = uv_of(f0, a);
+      const Eigen::Vector2d* ub = uv_of(f0, b);
+      if (!ua || !ub) continue;
+      const Eigen::Vector2d mid = 0.5 * (*ua + *ub);
+      Eigen::Vector3d x[2];
+      Mat32 jacobian[2];
+      if (!evaluate(chart, mid, x, jacobian)) continue;
+      // (a, b, c) and (b, a, d) become (a, n, c), (n, b, c), (b, n, d), (n, a, d).
+      const int n = static_cast<int>(pos_[0].size());
+      for (int k = 0; k < 2; ++k) pos_[k].push_back(x[k]);
+      const std::array<std::array<int, 3>, 4> tris = {{{a, n, c}, {n, b, c}, {b, n, d}, {n, a, d}}};
+      const int from[4] = {f0, f0, f1, f1};
+      bool ok = true;
+      for (int k = 0; k < 4 && ok; ++k) ok = turns_little(tris[k], from[k]);
+      std::vector<int> pts = points_[f0], owner;
+      pts.insert(pts.end(), points_[f1].begin(), points_[f1].end());
+      ok = ok && within_tolerance(pts, {tris.begin(), tris.end()}, owner);
+      if (!ok) {
+        for (int k = 0; k < 2; ++k) pos_[k].pop_back();
+        continue;
+      }
+      const auto corners_before = std::array<std::array<MetaCharts::Corner, 3>, 2>{corner_[f0], corner_[f1]};
+      const auto vh = m_.add_vertex(to_om(x[0]));
+      MM_ASSERT(vh.idx() == n, "split vertex out of order");
+      m_.split(e, vh);
+      on_feature_.push_back(0);
+      moved_.push_back(1);
+      locked_.push_back(0);
+      ++alive_;
+      ++splits;
+      const size_t nf = m_.n_faces();
+      for (int k = 0; k < 2; ++k) original_normal_[k].resize(nf);
+      null_face_.resize(nf, 0);
+      component_.resize(nf, component_[f0]);
+      chart_.resize(nf, chart);
+      corner_.resize(nf);
+      points_.resize(nf);
+      const Eigen::Vector3d normal_of[2][2] = {{original_normal_[0][f0], original_normal_[1][f0]},
+                                               {original_normal_[0][f1], original_normal_[1][f1]}};
+      points_[f0].clear();
+      points_[f1].clear();
+      for (auto g : m_.vf_range(vh)) {
+        const auto t = corners(g);
+        // Which of the four it is: rotate to start at n and compare.
+        int which = -1;
+        for (int k = 0; k < 4; ++k)
+          for (int r = 0; r < 3; ++r)
+            if (t[r] == tris[k][0] && t[(r + 1) % 3] == tris[k][1] && t[(r + 2) % 3] == tris[k][2]) which = k;
+        MM_ASSERT(which >= 0, "edge split gave an unexpected face");
+        const int side = which < 2 ? 0 : 1;
+        for (int k = 0; k < 2; ++k) original_normal_[k][g.idx()] = normal_of[side][k];
+        null_face_[g.idx()] = 0;
+        component_[g.idx()] = component_[from[which]];
+        chart_[g.idx()] = chart;
+        std::array<MetaCharts::Corner, 3> cs;
+        for (int k = 0; k < 3; ++k) {
+          if (t[k] == n) {
+            cs[k] = {n, mid};
+            continue;
+          }
+          const Eigen::Vector2d* uv = nullptr;
+          for (const auto& q : corners_before[side])
+            if (q.vertex == t[k]) uv = &q.uv;
+          MM_ASSERT(uv, "edge split lost a corner's chart point");
+          cs[k] = {t[k], *uv};
+        }
+        corner_[g.idx()] = cs;
+        points_[g.idx()].clear();
+        for (size_t i = 0; i < pts.size(); ++i)
+          if (owner[i] == which) points_[g.idx()].push_back(pts[i]);
+      }
+    }
+    return splits;
+  }
+
+  // Shape energy of a triangle at one end: (|ab|^2 + |bc|^2 + |ca|^2) / (4 sqrt 3 area), 1 for an
+  // equilateral triangle, growing without bound as an angle closes; with its gradient with respect
+  // to corner a when `gradient` is given.
+  static double shape_energy(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                             Eigen::Vector3d* gradient = nullptr) {
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0)) return INFINITY;
+    const double sum = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+    const double k = 1.0 / (4.0 * std::sqrt(3.0));
+    if (gradient) {
+      const Eigen::Vector3d d_sum = 2.0 * (a - b) + 2.0 * (a - c);
+      const Eigen::Vector3d d_area = 0.5 * n.normalized().cross(c - b);
+      *gradient = k * (d_sum * area - sum * d_area) / (area * area);
+    }
+    return k * sum / area;
+  }
+
+  // The ring's shape energy at both ends with vertex v where pos_ has it (each triangle in the
+  // mesh's order), and its gradient with respect to v's position per end.
+  double ring_energy(int v, const std::vector<std::array<int, 3>>& tris, Eigen::Vector3d* gradient = nullptr) const {
+    double total = 0;
+    for (int e = 0; e < 2; ++e) {
+      if (gradient) gradient[e].setZero();
+      for (const auto& t : tris) {
+        int k = 0;
+        while (t[k] != v) ++k;
+        Eigen::Vector3d g;
+        total += shape_energy(pos_[e][t[k]], pos_[e][t[(k + 1) % 3]], pos_[e][t[(k + 2) % 3]], gradient ? &g : nullptr);
+        if (gradient) gradient[e] += g;
+      }
+    }
+    return total;
+  }
+
+  // Tangential relaxation (the smoothing step of isotropic remeshing, here towards well-shaped
+  // triangles at both ends): each vertex inside a chart moves in the chart's domain down the
+  // gradient of its ring's shape energy at both ends (through the map's derivatives, scaled by the
+  // metric they induce), by at most a fifth of its shortest ring edge; kept where the energy drops,
+  // the ring stays counter-clockwise in the domain, turns little and keeps every sample within the
+  // tolerance.
+  int relax_pass() {
+    int moved = 0;
+    std::vector<int> ring;
+    std::vector<std::array<int, 3>> tris;
+    for (auto vh : m_.vertices()) {
+      const int v = vh.idx();
+      if (m_.status(vh).deleted() || locked_[v] || on_feature_[v]) continue;
+      int chart = -1;
+      bool ok = true;
+      ring.clear();
+      for (auto f : m_.vf_range(vh)) {
+        const int c = chart_[f.idx()];
+        if (c < 0 || null_face_[f.idx()] || (chart >= 0 && c != chart)) ok = false;
+        chart = c;
+        ring.push_back(f.idx());
+      }
+      if (!ok || chart < 0 || ring.size() < 3) continue;
+      const Eigen::Vector2d* at = uv_of(ring[0], v);
+      if (!at) continue;
+      const Eigen::Vector2d p0 = *at;
+      Eigen::Vector3d x[2];
+      Mat32 jacobian[2];
+      if (!evaluate(chart, p0, x, jacobian)) continue;
+      tris.clear();
+      for (int f : ring) tris.push_back(corners(m_.face_handle(f)));
+      Eigen::Vector3d gradient[2];
+      const double before = ring_energy(v, tris, gradient);
+      if (!std::isfinite(before)) continue;
+      Eigen::Matrix2d metric = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d g = Eigen::Vector2d::Zero();
+      double shortest = INFINITY;
+      for (int e = 0; e < 2; ++e) {
+        const double w = 1.0 / (length_[e] * length_[e]);
+        metric += w * jacobian[e].transpose() * jacobian[e];
+        g += jacobian[e].transpose() * gradient[e];
+      }
+      for (auto w : m_.vv_range(vh))
+        for (int e = 0; e < 2; ++e) shortest = std::min(shortest, (pos_[e][w.idx()] - pos_[e][v]).norm() / length_[e]);
+      if (!(std::abs(metric.determinant()) > 1e-30 * metric.squaredNorm())) continue;
+      Eigen::Vector2d dir = -(metric.inverse() * g);
+      // The step's length in the metric (relative to the target length at both ends).
+      const double len = std::sqrt(dir.dot(metric * dir));
+      if (!(len > 0)) continue;
+      dir *= 0.2 * shortest / len;
+      std::vector<int> pts, owner, hint;
+      if (is_sample(v)) pts.push_back(v), hint.push_back(-1);
+      for (size_t i = 0; i < ring.size(); ++i) {
+        pts.insert(pts.end(), points_[ring[i]].begin(), points_[ring[i]].end());
+        hint.resize(pts.size(), static_cast<int>(i));
+      }
+      const Eigen::Vector3d keep[2] = {pos_[0][v], pos_[1][v]};
+      for (const double s : {1.0, 0.5, 0.25}) {
+        const Eigen::Vector2d p1 = p0 + s * dir;
+        bool fine = true;
+        for (size_t i = 0; i < ring.size() && fine; ++i) fine = ccw_in_chart(ring[i], tris[i], v, &p1);
+        if (!fine || !evaluate(chart, p1, x, jacobian)) continue;
+        for (int e = 0; e < 2; ++e) pos_[e][v] = x[e];
+        for (size_t i = 0; i < ring.size() && fine; ++i) fine = turns_little(tris[i], ring[i]);
+        fine = fine && ring_energy(v, tris) < before && within_tolerance(pts, tris, owner, hint);
+        if (!fine) {
+          for (int e = 0; e < 2; ++e) pos_[e][v] = keep[e];
+          continue;
+        }
+        for (int f : ring) {
+          points_[f].clear();
+          for (auto& c : corner_[f])
+            if (c.vertex == v) c.uv = p1;
+        }
+        for (size_t i = 0; i < pts.size(); ++i) points_[ring[owner[i]]].push_back(pts[i]);
+        moved_[v] = 1;
+        ++moved;
+        break;
+      }
+    }
+    return moved;
   }
 
   int flip_pass() {
@@ -224,13 +606,17 @@ class Remesher {
       const int a = m_.from_vertex_handle(h).idx(), b = m_.to_vertex_handle(h).idx();
       if (locked_[a] && locked_[b]) continue;
       const auto f0 = m_.face_handle(h), f1 = m_.face_handle(o);
-      if (null_face_[f0.idx()] || null_face_[f1.idx()] ||
-          exact_.face_component[f0.idx()] != exact_.face_component[f1.idx()])
-        continue;
+      if (null_face_[f0.idx()] || null_face_[f1.idx()] || component_[f0.idx()] != component_[f1.idx()]) continue;
+      // Within one chart; without charts, never an edge between two feature vertices (it may be a
+      // patch side).
+      if (charts_ ? chart_[f0.idx()] != chart_[f1.idx()] : on_feature_[a] && on_feature_[b]) continue;
       const int c = m_.to_vertex_handle(m_.next_halfedge_handle(h)).idx();
       const int d = m_.to_vertex_handle(m_.next_halfedge_handle(o)).idx();
       // (a, b, c) and (b, a, d) become (a, d, c) and (d, b, c).
       const std::array<int, 3> n0 = {a, d, c}, n1 = {d, b, c};
+      if (charts_ && !(ccw_in_chart(f0.idx(), n0, -1, nullptr, {f1.idx()}) &&
+                       ccw_in_chart(f0.idx(), n1, -1, nullptr, {f1.idx()})))
+        continue;
       bool better = true;
       double before = M_PI, after = M_PI;
       for (int x = 0; x < 2 && better; ++x) {
@@ -249,6 +635,7 @@ class Remesher {
       pts.insert(pts.end(), points_[f1.idx()].begin(), points_[f1.idx()].end());
       std::vector<int> owner;
       if (!within_tolerance(pts, {n0, n1}, owner)) continue;
+      const auto corners0 = corner_[f0.idx()], corners1 = corner_[f1.idx()];
       m_.flip(e);
       // The face handles stay; find which one is now (a, d, c).
       const auto g0 = m_.face_handle(m_.halfedge_handle(e, 0)), g1 = m_.face_handle(m_.halfedge_handle(e, 1));
@@ -260,6 +647,19 @@ class Remesher {
         const Eigen::Vector3d r = (original_normal_[x][f0.idx()] + original_normal_[x][f1.idx()]).normalized();
         original_normal_[x][g0.idx()] = original_normal_[x][g1.idx()] = r;
       }
+      if (charts_) {
+        auto find = [&](int v) {
+          for (const auto* cs : {&corners0, &corners1})
+            for (const auto& q : *cs)
+              if (q.vertex == v) return q.uv;
+          MM_ASSERT(false, "edge flip lost a corner's chart point");
+          return Eigen::Vector2d(0, 0);
+        };
+        for (int k = 0; k < 2; ++k) {
+          const auto& n = k == 0 ? n0 : n1;
+          for (int q = 0; q < 3; ++q) corner_[face_of[k].idx()][q] = {n[q], find(n[q])};
+        }
+      }
       points_[g0.idx()].clear();
       points_[g1.idx()].clear();
       for (size_t i = 0; i < pts.size(); ++i) points_[face_of[owner[i]].idx()].push_back(pts[i]);
@@ -268,7 +668,8 @@ class Remesher {
     return flips;
   }
 
-  // The surviving vertices and faces as a new mesh, with the overlay's attributes.
+  // The surviving vertices and faces as a new mesh, with the overlay's attributes; a vertex that
+  // moved or was added by a split is a refinement vertex of no input.
   MetaMesh finish() {
     MetaMesh out;
     out.mesh.reserve(m_.n_vertices(), m_.n_edges(), m_.n_faces());
@@ -280,10 +681,11 @@ class Remesher {
       out.mesh.add_vertex(to_om(pos_[0][o]));
       out.source_position.push_back(pos_[0][o]);
       out.target_position.push_back(pos_[1][o]);
-      out.origin.push_back(exact_.origin[o]);
-      out.source_vertex.push_back(exact_.source_vertex[o]);
-      out.target_vertex.push_back(exact_.target_vertex[o]);
-      out.on_feature.push_back(exact_.on_feature[o]);
+      const bool same = o < n_exact_ && !moved_[o];
+      out.origin.push_back(same ? exact_.origin[o] : MetaVertexOrigin::kRefinement);
+      out.source_vertex.push_back(same ? exact_.source_vertex[o] : -1);
+      out.target_vertex.push_back(same ? exact_.target_vertex[o] : -1);
+      out.on_feature.push_back(on_feature_[o]);
     }
     for (auto f : m_.faces()) {
       if (m_.status(f).deleted()) continue;
@@ -291,19 +693,25 @@ class Remesher {
       const auto added = out.mesh.add_face(out.mesh.vertex_handle(index[t[0]]), out.mesh.vertex_handle(index[t[1]]),
                                            out.mesh.vertex_handle(index[t[2]]));
       MM_ASSERT(added.is_valid(), "the remesh is not a manifold surface");
-      out.face_component.push_back(exact_.face_component[f.idx()]);
+      out.face_component.push_back(component_[f.idx()]);
     }
     return out;
   }
 
   const MetaMesh& exact_;
   TriMesh m_;
-  std::array<std::vector<Eigen::Vector3d>, 2> pos_;
+  const int n_exact_;
+  const MetaCharts* charts_ = nullptr;
+  std::array<std::vector<std::unique_ptr<PointLocator>>, 2> locator_;  // per end, per chart
+  std::array<std::vector<Eigen::Vector3d>, 2> pos_;  // per vertex, at each end (splits append)
   std::array<std::vector<Eigen::Vector3d>, 2> original_normal_;
-  std::vector<char> locked_, null_face_;
-  std::vector<std::vector<int>> points_;  // per face: the overlay vertices removed into it
-  double tolerance_[2] = {0, 0}, length_[2] = {1, 1};
-  int budget_ = 0;
+  std::vector<char> locked_, on_feature_, moved_;    // per vertex
+  std::vector<char> null_face_;                      // per face
+  std::vector<int> component_, chart_;               // per face
+  std::vector<std::array<MetaCharts::Corner, 3>> corner_;  // per face: its corners in its chart
+  std::vector<std::vector<int>> points_;  // per face: the overlay vertices (samples) it must stay near
+  double tolerance_[2] = {0, 0}, length_[2] = {1, 1}, area_[2] = {1, 1};
+  int budget_ = 0, alive_ = 0;
 };
 
 }  // namespace
@@ -311,7 +719,7 @@ class Remesher {
 RemeshResult remesh_meta_mesh(const MetaMesh& exact, const std::vector<char>& null_node, const RemeshOptions& options) {
   if (options.vertices <= 0) throw Error(cat("the remesh's vertex budget must be positive (got ", options.vertices, ")"));
   if (!(options.tolerance > 0)) throw Error(cat("the remesh's tolerance must be positive (got ", options.tolerance, ")"));
-  if (exact.n_vertices() == 0) return {exact, 0, 0};
+  if (exact.n_vertices() == 0) return {exact};
   return Remesher(exact, null_node, options).run();
 }
 

@@ -1,25 +1,31 @@
 // A compatible remesh of the meta-mesh (issue 16): the exact overlay of 4.2.5 has every crossing of
-// a source and a target edge as a vertex (cow-triceratops: 31787 vertices for inputs of 2904 and
-// 2832, a fifth of its triangles with an angle under 5 degrees). This coarsens it into a mesh of
-// about the inputs' resolution with one connectivity and two embeddings, judging every operation in
-// both:
+// a source and a target edge as a vertex (cow-triceratops: 31795 vertices for inputs of 2904 and
+// 2832, a fifth of its triangles with an angle under 5 degrees). This turns it into a mesh of about
+// the inputs' resolution with one connectivity and two embeddings, judging every operation in both:
 //   - half-edge collapses, shortest edges first (edge lengths measured against a target length from
-//     the vertex budget, in whichever embedding is longer), until the budget is reached; refused
-//     where a triangle of the new fan would turn by more than 45 degrees from the overlay triangle
-//     it started as or get a smaller angle than the fan had (when under 1 degree), where a new edge
-//     would be longer than 4/3 of the target, or where a vertex removed so far would lie farther
-//     than the tolerance from the new triangles at either end;
-//   - then edge flips that raise the smallest angle of the two triangles at both ends, under the
-//     same tolerance and turning checks.
-// Every vertex of the result is a vertex of the overlay, that is, a point of the bijective map: it
-// lies on the source surface at t = 0 and on the target at t = 1. Patch corners (the feature
-// vertices among them) and the vertices of null components are never removed; a vertex on a patch
-// side or a component boundary (MetaMesh::on_feature, which includes the user's feature lines) is
-// only collapsed along it, into one of its two neighbours there; edges between two such vertices
-// are never flipped. So boundaries and features stay chains of edges, feature vertices stay
-// vertices and null components keep their attachment.
-// Not done (issue 16): splits where either surface needs more resolution, and tangential relaxation;
-// without them some slivers along patch sides remain.
+//     the vertex budget, in whichever embedding is longer; the target grows where the two ends need
+//     different densities, so that the budget is met), until the budget is reached; refused where a
+//     triangle of the new fan would turn by more than 45 degrees from the overlay triangle it
+//     started as or get a smaller angle than the fan had (when under 1 degree), where a new edge
+//     would be longer than 4/3 of the target, or where an overlay vertex removed so far (a sample of
+//     both inputs) would lie farther than the tolerance from the new triangles at either end;
+//   - then four rounds of: splits of edges longer than 4/3 of the target at their midpoint in the
+//     patch map's domain (while under 1.25 times the budget), collapses of edges under 0.8 of it,
+//     flips that raise the smallest angle at both ends, and tangential relaxation: each vertex
+//     inside a patch moves in the patch's domain (the disk of 4.2.5 that both maps share) down the
+//     gradient of its triangles' shape energy at both ends.
+// So every vertex is a point of the bijective map (an overlay vertex, or a point of a patch's domain
+// evaluated through both maps): it lies on the source surface at t = 0 and on the target at t = 1.
+// Moving and splitting need the patch domains (MetaMesh::charts, kept by the builder when the
+// project asks for the remesh); without them only collapses and flips run. Patch corners (the
+// feature vertices among them) and the vertices of null components are never removed or moved; a
+// vertex on a patch side or a component boundary (MetaMesh::on_feature, which includes the user's
+// feature lines) is only collapsed along it, into one of its two neighbours there, and never moves;
+// edges are flipped only inside a patch. So boundaries and features stay chains of edges, feature
+// vertices stay vertices and null components keep their attachment.
+// Not done (issue 16): side vertices do not slide along their side, and where the map itself is
+// anisotropic (a region stretched one way at one end against the other) no triangle can be well
+// shaped at both ends: the share of small angles there is the map's (issue 15), not the remesh's.
 #pragma once
 
 #include <vector>
@@ -35,7 +41,7 @@ struct RemeshOptions {
 
 struct RemeshResult {
   MetaMesh meta;
-  int collapses = 0, flips = 0;
+  int collapses = 0, flips = 0, splits = 0, relaxed = 0;  // relaxed: vertex moves
 };
 
 // `null_node`: per G_st node (MetaMesh::face_component), whether it is a null component.

@@ -136,7 +136,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
                                      [&](int done, int total) {
                                        if (progress) progress("meta-mesh", done, total);
                                      },
-                                     mode, doc.project().maps != "harmonic");
+                                     mode, doc.project().maps != "harmonic", doc.project().meta_mesh.mesh == "remeshed");
     } catch (const PairBuildError& e) {
       // The layouts of one pair failed: null it like a refused pair, unless it was the last pair
       // (nothing would be left to morph, and the error says more than a warning could).
@@ -202,6 +202,8 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
     stage.remesh["tolerance"] = spec.tolerance;
     stage.remesh["collapses"] = r.collapses;
     stage.remesh["flips"] = r.flips;
+    stage.remesh["splits"] = r.splits;
+    stage.remesh["moves"] = r.relaxed;
     stage.remesh["remeshed"] = shape(stage.result.meta);
     stage.timings.remesh = ms_since(t0);
   }

@@ -3,9 +3,13 @@
 // component per mesh and one feature-vertex pair per landmark pair. Per pair and patch-map setting
 // it prints: success, the peer's distortion figure (mean, 95th percentile, maximum; core/param/
 // distortion.h, the same figure as peer_metric.py), flipped map triangles, near-degenerate faces,
-// the meta-mesh size and the seconds from loading to the meta-mesh. Figures: docs/performance.md.
+// the meta-mesh size and the seconds from loading to the meta-mesh. With `remeshed`, each pair is
+// morphed with the compatible remesh (issue 16) instead, and the table gives the remesh's figures:
+// vertices against the budget (the larger input's count), the share of triangles with an angle under
+// 20 degrees and the smallest angle at each end, and the remesh's time against the overlay's.
+// Figures: docs/performance.md.
 //
-//   build/tests/param/bench_peer [harmonic|low-distortion ...]
+//   build/tests/param/bench_peer [harmonic|low-distortion ...] [remeshed]
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -19,23 +23,44 @@
 
 int main(int argc, char** argv) {
   std::vector<std::string> settings;
-  for (int i = 1; i < argc; ++i) settings.emplace_back(argv[i]);
+  bool remeshed = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "remeshed")
+      remeshed = true;
+    else
+      settings.emplace_back(argv[i]);
+  }
   if (settings.empty()) settings = {"harmonic", "low-distortion"};
   const auto pairs = mm::test_peer::peer_pairs();
   if (pairs.empty()) {
     std::printf("skipped: %s/PAIRS.tsv does not exist\n", mm::test_peer::peer_folder().string().c_str());
     return 0;
   }
-  std::printf("%-22s %-15s %-4s %9s %9s %10s %6s %6s %9s %7s\n", "pair", "maps", "ok", "distort", "p95", "max",
-              "flips", "degen", "vertices", "seconds");
+  if (remeshed)
+    std::printf("%-22s %-15s %-4s %8s %7s %9s %9s %9s %9s %9s %9s\n", "pair", "maps", "ok", "vertices", "budget",
+                "under20_s", "under20_t", "min_s", "min_t", "remesh_ms", "overlay_ms");
+  else
+    std::printf("%-22s %-15s %-4s %9s %9s %10s %6s %6s %9s %7s\n", "pair", "maps", "ok", "distort", "p95", "max",
+                "flips", "degen", "vertices", "seconds");
   for (const auto& setting : settings) {
     for (const auto& pair : pairs) {
       const auto t0 = std::chrono::steady_clock::now();
       try {
         mm::Project project = pair.project;
         project.maps = setting;
+        if (remeshed) project.meta_mesh.mesh = "remeshed";
         const auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
         const auto stage = mm::compute_morph(doc);
+        if (remeshed) {
+          const auto& r = stage.remesh["remeshed"];
+          std::printf("%-22s %-15s %-4s %8d %7d %9.3f %9.3f %9.2f %9.2f %9.0f %9.0f\n", pair.name.c_str(), setting.c_str(),
+                      "yes", r["vertices"].get<int>(), stage.remesh["budget"].get<int>(),
+                      r["source"]["under_20_degrees"].get<double>(), r["target"]["under_20_degrees"].get<double>(),
+                      r["source"]["smallest_angle"].get<double>(), r["target"]["smallest_angle"].get<double>(),
+                      stage.timings.remesh, stage.timings.param + stage.timings.merge);
+          std::fflush(stdout);
+          continue;
+        }
         std::vector<char> judged;
         for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
         const auto d = mm::map_distortion(stage.result.meta, judged);

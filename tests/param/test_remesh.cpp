@@ -1,7 +1,8 @@
 // The compatible remesh of the meta-mesh (core/param/remesh.h; issue 16): on T-U and cow-triceratops
-// it is a closed manifold of the same genus, every vertex a vertex of the exact overlay (a point of
-// the map at both ends), within the tolerance of both inputs, with the patch corners (feature
-// vertices) kept, far fewer vertices and fewer folds mid-morph.
+// it is a closed manifold of the same genus within 1.5 times the vertex budget, every vertex on both
+// inputs (an overlay vertex or a point of a patch map moved or added inside its patch), within the
+// tolerance of both inputs, with the patch corners (feature vertices) kept, fewer slivers and fewer
+// folds mid-morph.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -34,10 +35,8 @@ Key key(const MetaMesh& m, size_t v) {
   return {s.x(), s.y(), s.z(), t.x(), t.y(), t.z()};
 }
 
-// The invariants every remesh keeps, and its size against the overlay.
-void check_remesh(const Document& doc, const MorphStage& stage, const RemeshResult& r) {
-  const auto& exact = stage.result.meta;
-  const auto& meta = r.meta;
+// The invariants every remesh keeps, and its size against the overlay and the budget.
+void check_remesh(const Document& doc, const MetaMesh& exact, const MetaMesh& meta, int budget) {
   const auto& source = doc.model(Side::kSource).decomposition.mesh();
   const auto& target = doc.model(Side::kTarget).decomposition.mesh();
   const auto before = check_meta_mesh(exact, source, target);
@@ -46,29 +45,54 @@ void check_remesh(const Document& doc, const MorphStage& stage, const RemeshResu
   EXPECT_TRUE(after.manifold);
   EXPECT_EQ(after.genus, before.genus);
   EXPECT_LT(meta.n_vertices(), exact.n_vertices() / 4);
+  EXPECT_LE(meta.n_vertices(), budget * 3 / 2);
   // Both inputs within the tolerance (0.002 of the diagonal) of the remesh at their end, and the
   // remesh's vertices on them.
   EXPECT_LE(after.source_coverage_error, 0.002);
   EXPECT_LE(after.target_coverage_error, 0.002);
   EXPECT_LT(after.source_max_distance, 1e-9);
   EXPECT_LT(after.target_max_distance, 1e-9);
-  // Every vertex is an overlay vertex with both its positions and its attributes; every patch
-  // corner of the overlay survives.
+  // A vertex that is still an overlay vertex has both its positions and its attributes; one that
+  // moved or was added is a refinement vertex of neither input. Every patch corner of the overlay
+  // survives, and every feature vertex of the remesh is an overlay vertex (features never move).
   std::map<Key, size_t> exact_vertex;
   for (size_t v = 0; v < exact.n_vertices(); ++v) exact_vertex[key(exact, v)] = v;
   std::set<size_t> kept;
+  int moved = 0;
   for (size_t v = 0; v < meta.n_vertices(); ++v) {
     const auto it = exact_vertex.find(key(meta, v));
-    ASSERT_NE(it, exact_vertex.end()) << "remesh vertex " << v << " is not an overlay vertex";
+    if (it == exact_vertex.end()) {
+      ++moved;
+      EXPECT_EQ(meta.origin[v], MetaVertexOrigin::kRefinement) << v;
+      EXPECT_EQ(meta.source_vertex[v], -1) << v;
+      EXPECT_EQ(meta.target_vertex[v], -1) << v;
+      EXPECT_FALSE(meta.on_feature[v]) << v;
+      continue;
+    }
     EXPECT_EQ(meta.on_feature[v], exact.on_feature[it->second]);
     EXPECT_EQ(meta.source_vertex[v], exact.source_vertex[it->second]);
+    EXPECT_EQ(meta.target_vertex[v], exact.target_vertex[it->second]);
     kept.insert(it->second);
   }
+  EXPECT_GT(moved, 0) << "the relaxation moved no vertex";
   for (size_t v = 0; v < exact.n_vertices(); ++v)
     if (exact.on_feature[v] && exact.origin[v] == MetaVertexOrigin::kBothVertices) EXPECT_TRUE(kept.count(v)) << v;
   // Every component keeps faces.
   EXPECT_EQ(std::set<int>(meta.face_component.begin(), meta.face_component.end()),
             std::set<int>(exact.face_component.begin(), exact.face_component.end()));
+}
+
+// The stage of a project with the remesh (its meta-mesh the remesh) and without (the overlay).
+struct Both {
+  MorphStage exact, remeshed;
+};
+Both both_stages(const std::string& asset, int budget) {
+  auto project = read_project_file(test::asset(asset));
+  Both b;
+  b.exact = compute_morph(Document::from_project(project, test::asset(""), asset));
+  project.meta_mesh = {"remeshed", budget, 0.002};
+  b.remeshed = compute_morph(Document::from_project(project, test::asset(""), asset));
+  return b;
 }
 
 int mid_frame_folds(const Document& doc, const MorphStage& stage, const MetaMesh& meta) {
@@ -82,27 +106,48 @@ int mid_frame_folds(const Document& doc, const MorphStage& stage, const MetaMesh
 
 }  // namespace
 
-TEST(Remesh, TUKeepsItsShapeAndFeaturesWithAFifthOfTheVertices) {
+TEST(Remesh, TUKeepsItsShapeAndFeaturesWithinTheBudget) {
   const auto doc = Document::open(test::asset("T-U.mmproj"));
-  const auto stage = compute_morph(doc);
-  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002});
-  EXPECT_GT(r.collapses, 0);
-  check_remesh(doc, stage, r);
-  // 2026-12-19: 2908 -> 445 vertices; mid-frame folds of the default method 196 -> 14.
-  EXPECT_LT(mid_frame_folds(doc, stage, r.meta), mid_frame_folds(doc, stage, stage.result.meta) / 4);
+  const auto b = both_stages("T-U.mmproj", 164);
+  EXPECT_GT(b.remeshed.remesh["collapses"].get<int>(), 0);
+  EXPECT_GT(b.remeshed.remesh["moves"].get<int>(), 0);
+  check_remesh(doc, b.exact.result.meta, b.remeshed.result.meta, 164);
+  const auto nulls = null_nodes(b.exact);
+  for (int end = 0; end < 2; ++end)
+    EXPECT_LT(angle_stats(b.remeshed.result.meta, end, nulls).under_20, angle_stats(b.exact.result.meta, end, nulls).under_20 - 0.05)
+        << end;
+  // 2026-12-20: 2908 -> 172 vertices; mid-frame folds of the default method 196 -> 0.
+  const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
+  EXPECT_LT(fr, fe / 4);
 }
 
 TEST(Remesh, CowTriceratopsHasFewerSliversAndFolds) {
   MM_REQUIRE_DEMO_MESHES();
   const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
-  const auto stage = compute_morph(doc);
-  const auto nulls = null_nodes(stage);
-  const auto r = remesh_meta_mesh(stage.result.meta, nulls, {2904, 0.002});
-  check_remesh(doc, stage, r);
+  const auto b = both_stages("cow-triceratops.mmproj", 2904);
+  check_remesh(doc, b.exact.result.meta, b.remeshed.result.meta, 2904);
+  const auto nulls = null_nodes(b.exact);
   for (int end = 0; end < 2; ++end)
-    EXPECT_LT(angle_stats(r.meta, end, nulls).under_20, angle_stats(stage.result.meta, end, nulls).under_20 - 0.15) << end;
-  // 2026-12-19: 31787 -> 7230 vertices; folds at t = .25/.5/.75: 277 -> 114.
-  EXPECT_LT(mid_frame_folds(doc, stage, r.meta), mid_frame_folds(doc, stage, stage.result.meta) / 2);
+    EXPECT_LT(angle_stats(b.remeshed.result.meta, end, nulls).under_20, angle_stats(b.exact.result.meta, end, nulls).under_20 - 0.2)
+        << end;
+  // 2026-12-20: 31795 -> 2739 vertices; folds at t = .25/.5/.75: 278 -> 58.
+  const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
+  EXPECT_LT(fr, fe / 2);
+}
+
+// Without the patch domains (a meta-mesh built without keep_charts) only collapses and flips run:
+// every vertex stays an overlay vertex.
+TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
+  const auto doc = Document::open(test::asset("T-U.mmproj"));
+  const auto stage = compute_morph(doc);
+  ASSERT_EQ(stage.result.meta.charts, nullptr);
+  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002});
+  EXPECT_EQ(r.relaxed, 0);
+  EXPECT_EQ(r.splits, 0);
+  std::set<Key> exact;
+  for (size_t v = 0; v < stage.result.meta.n_vertices(); ++v) exact.insert(key(stage.result.meta, v));
+  for (size_t v = 0; v < r.meta.n_vertices(); ++v) EXPECT_TRUE(exact.count(key(r.meta, v))) << v;
+  EXPECT_LE(r.meta.n_vertices(), 164u * 3 / 2);
 }
 
 TEST(Remesh, RefusesABudgetOrToleranceThatIsNotPositive) {
