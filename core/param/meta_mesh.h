@@ -19,7 +19,7 @@ enum class MetaVertexOrigin : std::uint8_t {
   kTargetVertex,   // an original vertex of the target mesh
   kBothVertices,   // a source and a target vertex that correspond exactly (e.g. feature vertices)
   kIntersection,   // a crossing of a source edge and a target edge in a patch overlay
-  kRefinement,     // a vertex added by refinement or on a null component
+  kRefinement,     // a vertex added by refinement or on a null component, or moved or added by the remesh
 };
 
 // The common domains of the patch maps (4.2.5), kept for the compatible remesh (remesh.h) when
