@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <queue>
 
 #include "core/base/error.h"
 #include "core/param/fidelity.h"
@@ -309,20 +308,15 @@ class Remesher {
       if (along != 2) return false;
     }
     const int gone[2] = {m_.face_handle(h).idx(), m_.face_handle(m_.opposite_halfedge_handle(h)).idx()};
-    std::vector<std::array<int, 3>> fan;
-    std::vector<FaceHandle> fan_faces;
-    std::vector<int> pts, hint;
-    if (is_sample(u.idx())) pts.push_back(u.idx()), hint.push_back(-1);
-    double old_smallest[2] = {M_PI, M_PI};
+    // The cheap checks first, face by face of the new fan: edge lengths, turning, orientation in
+    // the chart.
+    auto& fan = scratch_.fan;
+    auto& fan_faces = scratch_.fan_faces;
+    fan.clear();
+    fan_faces.clear();
     for (auto f : m_.vf_range(u)) {
-      const auto t = corners(f);
-      const bool removed = std::find(t.begin(), t.end(), v.idx()) != t.end();
-      pts.insert(pts.end(), points_[f.idx()].begin(), points_[f.idx()].end());
-      hint.resize(pts.size(), removed ? -1 : static_cast<int>(fan.size()));
-      for (int e = 0; e < 2; ++e)
-        old_smallest[e] = std::min(old_smallest[e], smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]));
-      if (removed) continue;  // removed by the collapse
-      auto n = t;
+      if (f.idx() == gone[0] || f.idx() == gone[1]) continue;  // removed by the collapse
+      auto n = corners(f);
       for (auto& x : n)
         if (x == u.idx()) x = v.idx();
       for (int k = 0; k < 3; ++k)
@@ -330,51 +324,80 @@ class Remesher {
       if (!turns_little(n, f.idx())) return false;
       if (charts_ && !ccw_in_chart(f.idx(), n, -1, nullptr, {gone[0], gone[1]})) return false;
       fan.push_back(n);
-      fan_faces.push_back(f);
+      fan_faces.push_back(f.idx());
     }
-    // Angles of the new fan against the whole old fan.
-    for (const auto& n : fan)
-      for (int e = 0; e < 2; ++e)
-        if (smallest_angle(pos_[e][n[0]], pos_[e][n[1]], pos_[e][n[2]]) < std::min(old_smallest[e], kAngleFloor))
-          return false;
     if (fan.empty()) return false;
-    std::vector<int> owner;
+    // Angles of the new fan under the floor only where the old fan had smaller ones.
+    for (int e = 0; e < 2; ++e) {
+      double smallest = M_PI;
+      for (const auto& n : fan) smallest = std::min(smallest, smallest_angle(pos_[e][n[0]], pos_[e][n[1]], pos_[e][n[2]]));
+      if (smallest >= kAngleFloor) continue;
+      double old_smallest = M_PI;
+      for (auto f : m_.vf_range(u)) {
+        const auto t = corners(f);
+        old_smallest = std::min(old_smallest, smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]));
+      }
+      if (smallest < old_smallest) return false;
+    }
+    // The samples of the old fan (and u itself), each first tried against the face that replaces
+    // its owner.
+    auto& pts = scratch_.pts;
+    auto& hint = scratch_.hint;
+    pts.clear();
+    hint.clear();
+    if (is_sample(u.idx())) pts.push_back(u.idx()), hint.push_back(-1);
+    int k = 0;
+    for (auto f : m_.vf_range(u)) {
+      const bool removed = f.idx() == gone[0] || f.idx() == gone[1];
+      pts.insert(pts.end(), points_[f.idx()].begin(), points_[f.idx()].end());
+      hint.resize(pts.size(), removed ? -1 : k);
+      k += !removed;
+    }
+    auto& owner = scratch_.owner;
     if (!within_tolerance(pts, fan, owner, hint)) return false;
     // The fan's corners in its charts (v's point from the faces the collapse removes), all found
     // before anything changes.
-    std::vector<std::array<MetaCharts::Corner, 3>> fan_corners(fan.size());
+    auto& fan_corners = scratch_.corners;
+    fan_corners.resize(fan.size());
     if (charts_)
       for (size_t i = 0; i < fan.size(); ++i)
-        if (!chart_corners(fan_faces[i].idx(), fan[i], {fan_faces[i].idx(), gone[0], gone[1]}, fan_corners[i])) return false;
+        if (!chart_corners(fan_faces[i], fan[i], {fan_faces[i], gone[0], gone[1]}, fan_corners[i])) return false;
     if (charts_)
-      for (size_t i = 0; i < fan.size(); ++i) corner_[fan_faces[i].idx()] = fan_corners[i];
+      for (size_t i = 0; i < fan.size(); ++i) corner_[fan_faces[i]] = fan_corners[i];
     m_.collapse(h);
     --alive_;
-    for (auto f : fan_faces) points_[f.idx()].clear();
-    for (size_t i = 0; i < pts.size(); ++i) points_[fan_faces[owner[i]].idx()].push_back(pts[i]);
+    for (int f : fan_faces) points_[f].clear();
+    for (size_t i = 0; i < pts.size(); ++i) points_[fan_faces[owner[i]]].push_back(pts[i]);
     return true;
   }
+
 
   // Collapses edges shorter than 0.8 of the target, shortest first: the first time (`to_budget`)
   // until the budget is reached, later all of them.
   void collapse_pass(RemeshResult& out, bool to_budget) {
-    using Item = std::tuple<double, int, int>;  // relative length, halfedge, stamp of its start vertex
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    // Shortest first, by buckets of 1/1024 of the range (an exact heap of millions of entries cost
+    // a third of the pass in cache misses); entries carry the stamp of their start vertex.
+    constexpr int kBuckets = 1024;
+    constexpr double kShort = 0.8;
+    std::vector<std::vector<std::pair<int, int>>> bucket(kBuckets);
+    int lowest = kBuckets;
     std::vector<int> stamp(m_.n_vertices(), 0);
-    auto push_around = [&](VertexHandle v) {
-      for (auto h : m_.voh_range(v)) {
-        const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-        const double l = relative_length(a.idx(), b.idx());
-        if (l >= 0.8) continue;
-        queue.emplace(l, h.idx(), stamp[a.idx()]);
-        queue.emplace(l, m_.opposite_halfedge_handle(h).idx(), stamp[b.idx()]);
-      }
+    auto push = [&](OpenMesh::HalfedgeHandle h) {
+      const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+      const double l = relative_length(a.idx(), b.idx());
+      if (!(l < kShort)) return;
+      const int k = std::min(kBuckets - 1, static_cast<int>(l * (kBuckets / kShort)));
+      bucket[k].emplace_back(h.idx(), stamp[a.idx()]);
+      bucket[k].emplace_back(m_.opposite_halfedge_handle(h).idx(), stamp[b.idx()]);
+      lowest = std::min(lowest, k);
     };
-    for (auto v : m_.vertices())
-      if (!m_.status(v).deleted()) push_around(v);
-    while (!queue.empty() && (!to_budget || alive_ > budget_)) {
-      const auto [l, hi, s] = queue.top();
-      queue.pop();
+    for (auto e : m_.edges())
+      if (!m_.status(e).deleted()) push(m_.halfedge_handle(e, 0));
+    while (!to_budget || alive_ > budget_) {
+      while (lowest < kBuckets && bucket[lowest].empty()) ++lowest;
+      if (lowest == kBuckets) break;
+      const auto [hi, s] = bucket[lowest].back();
+      bucket[lowest].pop_back();
       const auto h = m_.halfedge_handle(hi);
       if (m_.status(m_.edge_handle(h)).deleted()) continue;
       const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
@@ -384,9 +407,10 @@ class Remesher {
       // The edges around v changed length; entries of other edges stay valid (a collapse there
       // that was refused is tried again only when it becomes an edge around a later v).
       ++stamp[v.idx()];
-      push_around(v);
+      for (auto g : m_.voh_range(v)) push(g);
     }
   }
+
 
   // Splits edges longer than 4/3 of the target at the midpoint of their chart (a point of the map,
   // on both surfaces), while the mesh stays under 1.25 times the budget.
@@ -712,6 +736,12 @@ class Remesher {
   std::vector<std::vector<int>> points_;  // per face: the overlay vertices (samples) it must stay near
   double tolerance_[2] = {0, 0}, length_[2] = {1, 1}, area_[2] = {1, 1};
   int budget_ = 0, alive_ = 0;
+  // Buffers of try_collapse, kept between calls.
+  struct {
+    std::vector<std::array<int, 3>> fan;
+    std::vector<int> fan_faces, pts, hint, owner;
+    std::vector<std::array<MetaCharts::Corner, 3>> corners;
+  } scratch_;
 };
 
 }  // namespace
