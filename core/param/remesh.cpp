@@ -141,6 +141,7 @@ class Remesher {
     for (int round = 0; round < 4; ++round) {
       if (charts_) out.splits += split_pass();
       collapse_pass(out, false);
+      sliver_pass(out);
       out.flips += flip_pass();
       if (charts_)
         for (int k = 0; k < 2; ++k) out.relaxed += relax_pass();
@@ -297,7 +298,7 @@ class Remesher {
   bool is_sample(int v) const { return v < n_exact_ && !moved_[v]; }
 
   // Half-edge collapse of h (its start vertex into its end vertex), if every check passes.
-  bool try_collapse(OpenMesh::HalfedgeHandle h) {
+  bool try_collapse(OpenMesh::HalfedgeHandle h, double longest = 4.0 / 3.0) {
     const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
     if (locked_[u.idx()] || !m_.is_collapse_ok(h)) return false;
     if (on_feature_[u.idx()]) {
@@ -320,7 +321,7 @@ class Remesher {
       for (auto& x : n)
         if (x == u.idx()) x = v.idx();
       for (int k = 0; k < 3; ++k)
-        if (n[k] == v.idx() && relative_length(n[k], n[(k + 1) % 3]) > 4.0 / 3.0) return false;
+        if (n[k] == v.idx() && relative_length(n[k], n[(k + 1) % 3]) > longest) return false;
       if (!turns_little(n, f.idx())) return false;
       if (charts_ && !ccw_in_chart(f.idx(), n, -1, nullptr, {gone[0], gone[1]})) return false;
       fan.push_back(n);
@@ -411,6 +412,35 @@ class Remesher {
     }
   }
 
+
+  // Slivers, whatever their edges' lengths: a triangle with an angle under 10 degrees at either end
+  // loses its shortest edge there by a collapse (either way), under the usual checks, except that
+  // the new edges may reach twice the target length.
+  int sliver_pass(RemeshResult& out) {
+    int removed = 0;
+    const double sliver = 10.0 * M_PI / 180.0;
+    const size_t n_faces = m_.n_faces();
+    for (size_t fi = 0; fi < n_faces; ++fi) {
+      const auto f = m_.face_handle(static_cast<int>(fi));
+      if (m_.status(f).deleted() || null_face_[fi]) continue;
+      const auto t = corners(f);
+      for (int e = 0; e < 2; ++e) {
+        if (smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]) >= sliver) continue;
+        OpenMesh::HalfedgeHandle shortest;  // at this end
+        double best = INFINITY;
+        for (auto h : m_.fh_range(f)) {
+          const double l = (pos_[e][m_.from_vertex_handle(h).idx()] - pos_[e][m_.to_vertex_handle(h).idx()]).norm();
+          if (l < best) best = l, shortest = h;
+        }
+        if (try_collapse(shortest, 2.0) || try_collapse(m_.opposite_halfedge_handle(shortest), 2.0)) {
+          ++removed;
+          ++out.collapses;
+        }
+        break;
+      }
+    }
+    return removed;
+  }
 
   // Splits edges longer than 4/3 of the target at the midpoint of their chart (a point of the map,
   // on both surfaces), while the mesh stays under 1.25 times the budget.
