@@ -103,6 +103,8 @@ class Remesher {
       const bool corner = exact.on_feature[v.idx()] && exact.origin[v.idx()] == MetaVertexOrigin::kBothVertices;
       locked_[v.idx()] = corner || (several && !exact.on_feature[v.idx()]) || null || m_.is_boundary(v);
     }
+    for (int v : options.keep)
+      if (v >= 0 && v < static_cast<int>(nv)) locked_[v] = 1;
     budget_ = options.vertices;
     alive_ = static_cast<int>(nv);
   }

@@ -11,17 +11,19 @@
 //     both inputs) would lie farther than the tolerance from the new triangles at either end;
 //   - then four rounds of: splits of edges longer than 4/3 of the target at their midpoint in the
 //     patch map's domain (while under 1.25 times the budget), collapses of edges under 0.8 of it,
-//     flips that raise the smallest angle at both ends, and tangential relaxation: each vertex
-//     inside a patch moves in the patch's domain (the disk of 4.2.5 that both maps share) down the
-//     gradient of its triangles' shape energy at both ends.
+//     collapses of the shortest edge of every triangle with an angle under 10 degrees at either end
+//     (new edges up to twice the target), flips that raise the smallest angle at both ends, and
+//     tangential relaxation: each vertex inside a patch moves in the patch's domain (the disk of
+//     4.2.5 that both maps share) down the gradient of its triangles' shape energy at both ends.
 // So every vertex is a point of the bijective map (an overlay vertex, or a point of a patch's domain
 // evaluated through both maps): it lies on the source surface at t = 0 and on the target at t = 1.
 // Moving and splitting need the patch domains (MetaMesh::charts, kept by the builder when the
 // project asks for the remesh); without them only collapses and flips run. Patch corners (the
-// feature vertices among them) and the vertices of null components are never removed or moved; a
-// vertex on a patch side or a component boundary (MetaMesh::on_feature, which includes the user's
-// feature lines) is only collapsed along it, into one of its two neighbours there, and never moves;
-// edges are flipped only inside a patch. So boundaries and features stay chains of edges, feature
+// feature vertices among them), the vertices of null components and those the caller keeps
+// (RemeshOptions::keep: compute_morph keeps the vertices with a vertex keyframe) are never removed
+// or moved; a vertex on a patch side or a component boundary (MetaMesh::on_feature, which includes
+// the user's feature lines) is only collapsed along it, into one of its two neighbours there, and
+// never moves; edges are flipped only inside a patch. So boundaries and features stay chains of edges, feature
 // vertices stay vertices and null components keep their attachment.
 // Not done (issue 16): side vertices do not slide along their side, and where the map itself is
 // anisotropic (a region stretched one way at one end against the other) no triangle can be well
@@ -37,6 +39,8 @@ namespace mm {
 struct RemeshOptions {
   int vertices = 0;          // the budget (> 0)
   double tolerance = 0.002;  // fraction of each end's bounding-box diagonal
+  // Overlay vertices kept where they are, with their attributes (those that carry a vertex keyframe).
+  std::vector<int> keep;
 };
 
 struct RemeshResult {

@@ -1,5 +1,6 @@
 #include "core/project/morph.h"
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <optional>
@@ -9,6 +10,7 @@
 #include "core/local/layout_input.h"
 #include "core/param/distortion.h"
 #include "core/param/remesh.h"
+#include "core/skeleton/spec.h"
 
 namespace mm {
 
@@ -194,8 +196,21 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
         spec.vertices > 0 ? spec.vertices
                           : static_cast<int>(std::max(doc.model(Side::kSource).decomposition.mesh().n_vertices(),
                                                       doc.model(Side::kTarget).decomposition.mesh().n_vertices()));
+    // The vertices that carry a vertex keyframe stay (a keyframe on a vertex the remesh removed or
+    // moved would be ignored). Keyframes that do not read are left to the interpolation stage,
+    // which reports them.
+    std::vector<int> keep;
+    try {
+      const auto keyframes = keyframe_spec_from_json(doc.project().keyframes, doc.name());
+      for (const auto& k : keyframes.vertices) {
+        const auto& ids = k.side == Side::kSource ? stage.result.meta.source_vertex : stage.result.meta.target_vertex;
+        const auto it = std::find(ids.begin(), ids.end(), k.vertex);
+        if (it != ids.end()) keep.push_back(static_cast<int>(it - ids.begin()));
+      }
+    } catch (const Error&) {
+    }
     if (progress) progress("remesh", 0, 1);
-    auto r = remesh_meta_mesh(stage.result.meta, null_node, {budget, spec.tolerance});
+    auto r = remesh_meta_mesh(stage.result.meta, null_node, {budget, spec.tolerance, keep});
     stage.result.meta = std::move(r.meta);
     if (progress) progress("remesh", 1, 1);
     stage.remesh["budget"] = budget;

@@ -13,6 +13,7 @@
 #include "core/interp/frames.h"
 #include "core/interp/stage.h"
 #include "core/param/fidelity.h"
+#include "core/mesh/load.h"
 #include "core/param/remesh.h"
 #include "core/project/document.h"
 #include "core/project/morph.h"
@@ -20,6 +21,8 @@
 #include "tests/support.h"
 
 using namespace mm;
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -133,6 +136,33 @@ TEST(Remesh, CowTriceratopsHasFewerSliversAndFolds) {
   // 2026-12-20: 31795 -> 2739 vertices; folds at t = .25/.5/.75: 278 -> 58.
   const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
   EXPECT_LT(fr, fe / 2);
+}
+
+// A vertex that carries a vertex keyframe stays a vertex of the remesh, where it was, so the keyframe
+// still applies (before, the remesh could remove or move it and the keyframe was ignored).
+TEST(Remesh, KeyframedVerticesStay) {
+  auto project = read_project_file(test::asset("T-U.mmproj"));
+  project.meta_mesh = {"remeshed", 164, 0.002};
+  // Source vertices 0..19 of the T, each keyed at t = 0.5 a little above where it is.
+  const auto loaded = load_mesh(test::asset("T.obj"));
+  const TriMesh& T = *loaded.mesh;
+  nlohmann::json vertices = nlohmann::json::array();
+  for (int v = 0; v < 20; ++v) {
+    const auto p = T.point(T.vertex_handle(v));
+    vertices.push_back({{"frame", 0.5}, {"side", "source"}, {"vertex", v}, {"position", {p[0], p[1] + 0.1, p[2]}}});
+  }
+  project.keyframes = {{"vertices", vertices}};
+  const auto doc = Document::from_project(project, test::asset(""), "T-U");
+  const auto stage = compute_morph(doc);
+  const auto& meta = stage.result.meta;
+  for (int v = 0; v < 20; ++v) {
+    const auto it = std::find(meta.source_vertex.begin(), meta.source_vertex.end(), v);
+    ASSERT_NE(it, meta.source_vertex.end()) << "source vertex " << v << " was removed";
+    const auto p = T.point(T.vertex_handle(v));
+    EXPECT_EQ(meta.source_position[it - meta.source_vertex.begin()], Eigen::Vector3d(p[0], p[1], p[2])) << v;
+  }
+  auto frames = MorphFrames::of(doc, stage.global, meta, interpolation_spec(doc).settings);
+  for (const auto& w : frames.report()["warnings"]) EXPECT_THAT(w.get<std::string>(), Not(HasSubstr("is ignored")));
 }
 
 // Without the patch domains (a meta-mesh built without keep_charts) only collapses and flips run:
