@@ -119,7 +119,7 @@ TEST(Remesh, TUKeepsItsShapeAndFeaturesWithinTheBudget) {
   for (int end = 0; end < 2; ++end)
     EXPECT_LT(angle_stats(b.remeshed.result.meta, end, nulls).under_20, angle_stats(b.exact.result.meta, end, nulls).under_20 - 0.05)
         << end;
-  // 2026-12-20: 2908 -> 172 vertices; mid-frame folds of the default method 196 -> 0.
+  // 2026-12-20: 2908 -> 179 vertices; mid-frame folds of the default method 196 -> 2.
   const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
   EXPECT_LT(fr, fe / 4);
 }
@@ -133,7 +133,7 @@ TEST(Remesh, CowTriceratopsHasFewerSliversAndFolds) {
   for (int end = 0; end < 2; ++end)
     EXPECT_LT(angle_stats(b.remeshed.result.meta, end, nulls).under_20, angle_stats(b.exact.result.meta, end, nulls).under_20 - 0.2)
         << end;
-  // 2026-12-20: 31795 -> 2739 vertices; folds at t = .25/.5/.75: 278 -> 58.
+  // 2026-12-20: 31795 -> 2673 vertices; folds at t = .25/.5/.75: 278 -> 51.
   const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
   EXPECT_LT(fr, fe / 2);
 }
