@@ -195,9 +195,9 @@ void add_morph_command(CLI::App& app) {
                   "maps also optimised for the distortion of the map between the two surfaces (lower distortion, more\n"
                   "slivers in the exact overlay). Default: the project's \"maps\" (harmonic unless it says otherwise)");
   cmd->add_option("--mesh", o->mesh,
-                  "exact: the overlay of both meshes (every edge crossing a vertex); remeshed: that overlay coarsened to about\n"
-                  "the inputs' resolution, one connectivity on both surfaces (issue 16; report.json \"remesh\").\n"
-                  "Default: the project's meta_mesh.mesh (exact unless it says otherwise)");
+                  "remeshed: a compatible remesh of the overlay at about the inputs' resolution, one connectivity on both\n"
+                  "surfaces (issue 16; report.json \"remesh\"); exact: the overlay of both meshes itself (every edge crossing a\n"
+                  "vertex), exact at both ends. Default: the project's meta_mesh.mesh (remeshed unless it says otherwise)");
   cmd->add_option("--vertices", o->vertices,
                   "Vertex budget of the remesh; 0: the larger input's vertex count (default: the project's, else 0)");
   cmd->add_option("--tolerance", o->tolerance,

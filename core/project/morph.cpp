@@ -209,6 +209,20 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
       }
     } catch (const Error&) {
     }
+    // So do the vertices of a small null component that the local stage merged into its neighbour's
+    // pair (its faces belong to that pair, so the remesh would otherwise coarsen it away):
+    // place_null_bones puts the component's bone where these vertices go.
+    for (const auto& n : stage.local.nulls) {
+      if (n.merged_into < 0) continue;
+      const auto& d = doc.model(n.side).decomposition;
+      std::vector<char> inside(d.mesh().n_vertices(), 0);
+      for (auto c : n.components)
+        for (auto f : d.faces_of(c))
+          for (auto v : d.mesh().fv_range(f)) inside[v.idx()] = 1;
+      const auto& ids = n.side == Side::kSource ? stage.result.meta.source_vertex : stage.result.meta.target_vertex;
+      for (size_t v = 0; v < ids.size(); ++v)
+        if (ids[v] >= 0 && static_cast<size_t>(ids[v]) < inside.size() && inside[ids[v]]) keep.push_back(static_cast<int>(v));
+    }
     if (progress) progress("remesh", 0, 1);
     auto r = remesh_meta_mesh(stage.result.meta, null_node, {budget, spec.tolerance, keep});
     stage.result.meta = std::move(r.meta);

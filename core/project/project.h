@@ -133,11 +133,13 @@ struct Project {
   // for the distortion of the map between the two surfaces. Not the default yet: on the demos its
   // overlay has more slivers and the mid-frames more folds (docs/performance.md).
   std::string maps = "harmonic";
-  // The mesh the morph uses (issue 16): "exact", the overlay of 4.2.5 (default), or "remeshed", that
-  // overlay coarsened to `vertices` (0: the larger input's vertex count) within `tolerance` of each
-  // end's bounding-box diagonal (core/param/remesh.h).
+  // The mesh the morph uses (issue 16): "remeshed" (default), the compatible remesh of the overlay
+  // of 4.2.5 at about `vertices` (0: the larger input's vertex count) within `tolerance` of each
+  // end's bounding-box diagonal (core/param/remesh.h), or "exact", the overlay itself, exact at both
+  // ends. The remesh became the default on 2026-12-20: mid-frames fold far less on it
+  // (docs/performance.md).
   struct MetaMeshSpec {
-    std::string mesh = "exact";
+    std::string mesh = "remeshed";
     int vertices = 0;
     double tolerance = 0.002;
     bool operator==(const MetaMeshSpec&) const = default;

@@ -229,18 +229,21 @@ TEST(FrameView, RemeshAndMapsAreUndoableMetaMeshSettings) {
   FrameView& v = d.app().frame_view();
   v.set_time(0.5);
   wait_for_frame(d);
-  const size_t exact = v.meta()->n_vertices();
+  // The remesh is the default (issue 16).
+  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "remeshed");
+  const size_t remeshed = v.meta()->n_vertices();
+  EXPECT_LE(remeshed, 164u * 3 / 2);
   const size_t commands = d.app().command_log().size();
 
-  d.click_widget("frame/mesh/remeshed");
+  d.click_widget("frame/mesh/exact");
   ASSERT_EQ(d.app().command_log().size(), commands + 1);
   EXPECT_EQ(d.app().command_log().back().name, "Change the meta-mesh settings");
-  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "remeshed");
+  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "exact");
   wait_for_frame(d);
   ASSERT_TRUE(v.meta_ready());
-  const size_t remeshed = v.meta()->n_vertices();
+  const size_t exact = v.meta()->n_vertices();
   EXPECT_LT(remeshed, exact / 4);
-  EXPECT_EQ(v.shown_positions().size(), remeshed);
+  EXPECT_EQ(v.shown_positions().size(), exact);
 
   d.click_widget("frame/maps/low-distortion");
   EXPECT_EQ(d.doc().project().maps, "low-distortion");
@@ -250,10 +253,10 @@ TEST(FrameView, RemeshAndMapsAreUndoableMetaMeshSettings) {
   for (int i = 0; i < 2; ++i) d.key('Z', Modifiers{.ctrl = true});
   d.frames(2);
   EXPECT_EQ(d.doc().project().maps, "harmonic");
-  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "exact");
+  EXPECT_EQ(d.doc().project().meta_mesh.mesh, "remeshed");
   wait_for_frame(d);
   ASSERT_TRUE(v.meta_ready());
-  EXPECT_EQ(v.meta()->n_vertices(), exact);
+  EXPECT_EQ(v.meta()->n_vertices(), remeshed);
 }
 
 TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
@@ -518,7 +521,9 @@ TEST(FrameView, CowTriceratopsPlays) {
   d.app().set_view(ViewKind::kFrame);
   wait_for_frame(d);
   FrameView& v = d.app().frame_view();
-  EXPECT_GT(v.meta()->n_vertices(), 10000u);
+  // The remesh (the default) at about the inputs' size: the cow's 2904 vertices.
+  EXPECT_GT(v.meta()->n_vertices(), 2000u);
+  EXPECT_LE(v.meta()->n_vertices(), 2904u * 3 / 2);
   auto step_ms = [&](int n) {
     const auto t0 = std::chrono::steady_clock::now();
     d.frames(n);

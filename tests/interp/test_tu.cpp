@@ -9,6 +9,7 @@
 #include "core/interp/stage.h"
 #include "core/project/morph.h"
 #include "tests/support.h"
+#include "tests/exact_overlay.h"
 
 namespace mm {
 namespace {
@@ -17,7 +18,7 @@ using Eigen::Vector3d;
 using Positions = std::vector<Vector3d>;
 
 struct TU {
-  Document doc = Document::open(test::asset("T-U.mmproj"));
+  Document doc = test::open_exact(test::asset("T-U.mmproj"));
   MorphStage stage = compute_morph(doc);
   const MetaMesh& meta = stage.result.meta;
   SkeletonMorph morph = skeleton_morph(doc, stage.global);

@@ -8,6 +8,7 @@
 
 #include "core/project/morph.h"
 #include "tests/support.h"
+#include "tests/exact_overlay.h"
 
 using namespace mm;
 
@@ -42,7 +43,7 @@ void expect_exact_meta_mesh(const Document& doc, const MorphStage& stage, bool n
 }  // namespace
 
 TEST(MorphPipeline, TU) {
-  const auto doc = Document::open(test::asset("T-U.mmproj"));
+  const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
   expect_exact_meta_mesh(doc, stage, true);
   EXPECT_EQ(stage.result.pairs.size(), 2u);
@@ -50,7 +51,7 @@ TEST(MorphPipeline, TU) {
 
 TEST(MorphPipeline, CowTriceratops) {
   MM_REQUIRE_DEMO_MESHES();
-  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto doc = test::open_exact(test::asset("cow-triceratops.mmproj"));
   const auto stage = compute_morph(doc);
   expect_exact_meta_mesh(doc, stage, false);
   EXPECT_EQ(stage.result.pairs.size(), 9u);

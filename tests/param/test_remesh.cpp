@@ -19,6 +19,7 @@
 #include "core/project/morph.h"
 #include "tests/demo_meshes.h"
 #include "tests/support.h"
+#include "tests/exact_overlay.h"
 
 using namespace mm;
 using ::testing::HasSubstr;
@@ -92,6 +93,7 @@ struct Both {
 Both both_stages(const std::string& asset, int budget) {
   auto project = read_project_file(test::asset(asset));
   Both b;
+  project.meta_mesh.mesh = "exact";
   b.exact = compute_morph(Document::from_project(project, test::asset(""), asset));
   project.meta_mesh = {"remeshed", budget, 0.002};
   b.remeshed = compute_morph(Document::from_project(project, test::asset(""), asset));
@@ -168,7 +170,7 @@ TEST(Remesh, KeyframedVerticesStay) {
 // Without the patch domains (a meta-mesh built without keep_charts) only collapses and flips run:
 // every vertex stays an overlay vertex.
 TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
-  const auto doc = Document::open(test::asset("T-U.mmproj"));
+  const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
   ASSERT_EQ(stage.result.meta.charts, nullptr);
   const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002});
@@ -181,7 +183,7 @@ TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
 }
 
 TEST(Remesh, RefusesABudgetOrToleranceThatIsNotPositive) {
-  const auto doc = Document::open(test::asset("T-U.mmproj"));
+  const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
   EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {0, 0.002}), Error);
   EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {100, 0.0}), Error);
@@ -207,6 +209,15 @@ TEST(Remesh, TheProjectSettingRoundTripsAndBadValuesAreRefused) {
       EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
     }
   }
+}
+
+// The remesh is the default (issue 16): a project that says nothing about its meta-mesh gets it.
+TEST(Remesh, IsTheDefault) {
+  EXPECT_EQ(Project{}.meta_mesh.mesh, "remeshed");
+  const auto stage = compute_morph(Document::open(test::asset("T-U.mmproj")));
+  EXPECT_EQ(stage.remesh["mesh"], "remeshed");
+  EXPECT_LE(stage.result.meta.n_vertices(), 164u * 3 / 2);
+  EXPECT_GT(stage.remesh["moves"].get<int>(), 0);
 }
 
 // The project's setting reaches compute_morph (and so the frame view and every export).
