@@ -72,6 +72,7 @@ void BM_Pipeline(benchmark::State& state, const char* project) {
   state.counters["patches_ms"] = stage.timings.patches;
   state.counters["param_ms"] = stage.timings.param;
   state.counters["merge_ms"] = stage.timings.merge;
+  state.counters["remesh_ms"] = stage.timings.remesh;  // the default meta-mesh is the remesh
   state.counters["meta_vertices"] = static_cast<double>(stage.result.meta.n_vertices());
   state.counters["size_ratio"] =
       static_cast<double>(stage.result.meta.n_vertices()) / static_cast<double>(s.n_vertices() + t.n_vertices());

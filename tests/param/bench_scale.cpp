@@ -21,6 +21,7 @@
 
 #include <chrono>
 #include <unordered_map>
+#include <utility>
 
 #include "core/mesh/load.h"
 #include "core/param/fidelity.h"
@@ -147,11 +148,15 @@ void BM_LoadValidate(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadValidate)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// The whole correspondence pipeline and the fidelity check of its meta-mesh, timed separately.
+// The whole correspondence pipeline and the fidelity check of its meta-mesh, timed separately; the
+// second argument picks the meta-mesh: 0 the default (the compatible remesh), 1 the exact overlay.
 void BM_MorphAndCheck(benchmark::State& state) {
   const int level = static_cast<int>(state.range(0));
-  const Document doc = Document::open(write_level(scratch(), level));
-  double check_ms = 0, morph_ms = 0;
+  const fs::path file = write_level(scratch(), level);
+  Project project = read_project_file(file);
+  if (state.range(1) == 1) project.meta_mesh.mesh = "exact";
+  const Document doc = Document::from_project(std::move(project), file.parent_path(), file.filename().string());
+  double check_ms = 0, morph_ms = 0, remesh_ms = 0;
   size_t meta_vertices = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -164,13 +169,15 @@ void BM_MorphAndCheck(benchmark::State& state) {
     morph_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
     check_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
     meta_vertices = stage.result.meta.n_vertices();
+    remesh_ms += stage.timings.remesh;
   }
   state.counters["morph_ms"] = morph_ms / state.iterations();
+  state.counters["remesh_ms"] = remesh_ms / state.iterations();
   state.counters["check_ms"] = check_ms / state.iterations();
   state.counters["meta_vertices"] = static_cast<double>(meta_vertices);
   state.counters["source_triangles"] = static_cast<double>(doc.model(Side::kSource).decomposition.mesh().n_faces());
 }
-BENCHMARK(BM_MorphAndCheck)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MorphAndCheck)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
