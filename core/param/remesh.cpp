@@ -374,12 +374,11 @@ class Remesher {
     return true;
   }
 
-
   // Collapses edges shorter than 0.8 of the target, shortest first: the first time (`to_budget`)
   // until the budget is reached, later all of them.
   void collapse_pass(RemeshResult& out, bool to_budget) {
-    // Shortest first, by buckets of 1/1024 of the range (an exact heap of millions of entries cost
-    // a third of the pass in cache misses); entries carry the stamp of their start vertex.
+    // Shortest first, by buckets of 1/1024 of the range (an exact heap of millions of entries spent
+    // most of the pass's own time in cache misses); entries carry the stamp of their start vertex.
     constexpr int kBuckets = 1024;
     constexpr double kShort = 0.8;
     std::vector<std::vector<std::pair<int, int>>> bucket(kBuckets);
