@@ -413,7 +413,6 @@ class Remesher {
     }
   }
 
-
   // Slivers, whatever their edges' lengths: a triangle with an angle under 10 degrees at either end
   // loses its shortest edge there by a collapse (either way), under the usual checks, except that
   // the new edges may reach twice the target length.
