@@ -173,7 +173,7 @@ TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
   const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
   ASSERT_EQ(stage.result.meta.charts, nullptr);
-  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002});
+  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002, {}});
   EXPECT_EQ(r.relaxed, 0);
   EXPECT_EQ(r.splits, 0);
   std::set<Key> exact;
@@ -185,8 +185,8 @@ TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
 TEST(Remesh, RefusesABudgetOrToleranceThatIsNotPositive) {
   const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
-  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {0, 0.002}), Error);
-  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {100, 0.0}), Error);
+  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {0, 0.002, {}}), Error);
+  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {100, 0.0, {}}), Error);
 }
 
 TEST(Remesh, TheProjectSettingRoundTripsAndBadValuesAreRefused) {
