@@ -164,7 +164,8 @@ TEST(Remesh, KeyframedVerticesStay) {
     EXPECT_EQ(meta.source_position[it - meta.source_vertex.begin()], Eigen::Vector3d(p[0], p[1], p[2])) << v;
   }
   auto frames = MorphFrames::of(doc, stage.global, meta, interpolation_spec(doc).settings);
-  for (const auto& w : frames.report()["warnings"]) EXPECT_THAT(w.get<std::string>(), Not(HasSubstr("is ignored")));
+  const auto report = frames.report();
+  for (const auto& w : report["warnings"]) EXPECT_THAT(w.get<std::string>(), Not(HasSubstr("is ignored")));
 }
 
 // Without the patch domains (a meta-mesh built without keep_charts) only collapses and flips run:
