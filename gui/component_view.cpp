@@ -185,13 +185,12 @@ PatchMapView compute_patch_map(const CompatibleLayouts& l, int p, bool low_disto
     merged.push_back(merge_parameters(arc_parameters(l.source.region.mesh(), l.source.sides[i].path),
                                       arc_parameters(l.target.region.mesh(), l.target.sides[i].path)));
   const PatchBoundary boundary = patch_boundary(l.source.patches[p], merged);
-  const double scale = std::ldexp(1.0, exact::kGridBits);
   PatchMap source_map;
   for (int which = 0; which < 2; ++which) {
     const PatchMap m = map_patch(which == 0 ? l.source : l.target, p, boundary, merged, which,
                                  which == 1 ? &source_map : nullptr, low_distortion);
     if (which == 0) source_map = m;
-    for (const auto& q : m.map.points) out.points[which].emplace_back(double(q.x) / scale, double(q.y) / scale);
+    for (const auto& q : m.map.points) out.points[which].emplace_back(exact::unsnap(q.x), exact::unsnap(q.y));
     out.triangles[which] = m.map.triangles;
     // Reversed orientation in the domain, counted here from the exact coordinates (the map counts
     // the same way: not counter-clockwise).

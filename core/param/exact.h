@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace mm::exact {
@@ -23,6 +24,8 @@ struct Point {
 
 // Snaps a map coordinate in [-1, 1] to the grid.
 Point snap(double x, double y);
+// The map coordinate of a grid value (exact: the inverse of snap on the grid).
+inline double unsnap(int64_t v) { return std::ldexp(static_cast<double>(v), -kGridBits); }
 
 // Twice the signed area of (a, b, c): > 0 counter-clockwise, 0 collinear.
 inline i128 orient(const Point& a, const Point& b, const Point& c) {

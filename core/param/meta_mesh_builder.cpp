@@ -327,14 +327,13 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     // Each overlay vertex's point of the common domain, for the charts.
     std::vector<Eigen::Vector2d> uv;
     if (charts_) {
-      const double unit = std::ldexp(1.0, -exact::kGridBits);
       uv.resize(ov.vertices.size(), Eigen::Vector2d::Zero());
       for (size_t i = 0; i < ov.vertices.size(); ++i)
         for (int k = 0; k < 3; ++k) {
           const int mv = ov.vertices[i].on_source.vertices[k];
           if (mv < 0) continue;
           const auto& q = smap.map.points[mv];
-          uv[i] += ov.vertices[i].on_source.weights[k] * unit * Eigen::Vector2d(static_cast<double>(q.x), static_cast<double>(q.y));
+          uv[i] += ov.vertices[i].on_source.weights[k] * Eigen::Vector2d(exact::unsnap(q.x), exact::unsnap(q.y));
         }
     }
     for (size_t i = 0; i < ov.vertices.size(); ++i) {

@@ -69,7 +69,6 @@ namespace {
 // Maps whose smallest triangle holds less than this share of the disk are spread before snapping
 // (a cell of the exact grid holds about 1e-25 of it; 1e-14 leaves ten orders of magnitude).
 constexpr double kCrowdedShare = 1e-14;
-const double kGrid = std::ldexp(1.0, exact::kGridBits);
 
 // tan(theta / 2) of the angle between a and b.
 double half_tan(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -320,8 +319,7 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
     if (low_distortion && reference) {
       Eigen::MatrixX2d ref_uv(reference->map.points.size(), 2);
       for (size_t i = 0; i < reference->map.points.size(); ++i)
-        ref_uv.row(i) << static_cast<double>(reference->map.points[i].x) / kGrid,
-            static_cast<double>(reference->map.points[i].y) / kGrid;
+        ref_uv.row(i) << exact::unsnap(reference->map.points[i].x), exact::unsnap(reference->map.points[i].y);
       const ReferenceMap ref(reference->map.triangles, reference->position, ref_uv);
       const auto r = minimise_distortion(triangles, surface, n_boundary, all, {}, &ref);
       out.distortion_before = r.initial_energy;

@@ -210,7 +210,6 @@ class Remesher {
   bool evaluate(int chart, const Eigen::Vector2d& uv, Eigen::Vector3d x[2], Mat32 jacobian[2]) const {
     if (!(std::abs(uv.x()) <= 1.0) || !(std::abs(uv.y()) <= 1.0)) return false;
     const auto p = exact::snap(uv.x(), uv.y());
-    const double unit = std::ldexp(1.0, -exact::kGridBits);
     for (int e = 0; e < 2; ++e) {
       const auto loc = locator_[e][chart]->locate(p);
       if (loc.vertices[0] < 0 || loc.vertices[1] < 0 || loc.vertices[2] < 0) return false;
@@ -219,7 +218,7 @@ class Remesher {
       for (int k = 0; k < 3; ++k) x[e] += loc.weights[k] * c.position[e][loc.vertices[k]];
       auto q = [&](int k) {
         const auto& a = c.map[e].points[loc.vertices[k]];
-        return Eigen::Vector2d(static_cast<double>(a.x) * unit, static_cast<double>(a.y) * unit);
+        return Eigen::Vector2d(exact::unsnap(a.x), exact::unsnap(a.y));
       };
       Eigen::Matrix2d Q;
       Q.col(0) = q(1) - q(0);
