@@ -33,6 +33,7 @@ Eigen::Vector3d normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
 }
 
 using Mat32 = Eigen::Matrix<double, 3, 2>;
+using Corners = std::array<MetaCharts::Corner, 3>;
 
 // Twice the signed area of a triangle of a chart's domain.
 double orient2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
@@ -165,21 +166,28 @@ class Remesher {
     return t;
   }
 
-  // The point of vertex v in face f's chart (f has v as a corner).
-  const Eigen::Vector2d* uv_of(int f, int v) const {
-    for (const auto& c : corner_[f])
+  // The point of vertex v among a face's corners, or null if it is not one of them.
+  static const Eigen::Vector2d* uv_in(const Corners& corners, int v) {
+    for (const auto& c : corners)
       if (c.vertex == v) return &c.uv;
     return nullptr;
   }
+  // The point of vertex v in face f's chart (f has v as a corner).
+  const Eigen::Vector2d* uv_of(int f, int v) const { return uv_in(corner_[f], v); }
+  // The point of vertex v in face f's chart, from f or else from a face of `from` in the same chart.
+  const Eigen::Vector2d* uv_in_chart(int f, int v, std::initializer_list<int> from) const {
+    if (const auto* uv = uv_of(f, v)) return uv;
+    for (int g : from)
+      if (chart_[g] == chart_[f])
+        if (const auto* uv = uv_of(g, v)) return uv;
+    return nullptr;
+  }
 
-  // The corners in its chart of face `f` about to hold the vertices `t`, each taken from a face of
-  // `from` in the same chart that has it.
-  bool chart_corners(int f, const std::array<int, 3>& t, std::initializer_list<int> from,
-                     std::array<MetaCharts::Corner, 3>& c) const {
+  // The corners in its chart of face `f` about to hold the vertices `t`, each taken from f or from
+  // a face of `from` in the same chart that has it.
+  bool chart_corners(int f, const std::array<int, 3>& t, std::initializer_list<int> from, Corners& c) const {
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d* uv = nullptr;
-      for (int g : from)
-        if (chart_[g] == chart_[f] && (uv = uv_of(g, t[k]))) break;
+      const Eigen::Vector2d* uv = uv_in_chart(f, t[k], from);
       if (!uv) return false;
       c[k] = {t[k], *uv};
     }
@@ -196,9 +204,7 @@ class Remesher {
         p[k] = *to;
         continue;
       }
-      const Eigen::Vector2d* uv = uv_of(f, t[k]);
-      for (int g : from)
-        if (!uv && chart_[g] == chart_[f]) uv = uv_of(g, t[k]);
+      const Eigen::Vector2d* uv = uv_in_chart(f, t[k], from);
       if (!uv) return false;
       p[k] = *uv;
     }
@@ -363,7 +369,7 @@ class Remesher {
     fan_corners.resize(fan.size());
     if (charts_)
       for (size_t i = 0; i < fan.size(); ++i)
-        if (!chart_corners(fan_faces[i], fan[i], {fan_faces[i], gone[0], gone[1]}, fan_corners[i])) return false;
+        if (!chart_corners(fan_faces[i], fan[i], {gone[0], gone[1]}, fan_corners[i])) return false;
     if (charts_)
       for (size_t i = 0; i < fan.size(); ++i) corner_[fan_faces[i]] = fan_corners[i];
     m_.collapse(h);
@@ -479,7 +485,7 @@ class Remesher {
         for (int k = 0; k < 2; ++k) pos_[k].pop_back();
         continue;
       }
-      const auto corners_before = std::array<std::array<MetaCharts::Corner, 3>, 2>{corner_[f0], corner_[f1]};
+      const auto corners_before = std::array<Corners, 2>{corner_[f0], corner_[f1]};
       const auto vh = m_.add_vertex(to_om(x[0]));
       MM_ASSERT(vh.idx() == n, "split vertex out of order");
       m_.split(e, vh);
@@ -512,15 +518,13 @@ class Remesher {
         null_face_[g.idx()] = 0;
         component_[g.idx()] = component_[from[which]];
         chart_[g.idx()] = chart;
-        std::array<MetaCharts::Corner, 3> cs;
+        Corners cs;
         for (int k = 0; k < 3; ++k) {
           if (t[k] == n) {
             cs[k] = {n, mid};
             continue;
           }
-          const Eigen::Vector2d* uv = nullptr;
-          for (const auto& q : corners_before[side])
-            if (q.vertex == t[k]) uv = &q.uv;
+          const Eigen::Vector2d* uv = uv_in(corners_before[side], t[k]);
           MM_ASSERT(uv, "edge split lost a corner's chart point");
           cs[k] = {t[k], *uv};
         }
@@ -670,20 +674,21 @@ class Remesher {
       if (charts_ && !(ccw_in_chart(f0.idx(), n0, -1, nullptr, {f1.idx()}) &&
                        ccw_in_chart(f0.idx(), n1, -1, nullptr, {f1.idx()})))
         continue;
-      bool better = true;
-      double before = M_PI, after = M_PI;
-      for (int x = 0; x < 2 && better; ++x) {
+      // Both new triangles turn little from the quad's overlay normal at both ends, and the smallest
+      // angle over both ends grows.
+      bool turns = true;
+      for (int x = 0; x < 2 && turns; ++x) {
         const auto& p = pos_[x];
-        before = std::min({before, smallest_angle(p[a], p[b], p[c]), smallest_angle(p[b], p[a], p[d])});
-        after = std::min({after, smallest_angle(p[n0[0]], p[n0[1]], p[n0[2]]), smallest_angle(p[n1[0]], p[n1[1]], p[n1[2]])});
         const Eigen::Vector3d reference = original_normal_[x][f0.idx()] + original_normal_[x][f1.idx()];
         for (const auto& n : {n0, n1}) {
           const Eigen::Vector3d nn = normal(p[n[0]], p[n[1]], p[n[2]]);
           if (!(nn.norm() > 0) || !(reference.norm() > 0) || nn.normalized().dot(reference.normalized()) < kMaxTurn)
-            better = false;
+            turns = false;
         }
       }
-      if (!better || after <= before + 1e-6) continue;
+      if (!turns) continue;
+      const double before = std::min(smallest_of({a, b, c}), smallest_of({b, a, d}));
+      if (std::min(smallest_of(n0), smallest_of(n1)) <= before + 1e-6) continue;
       std::vector<int> pts = points_[f0.idx()];
       pts.insert(pts.end(), points_[f1.idx()].begin(), points_[f1.idx()].end());
       std::vector<int> owner;
@@ -702,11 +707,10 @@ class Remesher {
       }
       if (charts_) {
         auto find = [&](int v) {
-          for (const auto* cs : {&corners0, &corners1})
-            for (const auto& q : *cs)
-              if (q.vertex == v) return q.uv;
-          MM_ASSERT(false, "edge flip lost a corner's chart point");
-          return Eigen::Vector2d(0, 0);
+          const Eigen::Vector2d* uv = uv_in(corners0, v);
+          if (!uv) uv = uv_in(corners1, v);
+          MM_ASSERT(uv, "edge flip lost a corner's chart point");
+          return *uv;
         };
         for (int k = 0; k < 2; ++k) {
           const auto& n = k == 0 ? n0 : n1;
@@ -761,7 +765,7 @@ class Remesher {
   std::vector<char> locked_, on_feature_, moved_;    // per vertex
   std::vector<char> null_face_;                      // per face
   std::vector<int> component_, chart_;               // per face
-  std::vector<std::array<MetaCharts::Corner, 3>> corner_;  // per face: its corners in its chart
+  std::vector<Corners> corner_;  // per face: its corners in its chart
   std::vector<std::vector<int>> points_;  // per face: the overlay vertices (samples) it must stay near
   double tolerance_[2] = {0, 0}, length_[2] = {1, 1}, area_[2] = {1, 1};
   int budget_ = 0, alive_ = 0;
@@ -769,7 +773,7 @@ class Remesher {
   struct {
     std::vector<std::array<int, 3>> fan;
     std::vector<int> fan_faces, pts, hint, owner;
-    std::vector<std::array<MetaCharts::Corner, 3>> corners;
+    std::vector<Corners> corners;
   } scratch_;
 };
 
