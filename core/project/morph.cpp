@@ -108,6 +108,10 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
                          const std::function<void(const std::string&, int, int)>& progress, MetaMeshMode mode) {
   MorphStage stage;
   stage.global = std::move(global);
+  // The compatible remesh (issue 16) replaces the overlay when the project asks for it; its builder
+  // then keeps the patch maps' domains.
+  const auto& spec = doc.project().meta_mesh;
+  const bool remeshing = spec.mesh == "remeshed" && mode == MetaMeshMode::kOverlay;
   auto t = std::chrono::steady_clock::now();
   // Each round nulls the pairs whose layouts fail, one at a time, so there are at most as many
   // rounds as pairs.
@@ -138,7 +142,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
                                      [&](int done, int total) {
                                        if (progress) progress("meta-mesh", done, total);
                                      },
-                                     mode, doc.project().maps != "harmonic", doc.project().meta_mesh.mesh == "remeshed");
+                                     mode, doc.project().maps != "harmonic", remeshing);
     } catch (const PairBuildError& e) {
       // The layouts of one pair failed: null it like a refused pair, unless it was the last pair
       // (nothing would be left to morph, and the error says more than a warning could).
@@ -175,7 +179,6 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
         "; cut both meshes into corresponding parts and pair them (object view), and pair at least three features at "
         "matching points such as the tips of limbs (component view)"));
   // The compatible remesh (issue 16): the exact overlay's figures first, then the remesh replaces it.
-  const auto& spec = doc.project().meta_mesh;
   std::vector<char> null_node;
   for (const auto& n : stage.global.common.nodes) null_node.push_back(n.null());
   auto shape = [&](const MetaMesh& m) {
@@ -190,7 +193,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
   };
   stage.remesh = {{"mesh", mode == MetaMeshMode::kOverlay ? spec.mesh : std::string("exact")},
                   {"exact", shape(stage.result.meta)}};
-  if (spec.mesh == "remeshed" && mode == MetaMeshMode::kOverlay) {
+  if (remeshing) {
     const auto t0 = std::chrono::steady_clock::now();
     const int budget =
         spec.vertices > 0 ? spec.vertices
