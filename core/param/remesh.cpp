@@ -88,7 +88,18 @@ class Remesher {
     // The target edge length of an equilateral mesh with the budget's vertex count (2 triangles
     // per vertex), per end.
     for (int e = 0; e < 2; ++e) length_[e] = std::sqrt(2 * area[e] / (std::sqrt(3.0) * std::max(options.vertices, 4)));
-    for (int e = 0; e < 2; ++e) area_[e] = area[e] > 0 ? area[e] : 1.0;
+    // Where a region is larger at one end (relative to that end's whole area) than at the other,
+    // its edges are longer there, and at the budget's target length the mesh would need more
+    // vertices than the budget: the lengths grow by the density the two ends need together.
+    double need = 0;
+    for (auto f : m_.faces()) {
+      const auto t = corners(f);
+      double a[2];
+      for (int e = 0; e < 2; ++e)
+        a[e] = 0.5 * normal(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]).norm() / (area[e] > 0 ? area[e] : 1.0);
+      need += std::max(a[0], a[1]);
+    }
+    for (int e = 0; e < 2; ++e) length_[e] *= std::sqrt(std::max(1.0, need));
     for (auto v : m_.vertices()) {
       int component = -2;
       bool several = false, null = false;
@@ -115,22 +126,8 @@ class Remesher {
     // Down to the budget from the overlay's resolution, then rounds in the manner of isotropic
     // remeshing (Botsch and Kobbelt 2004), every operation judged at both ends: long edges split
     // inside a chart, short ones collapsed, flips towards larger angles, tangential relaxation
-    // inside each chart's domain.
-    //
-    // First the density the two ends need together: where a region is larger at one end (relative
-    // to that end's whole area) than at the other, its edges are longer there, and at the budget's
-    // target length the mesh would need more vertices than the budget; the lengths grow to make
-    // room.
-    {
-      double need = 0;
-      for (auto f : m_.faces()) {
-        const auto t = corners(f);
-        double a[2];
-        for (int e = 0; e < 2; ++e) a[e] = 0.5 * normal(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]).norm() / area_[e];
-        need += std::max(a[0], a[1]);
-      }
-      for (int e = 0; e < 2; ++e) length_[e] *= std::sqrt(std::max(1.0, need));
-    }
+    // inside each chart's domain (the target length already allows for the density both ends
+    // need, see the constructor).
     collapse_pass(out, true);
     // Where the two ends differ in scale or stretch, an edge short enough at one end is long at the
     // other, and the mesh stays above the budget: the target length grows until the budget is met
@@ -767,7 +764,7 @@ class Remesher {
   std::vector<int> component_, chart_;               // per face
   std::vector<Corners> corner_;  // per face: its corners in its chart
   std::vector<std::vector<int>> points_;  // per face: the overlay vertices (samples) it must stay near
-  double tolerance_[2] = {0, 0}, length_[2] = {1, 1}, area_[2] = {1, 1};
+  double tolerance_[2] = {0, 0}, length_[2] = {1, 1};
   int budget_ = 0, alive_ = 0;
   // Buffers of try_collapse, kept between calls.
   struct {
