@@ -3,7 +3,9 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <cmath>
+#include <queue>
 #include <thread>
 
 #include "core/base/error.h"
@@ -55,7 +57,77 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return m;
 }
 
+// Per face, its three edge neighbours (-1 across a boundary or a non-manifold edge).
+std::vector<std::array<int, 3>> face_neighbours(const std::vector<std::array<int, 3>>& faces) {
+  struct HalfEdge {
+    int lo, hi, face, k;
+  };
+  std::vector<HalfEdge> h;
+  h.reserve(faces.size() * 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      h.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), k});
+    }
+  std::sort(h.begin(), h.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi; });
+  std::vector<std::array<int, 3>> out(faces.size(), {-1, -1, -1});
+  for (size_t i = 0; i < h.size();) {
+    size_t j = i;
+    while (j < h.size() && h[j].lo == h[i].lo && h[j].hi == h[i].hi) ++j;
+    if (j - i == 2) {
+      out[h[i].face][h[i].k] = h[i + 1].face;
+      out[h[i + 1].face][h[i + 1].k] = h[i].face;
+    }
+    i = j;
+  }
+  return out;
+}
+
 }  // namespace
+
+// A rotation by angle θ about axis a is also one by θ - 2π about a: the same end, reached the other
+// way round. Interpolating each triangle's relative rotation the shorter way breaks a mesh wherever
+// neighbours turn by nearly 180 degrees and fall on different sides. Faces are settled from the
+// calmest out (a priority queue on the angle, growing through edge neighbours of the same
+// meta-component), each taking the branch closer to the mean of its settled neighbours. Only turns
+// over 90 degrees are candidates for the other branch: near a full turn the shorter way is a small
+// rotation whose axis need not be the neighbours' (a twist of 360 degrees plus a small tilt is a
+// small tilt), so there the longer way would be a full turn about a stray axis.
+void GradientMorph::cohere_turns(const std::vector<std::array<int, 3>>& neighbours, const std::vector<double>& angle) {
+  const size_t nf = faces_.size();
+  std::vector<char> settled(nf, 0);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  std::vector<int> order(nf);
+  for (size_t f = 0; f < nf; ++f) order[f] = static_cast<int>(f);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return angle[a] < angle[b]; });
+  auto same = [&](int f, int g) { return g >= 0 && !linear_[g] && face_component_[g] == face_component_[f]; };
+  for (int seed : order) {
+    if (settled[seed] || linear_[seed]) continue;
+    settled[seed] = 1;
+    for (int g : neighbours[seed])
+      if (same(seed, g) && !settled[g]) queue.push({angle[g], g});
+    while (!queue.empty()) {
+      const int f = queue.top().second;
+      queue.pop();
+      if (settled[f]) continue;
+      settled[f] = 1;
+      Eigen::Vector3d near = Eigen::Vector3d::Zero();
+      int count = 0;
+      for (int g : neighbours[f])
+        if (same(f, g) && settled[g]) near += relative_[g], ++count;
+      const Eigen::Vector3d w = relative_[f];
+      const double theta = w.norm();
+      if (count > 0 && theta > M_PI / 2) {
+        near /= count;
+        const Eigen::Vector3d other = (theta - 2 * M_PI) / theta * w;
+        if ((other - near).squaredNorm() < (w - near).squaredNorm()) relative_[f] = other;
+      }
+      for (int g : neighbours[f])
+        if (same(f, g) && !settled[g]) queue.push({angle[g], g});
+    }
+  }
+}
 
 GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solver_(std::make_unique<Solver>()) {
   if (mesh.source_position.size() != n_ || mesh.target_position.size() != n_ || mesh.face_component.size() != mesh.n_faces())
@@ -97,12 +169,13 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
   component_rotation_.resize(components);
   for (int c = 0; c < components; ++c) component_rotation_[c] = Eigen::Quaterniond(best_similarity(ps[c], qs[c]).rotation).normalized();
 
-  relative_.resize(faces_.size());
-  stretch_.resize(faces_.size());
-  linear_.assign(faces_.size(), 0);
-  weight_.resize(faces_.size());
+  const size_t nf = faces_.size();
+  relative_.assign(nf, Eigen::Vector3d::Zero());
+  stretch_.resize(nf);
+  linear_.assign(nf, 0);
+  weight_.resize(nf);
   std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(faces_.size() * 12);
+  entries.reserve(nf * 12);
   auto add = [&](int i, int j, double w) {  // w (e_i - e_j)(e_i - e_j)^T, vertex 0 held (left out)
     if (i > 0) entries.emplace_back(i - 1, i - 1, w);
     if (j > 0) entries.emplace_back(j - 1, j - 1, w);
@@ -111,7 +184,8 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
       entries.emplace_back(j - 1, i - 1, -w);
     }
   };
-  for (size_t fi = 0; fi < faces_.size(); ++fi) {
+  std::vector<Eigen::Matrix3d> map(nf);  // A_f
+  for (size_t fi = 0; fi < nf; ++fi) {
     const auto& f = faces_[fi];
     double as = 0, at = 0;
     const Eigen::Matrix3d ms = triangle_frame(source_[f[0]], source_[f[1]], source_[f[2]], as);
@@ -127,14 +201,24 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
       ++linear_triangles_;
       continue;
     }
-    const Eigen::Matrix3d a = mt * ms.inverse();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    map[fi] = mt * ms.inverse();
+  }
+  // Polar decomposition A_f = R_f S_f, and the relative rotation C_c^T R_f as a rotation vector;
+  // cohere_turns then picks the branches.
+  std::vector<double> angle(nf, 0);
+  for (size_t fi = 0; fi < nf; ++fi) {
+    if (linear_[fi]) continue;
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(map[fi], Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d u = svd.matrixU();
     if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) = -u.col(2);  // a proper rotation
-    const Eigen::Matrix3d r = u * svd.matrixV().transpose();
-    stretch_[fi] = r.transpose() * a;  // symmetric up to rounding
-    relative_[fi] = Eigen::Quaterniond(component_rotation_[face_component_[fi]].toRotationMatrix().transpose() * r).normalized();
+    const Eigen::Matrix3d rotation = u * svd.matrixV().transpose();
+    stretch_[fi] = rotation.transpose() * map[fi];  // symmetric up to rounding
+    const Eigen::AngleAxisd aa(component_rotation_[face_component_[fi]].toRotationMatrix().transpose() * rotation);
+    relative_[fi] = aa.angle() * aa.axis();
+    angle[fi] = aa.angle();
   }
+  const auto neighbours = face_neighbours(faces_);
+  cohere_turns(neighbours, angle);
   Eigen::SparseMatrix<double> l(static_cast<Eigen::Index>(n_ - 1), static_cast<Eigen::Index>(n_ - 1));
   l.setFromTriplets(entries.begin(), entries.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(l);
@@ -190,8 +274,12 @@ void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out) const {
     for (size_t fi = begin; fi < end; ++fi) {
       const auto& f = faces_[fi];
       Eigen::Matrix3d a;
-      if (!linear_[fi])
-        a = turn[face_component_[fi]] * identity.slerp(t, relative_[fi]).toRotationMatrix() * ((1.0 - t) * id + t * stretch_[fi]);
+      if (!linear_[fi]) {
+        const double angle = relative_[fi].norm();
+        const Eigen::Matrix3d own =
+            angle > 0 ? Eigen::AngleAxisd(t * angle, relative_[fi] / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+        a = turn[face_component_[fi]] * own * ((1.0 - t) * id + t * stretch_[fi]);
+      }
       for (int k = 0; k < 3; ++k) {
         const int i = f[k], j = f[(k + 1) % 3];
         const Eigen::Vector3d d = linear_[fi] ? Eigen::Vector3d((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]))

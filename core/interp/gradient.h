@@ -7,11 +7,15 @@
 // (its two edges and its normal scaled to the square root of the area, as in deformation
 // transfer). Polar decomposition A_f = R_f S_f (R_f a rotation, S_f symmetric). At frame t the
 // triangle's edges are asked to be
-//     A_f(t) = C_c(t) · slerp(I, C_c^T R_f, t) · ((1 - t) I + t S_f)
+//     A_f(t) = C_c(t) · exp(t w_f) · ((1 - t) I + t S_f),   exp(w_f) = C_c^T R_f
 // applied to its source edges, with C_c the best rotation of the vertices of its meta-component c
 // (Kabsch, source onto target) and C_c(t) = slerp(I, C_c, t): each triangle's own rotation is taken
-// relative to its component's, so the triangles of a component turn together and never the long way
-// round one by one. A triangle degenerate at either end asks for the linear blend of its edges.
+// relative to its component's, so the triangles of a component turn together. The relative rotation
+// is kept as a rotation vector w_f and turned by exp(t w_f); where it is over 90 degrees, w_f is the
+// shorter or the longer way round, whichever is closer to its neighbours' (cohere_turns), so that
+// neighbours on either side of a half turn turn the same way instead of tearing apart (on the peer
+// pairs, 2026-12-20: cat-horse's folds at t = .5 went from 24 to 3, fourleg 381-382's from 10 to 0).
+// A triangle degenerate at either end asks for the linear blend of its edges.
 // The positions minimise Σ_f Σ_edges w_e |(x_j - x_i) - A_f(t) (s_j - s_i)|² with w_e = 1 / L_e²
 // (L_e the mean of the edge's end lengths, bounded below by 1e-3 of the mean edge length), so every
 // edge counts by its relative error and the overlay's short edges do not crumple. The matrix is the
@@ -25,6 +29,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -58,8 +63,11 @@ class GradientMorph {
   std::vector<int> face_component_;
   std::vector<Eigen::Vector3d> source_, target_;
   Eigen::Vector3d source_centroid_, target_centroid_;
-  // Per face: the relative rotation C_c^T R_f as a quaternion, the stretch S_f, and whether it is linear.
-  std::vector<Eigen::Quaterniond> relative_;
+  void cohere_turns(const std::vector<std::array<int, 3>>& neighbours, const std::vector<double>& angle);
+  // Per face: the relative rotation C_c^T R_f as a rotation vector (axis times angle; its length may
+  // exceed π where coherence with the neighbours asks for the longer way), the stretch S_f, and
+  // whether it is linear.
+  std::vector<Eigen::Vector3d> relative_;
   std::vector<Eigen::Matrix3d> stretch_;
   std::vector<char> linear_;
   std::vector<Eigen::Quaterniond> component_rotation_;  // C_c per meta-component

@@ -3,6 +3,9 @@
 // skeleton-guided method does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/interp/gradient.h"
 #include "core/interp/quality.h"
 #include "core/interp/stage.h"
@@ -62,6 +65,64 @@ TEST(GradientMorph, ExactAtBothEndsThroughTheEvaluator) {
   double worst = 0;
   for (size_t v = 0; v < out.size(); ++v) worst = std::max(worst, (out[v] - m.mesh.target_position[v]).norm());
   EXPECT_LT(worst, 1e-7);
+}
+
+// A ribbon along x (one meta-component, 80 x 2 quads, each split in two), its target's last quarter
+// twisted about the x axis by `degrees` in all, evenly along its length.
+MetaMesh twisted_ribbon(double degrees) {
+  MetaMesh m;
+  const int columns = 80, rows = 2;
+  std::vector<TriMesh::VertexHandle> v;
+  for (int i = 0; i <= columns; ++i)
+    for (int j = 0; j <= rows; ++j) {
+      const Vector3d p(10.0 * i / columns, 0.25 * j / rows - 0.125, 0);
+      v.push_back(m.mesh.add_vertex(TriMesh::Point(p.x(), p.y(), p.z())));
+      m.source_position.push_back(p);
+      const double along = std::max(0.0, (i - 0.75 * columns) / (0.25 * columns));
+      const Eigen::AngleAxisd twist(degrees * M_PI / 180 * along, Vector3d::UnitX());
+      m.target_position.push_back(twist * p);
+    }
+  for (int i = 0; i < columns; ++i)
+    for (int j = 0; j < rows; ++j) {
+      const int a = i * (rows + 1) + j, b = a + rows + 1;
+      m.mesh.add_face(v[a], v[b], v[b + 1]);
+      m.mesh.add_face(v[a], v[b + 1], v[a + 1]);
+    }
+  m.face_component.assign(m.mesh.n_faces(), 0);
+  return m;
+}
+
+// A ribbon whose end is twisted by 240 degrees: the ribbon as a whole turns by a little (its best
+// rotation follows the untwisted three quarters), so the triangles near the end turn by over 180
+// degrees relative to it. Taken the shorter way one by one, the triangles on either side of the
+// half turn would turn in opposite directions and the mid-frames would tear into folds there;
+// cohered (GradientMorph::cohere_turns) the twist unwinds evenly: every frame is a smooth ribbon
+// whose edges keep their lengths.
+TEST(GradientMorph, ATwistPastTheHalfTurnUnwindsWithoutFolds) {
+  const MetaMesh m = twisted_ribbon(240);
+  GradientMorph g(m);
+  const QualityMeter meter(m.mesh, m.source_position, m.target_position);
+  std::vector<Vector3d> out(g.n_vertices());
+  for (double t : {0.25, 0.5, 0.75}) {
+    g.evaluate(t, out);
+    const FrameQuality q = meter.measure(out, t);
+    EXPECT_EQ(q.folds, 0) << "t = " << t;
+    // The twisted end shears its triangles (12 degrees of twist per column), so edge lengths stray
+    // from the blend of their end lengths by up to 10 % (2026-12-20); torn, they stray by 24-53 %.
+    EXPECT_LT(q.max_edge_deviation, 0.15) << "t = " << t;
+    // Neighbouring columns of the ribbon stay nearly parallel: the normals of two triangles one
+    // column apart differ by at most 240 / 20 = 12 degrees of twist, never by a tear.
+    double worst = 0;
+    for (size_t f = 0; f + 4 < m.n_faces(); f += 4) {
+      auto normal = [&](size_t face) {
+        auto fv = m.mesh.cfv_iter(TriMesh::FaceHandle(static_cast<int>(face)));
+        const Vector3d a = out[(fv++)->idx()], b = out[(fv++)->idx()], c = out[fv->idx()];
+        return Vector3d((b - a).cross(c - a).normalized());
+      };
+      worst = std::max(worst, std::acos(std::clamp(normal(f).dot(normal(f + 4)), -1.0, 1.0)) * 180 / M_PI);
+    }
+    EXPECT_LT(worst, 15) << "t = " << t;
+  }
 }
 
 struct Figures {

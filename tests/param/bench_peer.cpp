@@ -7,15 +7,21 @@
 // morphed with the compatible remesh (issue 16) instead, and the table gives the remesh's figures:
 // vertices against the budget (the larger input's count), the share of triangles with an angle under
 // 20 degrees and the smallest angle at each end, and the remesh's time against the overlay's.
+// With `frames`, each pair is morphed with the default meta-mesh and every interpolation method, and
+// the table gives the mid-frame self-checks of report.json (issue 17) at t = .25, .5 and .75: the
+// volume kept against the blend of the end volumes, folds and triangles facing away from both ends.
 // Figures: docs/performance.md.
 //
-//   build/tests/param/bench_peer [harmonic|low-distortion ...] [remeshed]
+//   build/tests/param/bench_peer [harmonic|low-distortion ...] [remeshed|frames]
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "core/base/error.h"
+#include "core/interp/evaluator.h"
+#include "core/interp/quality.h"
+#include "core/interp/stage.h"
 #include "core/param/distortion.h"
 #include "core/project/document.h"
 #include "core/project/morph.h"
@@ -23,20 +29,25 @@
 
 int main(int argc, char** argv) {
   std::vector<std::string> settings;
-  bool remeshed = false;
+  bool remeshed = false, frames = false;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "remeshed")
       remeshed = true;
+    else if (std::string(argv[i]) == "frames")
+      frames = true;
     else
       settings.emplace_back(argv[i]);
   }
-  if (settings.empty()) settings = {"harmonic", "low-distortion"};
+  if (settings.empty()) settings = frames ? std::vector<std::string>{"harmonic"} : std::vector<std::string>{"harmonic", "low-distortion"};
   const auto pairs = mm::test_peer::peer_pairs();
   if (pairs.empty()) {
     std::printf("skipped: %s/PAIRS.tsv does not exist\n", mm::test_peer::peer_folder().string().c_str());
     return 0;
   }
-  if (remeshed)
+  if (frames)
+    std::printf("%-22s %-15s %-9s %-17s %-17s %-17s\n", "pair", "maps", "method", "t=.25 vol/fold/fl", "t=.5 vol/fold/fl",
+                "t=.75 vol/fold/fl");
+  else if (remeshed)
     std::printf("%-22s %-15s %-4s %8s %7s %9s %9s %9s %9s %9s %9s\n", "pair", "maps", "ok", "vertices", "budget",
                 "under20_s", "under20_t", "min_s", "min_t", "remesh_ms", "overlay_ms");
   else
@@ -51,6 +62,25 @@ int main(int argc, char** argv) {
         if (remeshed) project.meta_mesh.mesh = "remeshed";
         const auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
         const auto stage = mm::compute_morph(doc);
+        if (frames) {
+          const mm::MetaMesh& meta = stage.result.meta;
+          const mm::QualityMeter meter(meta.mesh, meta.source_position, meta.target_position);
+          std::vector<Eigen::Vector3d> out(meta.n_vertices());
+          for (auto m : {mm::InterpolationMethod::kSkeleton, mm::InterpolationMethod::kGradient}) {
+            mm::InterpolationSettings interpolation = mm::interpolation_settings(project);
+            interpolation.method = m;
+            mm::FrameEvaluator ev(meta, mm::skeleton_morph(doc, stage.global), interpolation);
+            std::printf("%-22s %-15s %-9s", pair.name.c_str(), setting.c_str(), mm::method_name(m));
+            for (double t : {0.25, 0.5, 0.75}) {
+              ev.evaluate(t, out);
+              const mm::FrameQuality q = meter.measure(out, t);
+              std::printf(" %5.2f/%4d/%4d    ", q.volume / q.volume_blend, q.folds, q.flipped);
+            }
+            std::printf("\n");
+          }
+          std::fflush(stdout);
+          continue;
+        }
         if (remeshed) {
           const auto& r = stage.remesh["remeshed"];
           std::printf("%-22s %-15s %-4s %8d %7d %9.3f %9.3f %9.2f %9.2f %9.0f %9.0f\n", pair.name.c_str(), setting.c_str(),
