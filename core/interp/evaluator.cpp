@@ -129,9 +129,26 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
                                 kLargeTurnDegrees, "): the gradient method turns it the shorter way, which may "
                                 "fold it; check that the two meshes face the same way, or pair features that fix "
                                 "the turn"));
-    if (!keyframes.empty() || component_warps_)
-      warnings_.push_back("the gradient method follows the whole morph's time warp only: keyframes and per-component "
-                          "time warps pose the meta-skeleton but not the mesh (use the skeleton method for them)");
+    // Bone keyframes turn the mesh through the keyed pose against the unkeyed one (evaluate); what
+    // they move, and vertex keyframes, only the skeleton method follows.
+    plain_ = std::make_unique<SkeletonMorph>(morph_.with_keyframes({}));
+    SkeletonPose keyed, plain;
+    for (const auto& k : keyframes.bones) {
+      const auto b = morph_.skeleton().find(k.bone);
+      if (!b || !k.translation) continue;
+      morph_.pose(k.frame, keyed);
+      plain_->pose(k.frame, plain);
+      const auto& p = keyed.bones[*b].points;
+      const auto& q = plain.bones[*b].points;
+      const double scale = std::max(1e-12, plain.bones[*b].length());
+      if (!p.empty() && !q.empty() && (p[0] - q[0]).norm() > 1e-6 * scale)
+        warnings_.push_back(cat("the keyframe of meta-bone ", describe(k.bone), " at frame ", k.frame,
+                                " moves it: the gradient method turns the mesh with keyed meta-bones but does not move "
+                                "it with them (use the skeleton method, or a turn instead of a move)"));
+    }
+    if (!keyframes.vertices.empty())
+      warnings_.push_back(cat("the gradient method does not follow vertex keyframes (", keyframes.vertices.size(),
+                              " here): they place the mesh only with the skeleton or linear method"));
   } else {
     precompute_keyed(mesh, keyframes);
   }
@@ -343,7 +360,20 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
   }
   morph.pose(frames_, pose_);
   if (gradient_) {
-    gradient_->evaluate(frame(t), out);
+    // Each meta-component turned further by its bone's keyed pose against the unkeyed one at the
+    // same frame (children measured from their parents, so a keyed joint turns what hangs from it).
+    const bool keyed = posed_by || !morph_.keyframes().bones.empty();
+    std::vector<Eigen::Matrix3d> turns;
+    if (keyed) {
+      plain_->pose(frames_, plain_pose_);
+      turns.assign(pose_.bones.size(), Eigen::Matrix3d::Identity());
+      for (size_t b = 0; b < turns.size(); ++b)
+        if (pose_.bones[b].has_direction() && plain_pose_.bones[b].has_direction())
+          turns[b] = pose_.bones[b].frames[0] * plain_pose_.bones[b].frames[0].transpose();
+    }
+    const auto frames = component_warps_ ? std::span<const double>(frames_) : std::span<const double>();
+    gradient_->evaluate(frame(t), out, frames, turns);
+    if (keyed) place_keyed(frame(t), frames, out);
     return;
   }
   set_pose_rows();
@@ -370,6 +400,38 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
     }
     out[v] = x;
   }
+}
+
+// The solve fixes a frame only up to a translation, which evaluate() takes from the blend of the end
+// centroids; keyed bones turn about their joints, not about that centroid. Each meta-component c
+// should sit where its bone's keyed pose carries it: its unkeyed centroid z_c (one more solve,
+// without the turns) turned by D_c about the bone's first point and moved with it,
+// p_keyed + D_c (z_c - p_plain). The frame moves by the vertex-weighted mean of those offsets, so a
+// key that turns the whole morph about its anchor turns every vertex about the anchor exactly.
+void FrameEvaluator::place_keyed(double f, std::span<const double> frames, std::span<Eigen::Vector3d> out) {
+  const size_t n = n_vertices(), bones = pose_.bones.size();
+  unkeyed_.resize(n);
+  gradient_->evaluate(f, unkeyed_, frames);
+  std::vector<Eigen::Vector3d> keyed_sum(bones, Eigen::Vector3d::Zero()), plain_sum(bones, Eigen::Vector3d::Zero());
+  std::vector<double> count(bones, 0);
+  for (size_t v = 0; v < n; ++v) {
+    const int b = home_bone_[v];
+    keyed_sum[b] += out[v];
+    plain_sum[b] += unkeyed_[v];
+    count[b] += 1;
+  }
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  for (size_t b = 0; b < bones; ++b) {
+    if (count[b] == 0 || pose_.bones[b].points.empty() || plain_pose_.bones[b].points.empty()) continue;
+    const Eigen::Matrix3d d = pose_.bones[b].has_direction() && plain_pose_.bones[b].has_direction()
+                                  ? Eigen::Matrix3d(pose_.bones[b].frames[0] * plain_pose_.bones[b].frames[0].transpose())
+                                  : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d z = plain_sum[b] / count[b], y = keyed_sum[b] / count[b];
+    const Eigen::Vector3d placed = pose_.bones[b].points[0] + d * (z - plain_pose_.bones[b].points[0]);
+    shift += count[b] * (placed - y);
+  }
+  shift /= static_cast<double>(n);
+  for (auto& p : out) p += shift;
 }
 
 void FrameEvaluator::evaluate_range(size_t begin, size_t end, std::span<Eigen::Vector3d> out) const {

@@ -20,8 +20,11 @@
 //             bone; morph() is then that rolled skeleton morph.
 //   gradient  every triangle turned and stretched from its source to its target shape, the mesh
 //             stitched by one prefactored least-squares solve per frame (gradient.h; ours, issue
-//             17). It follows the whole morph's time warp; per-component warps, bone keyframes and
-//             vertex keyframes pose only the meta-skeleton that is drawn (a warning says so).
+//             17). It follows the time warps (each meta-component's triangles at their bone's frame)
+//             and the turns of bone keyframes: each meta-component's request is turned further by
+//             its meta-bone's keyed pose against the unkeyed pose at the same frame. Moves of bone
+//             keyframes and vertex keyframes pose only the meta-skeleton that is drawn (a warning
+//             says so).
 // Per-vertex data is kept in vertex order, each vertex's binding parameters contiguous, so a frame
 // streams through memory once; the loop runs on `threads` threads (std::thread, started once).
 #pragma once
@@ -90,10 +93,14 @@ class FrameEvaluator {
   void split_work();
   void set_pose_rows();
   void evaluate_range(size_t begin, size_t end, std::span<Eigen::Vector3d> out) const;
+  void place_keyed(double f, std::span<const double> frames, std::span<Eigen::Vector3d> out);
 
   InterpolationSettings settings_;
   SkeletonMorph morph_;
   std::unique_ptr<GradientMorph> gradient_;  // the gradient method's prefactored system
+  std::unique_ptr<SkeletonMorph> plain_;     // the gradient method's: morph_ without keyframes
+  SkeletonPose plain_pose_;
+  std::vector<Eigen::Vector3d> unkeyed_;  // the gradient method's frame without the keyed turns
   std::vector<std::string> warnings_;
   std::vector<Eigen::Vector3d> source_, target_;
   std::vector<int> home_bone_;           // per vertex

@@ -261,11 +261,22 @@ GradientMorph::~GradientMorph() = default;
 GradientMorph::GradientMorph(GradientMorph&&) noexcept = default;
 GradientMorph& GradientMorph::operator=(GradientMorph&&) noexcept = default;
 
-void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out) const {
+void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out, std::span<const double> component_frames,
+                             std::span<const Eigen::Matrix3d> component_turns) const {
   if (out.size() != n_) throw Error(cat("gradient interpolation: ", out.size(), " positions for ", n_, " vertices"));
+  const size_t components = component_rotation_.size();
+  if ((!component_frames.empty() && component_frames.size() < components) ||
+      (!component_turns.empty() && component_turns.size() < components))
+    throw Error(cat("gradient interpolation: ", component_frames.size(), " frames and ", component_turns.size(),
+                    " turns for ", components, " meta-components"));
   const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
-  std::vector<Eigen::Matrix3d> turn(component_rotation_.size());  // C_c(t)
-  for (size_t c = 0; c < turn.size(); ++c) turn[c] = identity.slerp(t, component_rotation_[c]).toRotationMatrix();
+  std::vector<double> at(components, t);  // each component's frame
+  if (!component_frames.empty()) std::copy(component_frames.begin(), component_frames.begin() + components, at.begin());
+  std::vector<Eigen::Matrix3d> turn(components);  // D_c C_c(t)
+  for (size_t c = 0; c < components; ++c) {
+    turn[c] = identity.slerp(at[c], component_rotation_[c]).toRotationMatrix();
+    if (!component_turns.empty()) turn[c] = component_turns[c] * turn[c];
+  }
   // The right-hand side, the faces split between two threads, each into its own sum.
   const size_t m = n_ - 1;
   std::vector<Eigen::Vector3d> b(m, Eigen::Vector3d::Zero()), other(m, Eigen::Vector3d::Zero());
@@ -273,6 +284,7 @@ void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out) const {
   auto gather = [&](size_t begin, size_t end, std::vector<Eigen::Vector3d>& sum) {
     for (size_t fi = begin; fi < end; ++fi) {
       const auto& f = faces_[fi];
+      const double t = at[face_component_[fi]];
       Eigen::Matrix3d a;
       if (!linear_[fi]) {
         const double angle = relative_[fi].norm();
@@ -282,8 +294,13 @@ void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out) const {
       }
       for (int k = 0; k < 3; ++k) {
         const int i = f[k], j = f[(k + 1) % 3];
-        const Eigen::Vector3d d = linear_[fi] ? Eigen::Vector3d((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]))
-                                              : Eigen::Vector3d(a * (source_[j] - source_[i]));
+        Eigen::Vector3d d;
+        if (!linear_[fi])
+          d = a * (source_[j] - source_[i]);
+        else if (component_turns.empty())
+          d = (1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]);
+        else
+          d = component_turns[face_component_[fi]] * ((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]));
         const Eigen::Vector3d wd = weight_[fi][k] * d;
         if (j > 0) sum[j - 1] += wd;
         if (i > 0) sum[i - 1] -= wd;

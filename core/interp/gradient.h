@@ -48,8 +48,13 @@ class GradientMorph {
   GradientMorph& operator=(GradientMorph&&) noexcept;
 
   size_t n_vertices() const { return n_; }
-  // Positions at frame t in [0, 1] into `out` (n_vertices() entries).
-  void evaluate(double t, std::span<Eigen::Vector3d> out) const;
+  // Positions at frame t in [0, 1] into `out` (n_vertices() entries). `component_frames`, if not
+  // empty, gives each meta-component its own frame (per-component time warps) in place of t for its
+  // triangles; `component_turns`, if not empty, turns each meta-component's request by a further
+  // rotation D_c on the left (the skeleton's bone keyframes: the keyed pose against the unkeyed one).
+  // The centroid follows the blend at t.
+  void evaluate(double t, std::span<Eigen::Vector3d> out, std::span<const double> component_frames = {},
+                std::span<const Eigen::Matrix3d> component_turns = {}) const;
   // Triangles whose request blends edges linearly (degenerate at an end, e.g. null components).
   size_t linear_triangles() const { return linear_triangles_; }
   // The turn of meta-component c as a whole (its best rotation C_c, source onto target), degrees.

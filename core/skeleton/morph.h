@@ -94,6 +94,7 @@ class SkeletonMorph {
   // being dragged.
   SkeletonMorph with_keyframes(const KeyframeSpec& keyframes) const;
   const std::vector<double>& end_rolls() const { return end_rolls_; }
+  const KeyframeSpec& keyframes() const { return keyframes_; }
 
   const MetaSkeleton& skeleton() const { return skeleton_; }
   const std::vector<std::string>& warnings() const { return warnings_; }

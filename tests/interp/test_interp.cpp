@@ -8,6 +8,7 @@
 
 #include "core/base/error.h"
 #include "core/interp/evaluator.h"
+#include "core/interp/fit.h"
 #include "core/interp/quality.h"
 #include "core/project/document.h"
 #include "core/interp/stage.h"
@@ -42,10 +43,19 @@ std::vector<InterpolationSettings> every_setting() {
   for (auto binding : {BindingKind::kSingle, BindingKind::kDouble, BindingKind::kSmooth})
     for (auto blend : {BlendMode::kNone, BlendMode::kTopology, BlendMode::kDistance}) {
       InterpolationSettings s;
+      s.method = InterpolationMethod::kSkeleton;
       s.binding = binding;
       s.blend = blend;
       all.push_back(s);
     }
+  return all;
+}
+
+// The settings and the gradient method (which has no binding or blending of its own).
+std::vector<InterpolationSettings> with_gradient(std::vector<InterpolationSettings> all) {
+  InterpolationSettings gradient;
+  gradient.method = InterpolationMethod::kGradient;
+  all.push_back(gradient);
   return all;
 }
 
@@ -61,7 +71,7 @@ TEST(FrameEvaluator, EndFramesAreTheSourceAndTargetExactly) {
   KeyframeSpec keys;
   keys.bones.push_back(plain.rotate_key(m.skeleton.traversal.anchor, 0.5, Quaterniond(Eigen::AngleAxisd(1, Vector3d::UnitY()))));
   keys.vertices.push_back({0.4, Side::kSource, 100, Vector3d(1, 2, 3)});
-  for (auto s : every_setting()) {
+  for (auto s : with_gradient(every_setting())) {
     for (bool extras : {false, true}) {
       SCOPED_TRACE(name(s) + (extras ? " with keyframes and warps" : ""));
       if (extras) {
@@ -167,14 +177,15 @@ TEST(FrameEvaluator, OrientationExperimentOfFig511) {
 }
 
 // Fig 6.15: a keyframe of the meta-skeleton at f = 0.5 turning the anchor (and everything hanging from
-// it) is met exactly there, and changes the morph in between.
+// it) is met exactly there, and changes the morph in between; also by the gradient method, which
+// turns each component's triangles with its keyed bone and places the frame by the keyed joints.
 TEST(FrameEvaluator, SkeletonKeyframeAtHalfIsMetExactly) {
   const auto m = test::bent_tube(0.2, M_PI / 2);
   const int anchor = m.skeleton.traversal.anchor;
   const Quaterniond turn(Eigen::AngleAxisd(2.2, Vector3d::UnitY()));
   KeyframeSpec keys;
   keys.bones.push_back(m.morph().rotate_key(anchor, 0.5, turn));
-  for (auto s : every_setting()) {
+  for (auto s : with_gradient(every_setting())) {
     if (s.method == InterpolationMethod::kLinear) continue;
     for (CurveKind kind : {CurveKind::kLinear, CurveKind::kSpline}) {
       SCOPED_TRACE(name(s));
@@ -190,6 +201,41 @@ TEST(FrameEvaluator, SkeletonKeyframeAtHalfIsMetExactly) {
   }
 }
 
+// The gradient method and a keyframe turning one limb: the top of the bent tube, turned by 60
+// degrees about its joint at f = 0.5, turns there nearly rigidly by that much (the solve stitches it
+// to the middle, which gives a little), while the bottom stays where it was. A key that moves a bone
+// is named in a warning: the gradient method turns the mesh with its bones but does not move it.
+TEST(FrameEvaluator, GradientMethodTurnsALimbWithItsKeyframe) {
+  const auto m = test::bent_tube(0.2, M_PI / 2);
+  const int top = m.bone("top"), bottom = m.bone("bottom");
+  const Quaterniond turn(Eigen::AngleAxisd(M_PI / 3, Vector3d::UnitX()));
+  KeyframeSpec keys;
+  keys.bones.push_back(m.morph().rotate_key(top, 0.5, turn));
+  InterpolationSettings s;
+  s.method = InterpolationMethod::kGradient;
+  auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
+  EXPECT_THAT(keyed.warnings(), testing::Not(testing::Contains(testing::HasSubstr("does not move"))));
+  const auto a = evaluate(plain, 0.5), b = evaluate(keyed, 0.5);
+  std::vector<Vector3d> pa, pb;
+  double bottom_moved = 0;
+  for (size_t v = 0; v < a.size(); ++v) {
+    if (keyed.blend().home[v] == top) pa.push_back(a[v]), pb.push_back(b[v]);
+    if (keyed.blend().home[v] == bottom) bottom_moved = std::max(bottom_moved, (a[v] - b[v]).norm());
+  }
+  const Similarity fit = best_similarity(pa, pb);
+  const double degrees = Eigen::AngleAxisd(fit.rotation).angle() * 180 / M_PI;
+  EXPECT_NEAR(degrees, 60, 6);
+  double off_rigid = 0;
+  for (size_t i = 0; i < pa.size(); ++i)
+    off_rigid = std::max(off_rigid, (fit.target_centroid + fit.rotation * (pa[i] - fit.source_centroid) - pb[i]).norm());
+  EXPECT_LT(off_rigid, 0.1);     // 0.085 on 2026-12-20, near the joint; the tube is 3 long
+  EXPECT_LT(bottom_moved, 0.1);  // and the bottom its place
+
+  KeyframeSpec moved;
+  moved.bones.push_back(m.morph().move_key(top, 0.5, Vector3d(0.5, 0, 0)));
+  EXPECT_THAT(m.evaluator(s, moved).warnings(), testing::Contains(testing::HasSubstr("does not move")));
+}
+
 // The editor's preview of a keyframe being dragged: evaluating with the morph through the new
 // keyframe (posed_by) gives the frames of an evaluator made with it, without rebuilding the bindings.
 TEST(FrameEvaluator, PosedByAnotherKeyframeIsTheEvaluatorWithIt) {
@@ -197,7 +243,7 @@ TEST(FrameEvaluator, PosedByAnotherKeyframeIsTheEvaluatorWithIt) {
   const int anchor = m.skeleton.traversal.anchor;
   KeyframeSpec keys;
   keys.bones.push_back(m.morph().rotate_key(anchor, 0.5, Quaterniond(Eigen::AngleAxisd(0.8, Vector3d::UnitY()))));
-  for (auto s : every_setting()) {
+  for (auto s : with_gradient(every_setting())) {
     if (s.method == InterpolationMethod::kLinear) continue;
     SCOPED_TRACE(name(s));
     auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
