@@ -971,9 +971,11 @@ void FrameView::draw_morph_tab(FrameContext& ctx) {
     set_method(ctx, s);
   }
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Ours (after Alexa et al. 2000, Xu et al. 2005): every triangle turns and stretches from its\n"
-                      "source to its target shape, one solve per frame stitches them; keeps the volume and does not\n"
-                      "fold where the skeleton-guided morph does. Keyframes pose only the skeleton with it.");
+    ImGui::SetTooltip("The default. Ours (after Alexa et al. 2000, Xu et al. 2005): every triangle turns and stretches\n"
+                      "from its source to its target shape, one solve per frame stitches them; keeps the volume and\n"
+                      "does not fold where the skeleton-guided morph does. It follows the turns of bone keyframes,\n"
+                      "vertex keyframes and time warps; bone keyframes that move a bone only the skeleton-guided\n"
+                      "method follows.");
   probe(ctx, "frame/method/gradient");
   ImGui::TextUnformatted("Skeleton-guided, binding:");
   // Thesis 5.4.2 and 5.4.3, then ours (binding.h).

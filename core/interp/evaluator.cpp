@@ -72,6 +72,8 @@ struct FrameEvaluator::KeyedVertex {
   int vertex = -1;
   std::vector<double> times;               // 0, keyframe frames..., 1
   std::vector<Eigen::Vector3d> positions;  // the positions at `times` (the linear method's keys)
+  // Gradient method: at `times`, the key's position less the unkeyed solve's (0 at the ends).
+  std::vector<Eigen::Vector3d> offsets;
   // Skeleton method: binding parameters at `times`, for the interval before and after each key.
   std::vector<KeyBinding> home_keys, partner_keys;
 };
@@ -130,7 +132,7 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
                                 "fold it; check that the two meshes face the same way, or pair features that fix "
                                 "the turn"));
     // Bone keyframes turn the mesh through the keyed pose against the unkeyed one (evaluate); what
-    // they move, and vertex keyframes, only the skeleton method follows.
+    // they move only the skeleton method follows. Vertex keyframes: precompute_keyed.
     plain_ = std::make_unique<SkeletonMorph>(morph_.with_keyframes({}));
     SkeletonPose keyed, plain;
     for (const auto& k : keyframes.bones) {
@@ -146,12 +148,8 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
                                 " moves it: the gradient method turns the mesh with keyed meta-bones but does not move "
                                 "it with them (use the skeleton method, or a turn instead of a move)"));
     }
-    if (!keyframes.vertices.empty())
-      warnings_.push_back(cat("the gradient method does not follow vertex keyframes (", keyframes.vertices.size(),
-                              " here): they place the mesh only with the skeleton or linear method"));
-  } else {
-    precompute_keyed(mesh, keyframes);
   }
+  precompute_keyed(mesh, keyframes);
   for (const auto& w : morph_.warnings()) warnings_.push_back(w);
 }
 
@@ -294,6 +292,7 @@ void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& 
     }
   }
   const bool skeleton = settings_.method == InterpolationMethod::kSkeleton;
+  std::map<double, std::vector<Eigen::Vector3d>> solved;  // the gradient method's unkeyed frames at key frames
   for (auto& [v, list] : by_vertex) {
     std::sort(list.begin(), list.end(), [](const VertexKeyframe* a, const VertexKeyframe* b) { return a->frame < b->frame; });
     KeyedVertex kv;
@@ -306,7 +305,22 @@ void FrameEvaluator::precompute_keyed(const MetaMesh& mesh, const KeyframeSpec& 
     }
     kv.times.push_back(1.0);
     kv.positions.push_back(target_[v]);
-    if (skeleton) {
+    if (gradient_) {
+      // The keyed vertex alone moves, like a vertex keyframe of the other methods: by the offset of
+      // its key from the unkeyed solve at the key's frame, blended linearly between keys.
+      for (size_t i = 0; i < kv.times.size(); ++i) {
+        if (i == 0 || i + 1 == kv.times.size()) {
+          kv.offsets.push_back(Eigen::Vector3d::Zero());
+          continue;
+        }
+        auto it = solved.find(kv.times[i]);
+        if (it == solved.end()) {
+          it = solved.emplace(kv.times[i], std::vector<Eigen::Vector3d>(n)).first;
+          gradient_->evaluate(kv.times[i], it->second);
+        }
+        kv.offsets.push_back(kv.positions[i] - it->second[v]);
+      }
+    } else if (skeleton) {
       // 5.5: the edited positions converted into binding parameters with the skeleton at their
       // frames, together with the end frames' bindings (recomputed toward the neighbouring keys).
       const size_t keys = kv.times.size();
@@ -374,6 +388,10 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
     const auto frames = component_warps_ ? std::span<const double>(frames_) : std::span<const double>();
     gradient_->evaluate(frame(t), out, frames, turns);
     if (keyed) place_keyed(frame(t), frames, out);
+    for (const auto& kv : keyed_) {
+      const auto [i, u] = locate_interval(kv.times, frames_[home_bone_[kv.vertex]]);
+      out[kv.vertex] += (1.0 - u) * kv.offsets[i] + u * kv.offsets[i + 1];
+    }
     return;
   }
   set_pose_rows();

@@ -22,9 +22,9 @@
 //             stitched by one prefactored least-squares solve per frame (gradient.h; ours, issue
 //             17). It follows the time warps (each meta-component's triangles at their bone's frame)
 //             and the turns of bone keyframes: each meta-component's request is turned further by
-//             its meta-bone's keyed pose against the unkeyed pose at the same frame. Moves of bone
-//             keyframes and vertex keyframes pose only the meta-skeleton that is drawn (a warning
-//             says so).
+//             its meta-bone's keyed pose against the unkeyed pose at the same frame; a vertex
+//             keyframe moves its vertex alone by its offset from the unkeyed solve. Moves of bone
+//             keyframes pose only the meta-skeleton that is drawn (a warning says so).
 // Per-vertex data is kept in vertex order, each vertex's binding parameters contiguous, so a frame
 // streams through memory once; the loop runs on `threads` threads (std::thread, started once).
 #pragma once

@@ -55,7 +55,9 @@ struct ComponentTimeWarp {
 };
 
 struct InterpolationSettings {
-  InterpolationMethod method = InterpolationMethod::kSkeleton;
+  // The gradient method by default (issue 17): on T-U, cow-triceratops and the peer pairs it keeps
+  // more of the volume and folds less than the skeleton-guided method (docs/performance.md).
+  InterpolationMethod method = InterpolationMethod::kGradient;
   // Smooth binding by default (ours; binding.h): on T-U it folds and stretches less than the
   // thesis's double binding, and on single-segment bones it is the same as single binding.
   BindingKind binding = BindingKind::kSmooth;

@@ -132,9 +132,10 @@ TEST(CliMorph, WritesFramesAndReport) {
   EXPECT_EQ(report["components"]["null"], 1);
   for (const char* stage : {"load", "global", "local", "patches", "param", "merge", "frames"})
     EXPECT_TRUE(report["timings_ms"].contains(stage)) << stage;
-  // The project's settings (none: skeleton-guided, smooth binding), each frame measured.
-  EXPECT_EQ(report["method"], "skeleton");
-  EXPECT_EQ(report["interpolation"]["binding"], "smooth");
+  // The project's settings (none: the gradient method), each frame measured.
+  EXPECT_EQ(report["method"], "gradient");
+  EXPECT_EQ(report["interpolation"]["method"], "gradient");
+  EXPECT_TRUE(report["interpolation"]["binding"].is_null());  // the skeleton method's alone
   ASSERT_EQ(report["interpolation"]["frames"].size(), 3u);
   for (const auto& f : report["interpolation"]["frames"]) {
     EXPECT_GT(f["volume"].get<double>(), 0);
@@ -202,8 +203,8 @@ TEST(CliMorph, SmoothBinding) {
   std::map<std::string, int> flips;
   for (const char* binding : {"double", "smooth"}) {
     const auto dir = test::scratch_dir(std::string("cli-morph-binding-") + binding);
-    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 11 --binding " +
-                             binding + " --out " + test::quoted(dir));
+    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
+                             " --frames 11 --method skeleton --binding " + binding + " --out " + test::quoted(dir));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto report = json::parse(test::read_text(dir / "report.json"));
     EXPECT_EQ(report["interpolation"]["binding"], binding);

@@ -175,8 +175,8 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   d.app().set_view(ViewKind::kFrame);
   FrameView& v = d.app().frame_view();
   v.set_time(0.5);
-  wait_for_frame(d, InterpolationMethod::kSkeleton);
-  const std::vector<Eigen::Vector3d> skeleton = v.shown_positions();
+  wait_for_frame(d, InterpolationMethod::kGradient);  // the default method
+  const std::vector<Eigen::Vector3d> initial = v.shown_positions();
   const InterpolationSettings before = interpolation_settings(d.doc().project());
   ASSERT_EQ(before.binding, BindingKind::kSmooth);
   ASSERT_NE(before.blend, BlendMode::kNone);
@@ -193,9 +193,9 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   for (size_t i = 0; i < meta.n_vertices(); ++i)
     worst = std::max(worst, (v.shown_positions()[i] - 0.5 * (meta.source_position[i] + meta.target_position[i])).norm());
   EXPECT_LT(worst, 1e-9);
-  EXPECT_GT(max_distance(v.shown_positions(), skeleton), 1e-3);
+  EXPECT_GT(max_distance(v.shown_positions(), initial), 1e-3);
 
-  // Single binding, then blending off, each a command.
+  // Single binding (the skeleton-guided method), then blending off, each a command.
   d.click_widget("frame/method/single");
   EXPECT_EQ(interpolation_settings(d.doc().project()).binding, BindingKind::kSingle);
   EXPECT_EQ(interpolation_settings(d.doc().project()).method, InterpolationMethod::kSkeleton);
@@ -215,9 +215,9 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
   d.frames(2);
   const InterpolationSettings s = interpolation_settings(d.doc().project());
   EXPECT_EQ(s, before);
-  wait_for_frame(d, InterpolationMethod::kSkeleton);
+  wait_for_frame(d, InterpolationMethod::kGradient);
   EXPECT_EQ(*v.evaluated_settings(), s);
-  EXPECT_LT(max_distance(v.shown_positions(), skeleton), 1e-9);
+  EXPECT_LT(max_distance(v.shown_positions(), initial), 1e-9);
 }
 
 // The meta-mesh settings (issues 15 and 16) are commands: the remesh replaces the overlay in the view,
@@ -430,6 +430,8 @@ TEST(FrameView, FoldingFramesAreNamedUnderWarnings) {
   d.open(asset("T-U.mmproj"));
   d.app().set_view(ViewKind::kFrame);
   FrameView& v = d.app().frame_view();
+  wait_for_frame(d);
+  d.click_widget("frame/method/smooth");  // the skeleton-guided method folds T-U's arms
   wait_for_frame(d, InterpolationMethod::kSkeleton);
   while (v.quality().empty()) d.frames(1);
   d.frames(2);
@@ -570,7 +572,7 @@ TEST(FrameView, ComparesTwoMethodsSideBySide) {
                              0.5 * (meta.source_position[i] + meta.target_position[i])).norm());
   EXPECT_LT(worst, 1e-9);
   // The project's side is unchanged, and so is the project: the comparison is view state.
-  EXPECT_EQ(v.evaluated_settings()->method, InterpolationMethod::kSkeleton);
+  EXPECT_EQ(v.evaluated_settings()->method, InterpolationMethod::kGradient);
   EXPECT_EQ(d.doc().text(), before);
   EXPECT_GT(changed_pixels(single, d.app().screenshot(), v.viewport_rect(), d.app().pixel_scale()), 500);
   d.screenshot("compare.png");

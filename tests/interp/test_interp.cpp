@@ -51,6 +51,13 @@ std::vector<InterpolationSettings> every_setting() {
   return all;
 }
 
+// The skeleton-guided method's default settings (the default method is the gradient one).
+InterpolationSettings skeleton_method() {
+  InterpolationSettings s;
+  s.method = InterpolationMethod::kSkeleton;
+  return s;
+}
+
 // The settings and the gradient method (which has no binding or blending of its own).
 std::vector<InterpolationSettings> with_gradient(std::vector<InterpolationSettings> all) {
   InterpolationSettings gradient;
@@ -266,7 +273,7 @@ TEST(FrameEvaluator, VertexKeyframeIsMetExactly) {
   KeyframeSpec keys;
   keys.vertices.push_back({0.4, Side::kSource, vertex, Vector3d(0.3, -0.2, 1.1)});
   keys.vertices.push_back({0.7, Side::kTarget, vertex, Vector3d(0.1, -0.6, 1.0)});
-  for (auto s : every_setting()) {
+  for (auto s : with_gradient(every_setting())) {
     SCOPED_TRACE(name(s));
     auto plain = m.evaluator(s), keyed = m.evaluator(s, keys);
     EXPECT_TRUE(keyed.warnings().empty());
@@ -307,13 +314,13 @@ TEST(TimeWarp, EaseAndCurve) {
 
 TEST(FrameEvaluator, TimeWarpsReparameteriseTheMorph) {
   const auto m = test::bent_tube(0.2, M_PI / 2);
-  InterpolationSettings s;
+  InterpolationSettings s = skeleton_method();
   auto plain = m.evaluator(s);
   s.time_warp = {0.8, 0.3, {}};
   auto warped = m.evaluator(s);
   for (double t : {0.2, 0.5, 0.9}) EXPECT_EQ(evaluate(warped, t), evaluate(plain, s.time_warp(t)));
   // A warp on the top alone leaves the bottom (away from its boundary) as it was.
-  InterpolationSettings c;
+  InterpolationSettings c = skeleton_method();
   c.component_time_warps.push_back({BoneRef{{"top"}, {"top"}}, TimeWarp{1, 0, {}}});
   auto per = m.evaluator(c);
   const auto a = evaluate(plain, 0.4), b = evaluate(per, 0.4);
@@ -353,7 +360,7 @@ int inverted_at(FrameEvaluator& ev, const MetaMesh& mesh, double f, int steps) {
 TEST(FrameEvaluator, DoubleBindingRemovesTheFoldOverOfSingleBinding) {
   const auto m = test::bent_tube(0.15, M_PI / 2, 0.5, 1.0, 1.5);
   ASSERT_GE(m.skeleton.bones[m.bone("top")].segments(), 3u);
-  InterpolationSettings single, twice;  // binding alone: no blending
+  InterpolationSettings single = skeleton_method(), twice = skeleton_method();  // binding alone: no blending
   single.binding = BindingKind::kSingle;
   twice.binding = BindingKind::kDouble;
   single.blend = twice.blend = BlendMode::kNone;
@@ -407,7 +414,7 @@ double bend_angle(const TriMesh& mesh, const Positions& p, EdgeHandle e) {
 TEST(FrameEvaluator, BoundaryBlendingLeavesNoCrease) {
   const auto m = test::bent_tube(0.15, M_PI / 2, 0.3, 0.4, 1.0, 60, 16);
   auto worst_excess = [&](BlendMode blend) {
-    InterpolationSettings s;
+    InterpolationSettings s = skeleton_method();
     s.blend = blend;
     auto ev = m.evaluator(s);
     double worst = 0;

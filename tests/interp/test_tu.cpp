@@ -97,6 +97,7 @@ TEST(TU, SkeletonGuidedKeepsVolumeBetterThanLinear) {
 // being slivers of the overlay).
 TEST(TU, DoubleBindingFoldsLessThanSingle) {
   InterpolationSettings single, twice;
+  single.method = twice.method = InterpolationMethod::kSkeleton;
   single.binding = BindingKind::kSingle;
   twice.binding = BindingKind::kDouble;
   single.blend = twice.blend = BlendMode::kNone;
@@ -111,6 +112,7 @@ TEST(TU, DoubleBindingFoldsLessThanSingle) {
 // lengths (measured over 10 steps: 650 flips against 1025; greatest deviation 10.0 against 17.2).
 TEST(TU, SmoothBindingFlipsAndStretchesLessThanDouble) {
   InterpolationSettings twice, smooth;
+  twice.method = smooth.method = InterpolationMethod::kSkeleton;
   twice.binding = BindingKind::kDouble;
   smooth.binding = BindingKind::kSmooth;
   auto d = tu().evaluator(twice), s = tu().evaluator(smooth);
@@ -170,6 +172,7 @@ TEST(TU, BlendingBoundsTheCreaseAtTheBoundaries) {
   };
   auto crease = [&](BlendMode blend) {
     InterpolationSettings s;
+    s.method = InterpolationMethod::kSkeleton;
     s.blend = blend;
     auto ev = tu().evaluator(s);
     double worst = 0;

@@ -100,8 +100,12 @@ Both both_stages(const std::string& asset, int budget) {
   return b;
 }
 
+// Folds at t = .25, .5 and .75 of the skeleton-guided method, which folds where the overlay's slivers
+// are (the default gradient method folds on neither T-U mesh).
 int mid_frame_folds(const Document& doc, const MorphStage& stage, const MetaMesh& meta) {
-  auto frames = MorphFrames::of(doc, stage.global, meta, interpolation_spec(doc).settings);
+  auto settings = interpolation_spec(doc).settings;
+  settings.method = InterpolationMethod::kSkeleton;
+  auto frames = MorphFrames::of(doc, stage.global, meta, settings);
   for (const double t : {0.25, 0.5, 0.75}) frames.positions(t);
   int folds = 0;
   const auto report = frames.report();
@@ -121,7 +125,7 @@ TEST(Remesh, TUKeepsItsShapeAndFeaturesWithinTheBudget) {
   for (int end = 0; end < 2; ++end)
     EXPECT_LT(angle_stats(b.remeshed.result.meta, end, nulls).under_20, angle_stats(b.exact.result.meta, end, nulls).under_20 - 0.05)
         << end;
-  // 2026-12-20: 2908 -> 179 vertices; mid-frame folds of the default method 196 -> 2.
+  // 2026-12-20: 2908 -> 179 vertices; mid-frame folds of the skeleton-guided method 196 -> 2.
   const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
   EXPECT_LT(fr, fe / 4);
 }
