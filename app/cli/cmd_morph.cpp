@@ -1,6 +1,6 @@
-// metamorph-cli morph PROJECT --frames N --out DIR [--format obj|glb|png] [--method skeleton|linear]
+// metamorph-cli morph PROJECT --frames N --out DIR [--format obj|glb|png] [--method gradient|skeleton|linear]
 // [--binding single|double|smooth] [--blend topology|distance|none]: the morph, by the project's
-// interpolation settings (skeleton-guided by default, thesis 5.4) or the options that override them,
+// interpolation settings (the gradient method by default; skeleton-guided, thesis 5.4; linear) or the options that override them,
 // as an OBJ sequence (meta-components as groups), as one glTF binary DIR/morph.glb with the frames as morph
 // targets and a weights animation (core/project/gltf_export.h, issue 10), or as PNG frames rendered
 // without a GPU (core/project/frame_image.h); and report.json (issue 6). Nothing is written unless
@@ -182,10 +182,11 @@ void add_morph_command(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "Number of frames; frame i is at f = i / (N - 1)")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--method", o->method,
-                  "skeleton: skeleton-guided (thesis 5.4); linear: straight lines between source and target positions.\n"
-                  "Default: the project's interpolation settings (skeleton unless the project says otherwise)");
-  cmd->add_option("--binding", o->binding, "single or double binding of vertices to bones (5.4.2, 5.4.3), or smooth (ours: continuous frames along each bone); default: the project's");
-  cmd->add_option("--blend", o->blend, "topology, distance or none: blending near component boundaries (5.4.4); default: the project's");
+                  "gradient: every triangle turned and stretched, one solve per frame (ours); skeleton: skeleton-guided\n"
+                  "(thesis 5.4); linear: straight lines between source and target positions.\n"
+                  "Default: the project's interpolation settings (gradient unless the project says otherwise)");
+  cmd->add_option("--binding", o->binding, "single or double binding of vertices to bones (5.4.2, 5.4.3), or smooth (ours: continuous frames along each bone); the skeleton-guided method's, so without --method it picks that method; default: the project's");
+  cmd->add_option("--blend", o->blend, "topology, distance or none: blending near component boundaries (5.4.4); the skeleton-guided method's, like --binding; default: the project's");
   cmd->add_option("--mode", o->mode,
                   "overlay: the exact common refinement of both meshes; resample: the source's connectivity mapped onto the\n"
                   "target, smaller and faster, frame 1 approximating the target (report.json gives the error)")

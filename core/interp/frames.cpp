@@ -112,6 +112,15 @@ InterpolationSettings settings_with_overrides(InterpolationSettings s, const std
   } else if (!blend.empty()) {
     throw Error(cat("unknown --blend `", blend, "`; use topology, distance or none"));
   }
+  // Binding and blending are the skeleton-guided method's: asking for one picks that method, and
+  // asking for one with another method is a mistake, not something to ignore.
+  if (!binding.empty() || !blend.empty()) {
+    if (method.empty())
+      s.method = InterpolationMethod::kSkeleton;
+    else if (s.method != InterpolationMethod::kSkeleton)
+      throw Error(cat(binding.empty() ? "--blend" : "--binding", " applies to the skeleton-guided method only, not to --method ",
+                      method, "; leave it out, or use --method skeleton"));
+  }
   return s;
 }
 

@@ -195,6 +195,11 @@ TEST(CliMorph, FailureWritesNothing) {
   EXPECT_EQ(binding.exit_code, 1);
   EXPECT_THAT(binding.err, HasSubstr("unknown --binding `triple`; use single, double (thesis 5.4.2, 5.4.3) or smooth"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+  const auto mixed = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
+                               " --method gradient --binding double --out " + test::quoted(dir));
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_THAT(mixed.err, HasSubstr("--binding applies to the skeleton-guided method only, not to --method gradient"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
 // --binding double and smooth are taken and reported; T-U's frames flip fewer triangles with smooth
@@ -203,10 +208,11 @@ TEST(CliMorph, SmoothBinding) {
   std::map<std::string, int> flips;
   for (const char* binding : {"double", "smooth"}) {
     const auto dir = test::scratch_dir(std::string("cli-morph-binding-") + binding);
-    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
-                             " --frames 11 --method skeleton --binding " + binding + " --out " + test::quoted(dir));
+    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 11 --binding " +
+                             binding + " --out " + test::quoted(dir));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto report = json::parse(test::read_text(dir / "report.json"));
+    EXPECT_EQ(report["method"], "skeleton");  // a binding asks for the skeleton-guided method
     EXPECT_EQ(report["interpolation"]["binding"], binding);
     for (const auto& f : report["interpolation"]["frames"]) flips[binding] += f["step_flips"].get<int>();
   }
