@@ -31,6 +31,31 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   return std::min({segment(a, b), segment(b, c), segment(c, a)});
 }
 
+bool point_triangle_within(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                           const Eigen::Vector3d& c, double tolerance) {
+  for (int k = 0; k < 3; ++k)
+    if (p[k] < std::min({a[k], b[k], c[k]}) - tolerance || p[k] > std::max({a[k], b[k], c[k]}) + tolerance) return false;
+  // point_triangle_distance's cases, in squared distances, each answering as soon as it can.
+  const double t2 = tolerance * tolerance;
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  if (nn > 0) {
+    const double s = n.dot(p - a);
+    // Farther than the tolerance from the plane: not within. Only where the plane is well defined
+    // (an angle at a over about 0.06 degrees); a sliver's normal is rounding noise.
+    if (nn >= 1e-6 * (b - a).squaredNorm() * (c - a).squaredNorm() && s * s > t2 * nn) return false;
+    const Eigen::Vector3d q = p - s / nn * n;
+    auto inside = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return (y - x).cross(q - x).dot(n) >= 0; };
+    if (inside(a, b) && inside(b, c) && inside(c, a)) return (p - q).squaredNorm() <= t2;
+  }
+  auto near_segment = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+    const double len = (y - x).squaredNorm();
+    const double t = len > 0 ? std::clamp((p - x).dot(y - x) / len, 0.0, 1.0) : 0.0;
+    return (p - (x + t * (y - x))).squaredNorm() <= t2;
+  };
+  return near_segment(a, b) || near_segment(b, c) || near_segment(c, a);
+}
+
 namespace {
 
 // The Morton code of p in the box [lo, lo + (2^21 - 1) / scale]: 21 bits per axis, interleaved, so

@@ -12,6 +12,10 @@ namespace mm {
 // The distance from p to the triangle (a, b, c) (to its nearest edge when it is degenerate).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                const Eigen::Vector3d& c);
+// point_triangle_distance(p, a, b, c) <= tolerance, most often decided without it: a point farther
+// than the tolerance from the triangle's bounding box or from its plane is not within it.
+bool point_triangle_within(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                           const Eigen::Vector3d& c, double tolerance);
 
 // Largest distance from `points` to the triangles of `mesh` (the same units as the positions): for
 // every point the smallest point-triangle distance (double precision) over all triangles, found

@@ -269,8 +269,8 @@ class Remesher {
     const std::vector<Eigen::Vector3d>* sample[2] = {&exact_.source_position, &exact_.target_position};
     owner.assign(pts.size(), -1);
     auto holds = [&](int i, const std::array<int, 3>& t) {
-      return point_triangle_distance((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]) <= tolerance_[0] &&
-             point_triangle_distance((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]) <= tolerance_[1];
+      return point_triangle_within((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]], tolerance_[0]) &&
+             point_triangle_within((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]], tolerance_[1]);
     };
     for (size_t i = 0; i < pts.size(); ++i) {
       if (i < hint.size() && hint[i] >= 0 && holds(static_cast<int>(i), tris[hint[i]])) {
@@ -282,10 +282,11 @@ class Remesher {
         // The target end only where the source end is within the tolerance.
         const auto& t = tris[k];
         double d[2];
+        if (!point_triangle_within((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]], tolerance_[0]) ||
+            !point_triangle_within((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]], tolerance_[1]))
+          continue;
         d[0] = point_triangle_distance((*sample[0])[pts[i]], pos_[0][t[0]], pos_[0][t[1]], pos_[0][t[2]]);
-        if (!(d[0] <= tolerance_[0])) continue;
         d[1] = point_triangle_distance((*sample[1])[pts[i]], pos_[1][t[0]], pos_[1][t[1]], pos_[1][t[2]]);
-        if (!(d[1] <= tolerance_[1])) continue;
         const double sum = d[0] / tolerance_[0] + d[1] / tolerance_[1];
         if (sum < best_sum) {
           best_sum = sum;
@@ -304,7 +305,7 @@ class Remesher {
   // Half-edge collapse of h (its start vertex into its end vertex), if every check passes.
   bool try_collapse(OpenMesh::HalfedgeHandle h, double longest = 4.0 / 3.0) {
     const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
-    if (locked_[u.idx()] || !m_.is_collapse_ok(h)) return false;
+    if (locked_[u.idx()]) return false;
     if (on_feature_[u.idx()]) {
       // Along its side only: into one of exactly two feature neighbours (the side's own).
       if (!on_feature_[v.idx()]) return false;
@@ -344,6 +345,9 @@ class Remesher {
       }
       if (smallest < old_smallest) return false;
     }
+    // The topological test (OpenMesh's link condition) after the cheap geometric ones, which reject
+    // most candidates and only read the mesh.
+    if (!m_.is_collapse_ok(h)) return false;
     // The samples of the old fan (and u itself), each first tried against the face that replaces
     // its owner.
     auto& pts = scratch_.pts;

@@ -48,7 +48,31 @@ double brute_force(const std::vector<Eigen::Vector3d>& points, const TriMesh& m)
   return worst;
 }
 
+const auto own_distance = &point_triangle_distance;
+
 }  // namespace
+
+// The remesh's fast tolerance test answers as the distance does: random points around random
+// triangles (slivers and a degenerate one among them), each at tolerances below, near and above its
+// distance.
+TEST(Fidelity, PointTriangleWithinAgreesWithTheDistance) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto random = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)); };
+  int checked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d a = random(), b = random();
+    const Eigen::Vector3d c = i % 50 == 0 ? Eigen::Vector3d(0.5 * (a + b)) : i % 7 == 0 ? Eigen::Vector3d(a + 1e-4 * random()) : random();
+    const Eigen::Vector3d p = 1.5 * random();
+    const double d = (own_distance)(p, a, b, c);  // the test's own
+    if (d < 1e-9) continue;
+    for (double f : {0.5, 0.999, 1.001, 2.0}) {
+      EXPECT_EQ(point_triangle_within(p, a, b, c, f * d), f > 1) << "case " << i << ", tolerance " << f << " x the distance";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 79000);
+}
 
 TEST(Fidelity, MaxDistanceEqualsBruteForce) {
   const std::vector<std::string> meshes = {sphere_obj(12, 17), torus_obj(23, 9), cylinder_obj(5, 31, 0.5, 4.0),
