@@ -284,13 +284,13 @@ void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out, std::span
   auto gather = [&](size_t begin, size_t end, std::vector<Eigen::Vector3d>& sum) {
     for (size_t fi = begin; fi < end; ++fi) {
       const auto& f = faces_[fi];
-      const double t = at[face_component_[fi]];
+      const double ft = at[face_component_[fi]];  // the face's component's frame
       Eigen::Matrix3d a;
       if (!linear_[fi]) {
         const double angle = relative_[fi].norm();
         const Eigen::Matrix3d own =
-            angle > 0 ? Eigen::AngleAxisd(t * angle, relative_[fi] / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-        a = turn[face_component_[fi]] * own * ((1.0 - t) * id + t * stretch_[fi]);
+            angle > 0 ? Eigen::AngleAxisd(ft * angle, relative_[fi] / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+        a = turn[face_component_[fi]] * own * ((1.0 - ft) * id + ft * stretch_[fi]);
       }
       for (int k = 0; k < 3; ++k) {
         const int i = f[k], j = f[(k + 1) % 3];
@@ -298,9 +298,9 @@ void GradientMorph::evaluate(double t, std::span<Eigen::Vector3d> out, std::span
         if (!linear_[fi])
           d = a * (source_[j] - source_[i]);
         else if (component_turns.empty())
-          d = (1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]);
+          d = (1.0 - ft) * (source_[j] - source_[i]) + ft * (target_[j] - target_[i]);
         else
-          d = component_turns[face_component_[fi]] * ((1.0 - t) * (source_[j] - source_[i]) + t * (target_[j] - target_[i]));
+          d = component_turns[face_component_[fi]] * ((1.0 - ft) * (source_[j] - source_[i]) + ft * (target_[j] - target_[i]));
         const Eigen::Vector3d wd = weight_[fi][k] * d;
         if (j > 0) sum[j - 1] += wd;
         if (i > 0) sum[i - 1] -= wd;
