@@ -304,7 +304,7 @@ class Decoder {
   InterpolationSettings settings() {
     InterpolationSettings st;
     const std::uint8_t a = in_.byte(), b = in_.byte();
-    st.method = a & 1 ? InterpolationMethod::kLinear : InterpolationMethod::kSkeleton;
+    st.method = a & 1 ? InterpolationMethod::kLinear : b & 64 ? InterpolationMethod::kGradient : InterpolationMethod::kSkeleton;
     st.binding = a & 2 ? BindingKind::kSingle : b & 32 ? BindingKind::kSmooth : BindingKind::kDouble;
     st.blend = static_cast<BlendMode>((a >> 2) % 3);
     st.blend_hops = static_cast<int>(b % 8) - 1;

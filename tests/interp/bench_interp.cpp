@@ -48,6 +48,7 @@ void run_frames(benchmark::State& state, const InterpolationSettings& settings) 
 
 void BM_FrameEvaluation(benchmark::State& state) {
   InterpolationSettings settings;  // skeleton-guided, distance blending
+  settings.method = InterpolationMethod::kSkeleton;
   settings.binding = BindingKind::kDouble;
   run_frames(state, settings);
 }
@@ -60,6 +61,7 @@ BENCHMARK(BM_FrameEvaluation)
 // Smooth binding (ours): one placement per bone with a quaternion blend instead of two.
 void BM_FrameEvaluationSmooth(benchmark::State& state) {
   InterpolationSettings settings;
+  settings.method = InterpolationMethod::kSkeleton;
   settings.binding = BindingKind::kSmooth;
   run_frames(state, settings);
 }
