@@ -4,8 +4,11 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/base/error.h"
 #include "gui/platform.h"
@@ -111,7 +114,16 @@ Window::~Window() {
 
 std::unique_ptr<Window> Window::create(const WindowOptions& options) {
   glfwSetErrorCallback(on_glfw_error);
-  if (!glfwInit())
+  bool ready = glfwInit();
+  // A display that is set but refuses the connection for a moment (a virtual display busy with
+  // other clients: "Failed to open display :99" came back twice in 2026-12-20's full test runs,
+  // each time for one test among 87 on the same display) gets a few more tries before the editor
+  // gives up; an unset display fails at once.
+  for (int attempt = 0; !ready && std::getenv("DISPLAY") && attempt < 5; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ready = glfwInit();
+  }
+  if (!ready)
     throw Error(cat("cannot open a window: ", last_error(),
                     ". Run the editor on a desktop, or under a virtual display: xvfb-run -a metamorph ..."));
   std::unique_ptr<Window> self(new Window());
