@@ -387,7 +387,7 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
     }
     const auto frames = component_warps_ ? std::span<const double>(frames_) : std::span<const double>();
     gradient_->evaluate(frame(t), out, frames, turns);
-    if (keyed) place_keyed(frame(t), frames, out);
+    if (keyed) place_keyed(frame(t), frames, turns, out);
     for (const auto& kv : keyed_) {
       const auto [i, u] = locate_interval(kv.times, frames_[home_bone_[kv.vertex]]);
       out[kv.vertex] += (1.0 - u) * kv.offsets[i] + u * kv.offsets[i + 1];
@@ -423,10 +423,11 @@ void FrameEvaluator::evaluate(double t, std::span<Eigen::Vector3d> out, const Sk
 // The solve fixes a frame only up to a translation, which evaluate() takes from the blend of the end
 // centroids; keyed bones turn about their joints, not about that centroid. Each meta-component c
 // should sit where its bone's keyed pose carries it: its unkeyed centroid z_c (one more solve,
-// without the turns) turned by D_c about the bone's first point and moved with it,
+// without the turns) turned by D_c (`turns`, from evaluate) about the bone's first point and moved with it,
 // p_keyed + D_c (z_c - p_plain). The frame moves by the vertex-weighted mean of those offsets, so a
 // key that turns the whole morph about its anchor turns every vertex about the anchor exactly.
-void FrameEvaluator::place_keyed(double f, std::span<const double> frames, std::span<Eigen::Vector3d> out) {
+void FrameEvaluator::place_keyed(double f, std::span<const double> frames, std::span<const Eigen::Matrix3d> turns,
+                                 std::span<Eigen::Vector3d> out) {
   const size_t n = n_vertices(), bones = pose_.bones.size();
   unkeyed_.resize(n);
   gradient_->evaluate(f, unkeyed_, frames);
@@ -441,11 +442,8 @@ void FrameEvaluator::place_keyed(double f, std::span<const double> frames, std::
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   for (size_t b = 0; b < bones; ++b) {
     if (count[b] == 0 || pose_.bones[b].points.empty() || plain_pose_.bones[b].points.empty()) continue;
-    const Eigen::Matrix3d d = pose_.bones[b].has_direction() && plain_pose_.bones[b].has_direction()
-                                  ? Eigen::Matrix3d(pose_.bones[b].frames[0] * plain_pose_.bones[b].frames[0].transpose())
-                                  : Eigen::Matrix3d::Identity();
     const Eigen::Vector3d z = plain_sum[b] / count[b], y = keyed_sum[b] / count[b];
-    const Eigen::Vector3d placed = pose_.bones[b].points[0] + d * (z - plain_pose_.bones[b].points[0]);
+    const Eigen::Vector3d placed = pose_.bones[b].points[0] + turns[b] * (z - plain_pose_.bones[b].points[0]);
     shift += count[b] * (placed - y);
   }
   shift /= static_cast<double>(n);

@@ -93,7 +93,8 @@ class FrameEvaluator {
   void split_work();
   void set_pose_rows();
   void evaluate_range(size_t begin, size_t end, std::span<Eigen::Vector3d> out) const;
-  void place_keyed(double f, std::span<const double> frames, std::span<Eigen::Vector3d> out);
+  void place_keyed(double f, std::span<const double> frames, std::span<const Eigen::Matrix3d> turns,
+                   std::span<Eigen::Vector3d> out);
 
   InterpolationSettings settings_;
   SkeletonMorph morph_;

@@ -57,32 +57,6 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   return m;
 }
 
-// Per face, its three edge neighbours (-1 across a boundary or a non-manifold edge).
-std::vector<std::array<int, 3>> face_neighbours(const std::vector<std::array<int, 3>>& faces) {
-  struct HalfEdge {
-    int lo, hi, face, k;
-  };
-  std::vector<HalfEdge> h;
-  h.reserve(faces.size() * 3);
-  for (size_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
-      h.push_back({std::min(a, b), std::max(a, b), static_cast<int>(f), k});
-    }
-  std::sort(h.begin(), h.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi; });
-  std::vector<std::array<int, 3>> out(faces.size(), {-1, -1, -1});
-  for (size_t i = 0; i < h.size();) {
-    size_t j = i;
-    while (j < h.size() && h[j].lo == h[i].lo && h[j].hi == h[i].hi) ++j;
-    if (j - i == 2) {
-      out[h[i].face][h[i].k] = h[i + 1].face;
-      out[h[i + 1].face][h[i + 1].k] = h[i].face;
-    }
-    i = j;
-  }
-  return out;
-}
-
 }  // namespace
 
 // A rotation by angle θ about axis a is also one by θ - 2π about a: the same end, reached the other
@@ -93,8 +67,14 @@ std::vector<std::array<int, 3>> face_neighbours(const std::vector<std::array<int
 // over 90 degrees are candidates for the other branch: near a full turn the shorter way is a small
 // rotation whose axis need not be the neighbours' (a twist of 360 degrees plus a small tilt is a
 // small tilt), so there the longer way would be a full turn about a stray axis.
-void GradientMorph::cohere_turns(const std::vector<std::array<int, 3>>& neighbours, const std::vector<double>& angle) {
+void GradientMorph::cohere_turns(const TriMesh& mesh, const std::vector<double>& angle) {
   const size_t nf = faces_.size();
+  // Per face, its edge neighbours (-1 across a boundary); faces_ is in the mesh's face order.
+  std::vector<std::array<int, 3>> neighbours(nf, {-1, -1, -1});
+  for (auto fh : mesh.faces()) {
+    int k = 0;
+    for (auto h : mesh.fh_range(fh)) neighbours[fh.idx()][k++] = mesh.opposite_face_handle(h).idx();
+  }
   std::vector<char> settled(nf, 0);
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
@@ -184,7 +164,7 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
       entries.emplace_back(j - 1, i - 1, -w);
     }
   };
-  std::vector<Eigen::Matrix3d> map(nf);  // A_f
+  std::vector<double> angle(nf, 0);  // of the relative rotations, for cohere_turns
   for (size_t fi = 0; fi < nf; ++fi) {
     const auto& f = faces_[fi];
     double as = 0, at = 0;
@@ -201,24 +181,19 @@ GradientMorph::GradientMorph(const MetaMesh& mesh) : n_(mesh.n_vertices()), solv
       ++linear_triangles_;
       continue;
     }
-    map[fi] = mt * ms.inverse();
-  }
-  // Polar decomposition A_f = R_f S_f, and the relative rotation C_c^T R_f as a rotation vector;
-  // cohere_turns then picks the branches.
-  std::vector<double> angle(nf, 0);
-  for (size_t fi = 0; fi < nf; ++fi) {
-    if (linear_[fi]) continue;
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(map[fi], Eigen::ComputeFullU | Eigen::ComputeFullV);
+    // Polar decomposition A_f = R_f S_f, and the relative rotation C_c^T R_f as a rotation vector
+    // (cohere_turns then picks its branch).
+    const Eigen::Matrix3d a = mt * ms.inverse();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d u = svd.matrixU();
     if ((u * svd.matrixV().transpose()).determinant() < 0) u.col(2) = -u.col(2);  // a proper rotation
-    const Eigen::Matrix3d rotation = u * svd.matrixV().transpose();
-    stretch_[fi] = rotation.transpose() * map[fi];  // symmetric up to rounding
-    const Eigen::AngleAxisd aa(component_rotation_[face_component_[fi]].toRotationMatrix().transpose() * rotation);
+    const Eigen::Matrix3d r = u * svd.matrixV().transpose();
+    stretch_[fi] = r.transpose() * a;  // symmetric up to rounding
+    const Eigen::AngleAxisd aa(component_rotation_[face_component_[fi]].toRotationMatrix().transpose() * r);
     relative_[fi] = aa.angle() * aa.axis();
     angle[fi] = aa.angle();
   }
-  const auto neighbours = face_neighbours(faces_);
-  cohere_turns(neighbours, angle);
+  cohere_turns(mesh.mesh, angle);
   Eigen::SparseMatrix<double> l(static_cast<Eigen::Index>(n_ - 1), static_cast<Eigen::Index>(n_ - 1));
   l.setFromTriplets(entries.begin(), entries.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(l);

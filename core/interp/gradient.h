@@ -68,7 +68,7 @@ class GradientMorph {
   std::vector<int> face_component_;
   std::vector<Eigen::Vector3d> source_, target_;
   Eigen::Vector3d source_centroid_, target_centroid_;
-  void cohere_turns(const std::vector<std::array<int, 3>>& neighbours, const std::vector<double>& angle);
+  void cohere_turns(const TriMesh& mesh, const std::vector<double>& angle);
   // Per face: the relative rotation C_c^T R_f as a rotation vector (axis times angle; its length may
   // exceed π where coherence with the neighbours asks for the longer way), the stretch S_f, and
   // whether it is linear.
