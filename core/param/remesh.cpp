@@ -5,8 +5,10 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "core/base/error.h"
+#include "core/base/two_threads.h"
 #include "core/param/fidelity.h"
 
 namespace mm {
@@ -41,70 +43,182 @@ double orient2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::
   return u.x() * v.y() - u.y() * v.x();
 }
 
-class Remesher {
- public:
-  Remesher(const MetaMesh& exact, const std::vector<char>& null_node, const RemeshOptions& options)
-      : exact_(exact), m_(exact.mesh), n_exact_(static_cast<int>(exact.n_vertices())) {
+// What the pieces of one remesh share, read-only (the two regions remeshed on two threads and the
+// seam between them read it at once): the overlay, its charts and their point locators, the
+// tolerance and the target lengths of both ends, and per overlay element what the pieces start
+// from.
+struct Shared {
+  Shared(const MetaMesh& exact, const std::vector<char>& null_node, const RemeshOptions& options) : exact(exact) {
     const size_t nv = exact.n_vertices(), nf = exact.n_faces();
-    pos_[0] = exact.source_position;
-    pos_[1] = exact.target_position;
-    on_feature_ = exact.on_feature;
-    moved_.assign(nv, 0);
-    locked_.assign(nv, 0);
-    null_face_.assign(nf, 0);
-    component_ = exact.face_component;
-    points_.resize(nf);
-    const MetaCharts* charts = exact.charts.get();
-    if (charts && charts->face_chart.size() == nf && charts->face_corners.size() == nf) {
-      charts_ = charts;
-      chart_ = charts->face_chart;
-      corner_ = charts->face_corners;
-      for (const auto& c : charts->charts)
-        for (int e = 0; e < 2; ++e) locator_[e].push_back(std::make_unique<PointLocator>(c.map[e]));
-    } else {
-      chart_.assign(nf, -1);
-      corner_.resize(nf);
+    const MetaCharts* c = exact.charts.get();
+    if (c && c->face_chart.size() == nf && c->face_corners.size() == nf) {
+      charts = c;
+      for (const auto& chart : c->charts)
+        for (int e = 0; e < 2; ++e) locator[e].push_back(std::make_unique<PointLocator>(chart.map[e]));
     }
+    const std::vector<Eigen::Vector3d>* pos[2] = {&exact.source_position, &exact.target_position};
     for (int e = 0; e < 2; ++e) {
-      Eigen::Vector3d lo = pos_[e][0], hi = lo;
-      for (const auto& p : pos_[e]) {
+      Eigen::Vector3d lo = (*pos[e])[0], hi = lo;
+      for (const auto& p : *pos[e]) {
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
       }
-      tolerance_[e] = options.tolerance * (hi - lo).norm();
-      original_normal_[e].resize(nf);
+      tolerance[e] = options.tolerance * (hi - lo).norm();
+      normal[e].resize(nf);
     }
+    null_face.assign(nf, 0);
+    need.assign(nf, 0);
     double area[2] = {0, 0};
-    for (auto f : m_.faces()) {
-      const auto t = corners(f);
+    std::vector<std::array<double, 2>> face_area(nf);
+    for (auto f : exact.mesh.faces()) {
+      std::array<int, 3> t;
+      int k = 0;
+      for (auto v : exact.mesh.fv_range(f)) t[k++] = v.idx();
       const int node = exact.face_component[f.idx()];
-      null_face_[f.idx()] = node >= 0 && node < static_cast<int>(null_node.size()) && null_node[node];
+      null_face[f.idx()] = node >= 0 && node < static_cast<int>(null_node.size()) && null_node[node];
       for (int e = 0; e < 2; ++e) {
-        const Eigen::Vector3d n = normal(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]);
-        area[e] += 0.5 * n.norm();
-        original_normal_[e][f.idx()] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d n = mm::normal((*pos[e])[t[0]], (*pos[e])[t[1]], (*pos[e])[t[2]]);
+        face_area[f.idx()][e] = 0.5 * n.norm();
+        area[e] += face_area[f.idx()][e];
+        normal[e][f.idx()] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
       }
     }
     // The target edge length of an equilateral mesh with the budget's vertex count (2 triangles
     // per vertex), per end.
-    for (int e = 0; e < 2; ++e) length_[e] = std::sqrt(2 * area[e] / (std::sqrt(3.0) * std::max(options.vertices, 4)));
+    for (int e = 0; e < 2; ++e) length[e] = std::sqrt(2 * area[e] / (std::sqrt(3.0) * std::max(options.vertices, 4)));
     // Where a region is larger at one end (relative to that end's whole area) than at the other,
     // its edges are longer there, and at the budget's target length the mesh would need more
     // vertices than the budget: the lengths grow by the density the two ends need together.
-    double need = 0;
-    for (auto f : m_.faces()) {
-      const auto t = corners(f);
-      double a[2];
-      for (int e = 0; e < 2; ++e)
-        a[e] = 0.5 * normal(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]).norm() / (area[e] > 0 ? area[e] : 1.0);
-      need += std::max(a[0], a[1]);
+    double total_need = 0;
+    for (size_t f = 0; f < nf; ++f) {
+      for (int e = 0; e < 2; ++e) need[f] = std::max(need[f], face_area[f][e] / (area[e] > 0 ? area[e] : 1.0));
+      total_need += need[f];
     }
-    for (int e = 0; e < 2; ++e) length_[e] *= std::sqrt(std::max(1.0, need));
+    for (int e = 0; e < 2; ++e) length[e] *= std::sqrt(std::max(1.0, total_need));
+    keep.assign(nv, 0);
+    for (int v : options.keep)
+      if (v >= 0 && v < static_cast<int>(nv)) keep[v] = 1;
+  }
+
+  const MetaMesh& exact;
+  const MetaCharts* charts = nullptr;
+  std::array<std::vector<std::unique_ptr<PointLocator>>, 2> locator;  // per end, per chart
+  double tolerance[2] = {0, 0}, length[2] = {1, 1};
+  std::vector<char> null_face;                         // per overlay face
+  std::array<std::vector<Eigen::Vector3d>, 2> normal;  // per overlay face, per end: its unit normal
+  std::vector<double> need;  // per overlay face: its share of the larger relative area of its two ends
+  std::vector<char> keep;    // per overlay vertex: RemeshOptions::keep
+};
+
+// One piece of the mesh being remeshed (the whole overlay, one of two regions of it, or the two
+// regions' results glued back together), with what the operations track per vertex and per face.
+struct Piece {
+  TriMesh mesh;
+  std::array<std::vector<Eigen::Vector3d>, 2> pos;  // per vertex, at each end
+  std::vector<int> overlay;                          // per vertex: its overlay vertex, -1 if a split added it
+  std::vector<char> on_feature, moved;               // per vertex
+  std::vector<char> active;  // per vertex: operations may touch it (empty: all may); the seam's pass
+  std::array<std::vector<Eigen::Vector3d>, 2> original_normal;  // per face: the overlay face it started as
+  std::vector<char> null_face;                                  // per face
+  std::vector<int> component, chart;                            // per face
+  std::vector<Corners> corner;                                  // per face: its corners in its chart
+  std::vector<std::vector<int>> points;  // per face: the overlay vertices (samples) it must stay near
+};
+
+// The whole overlay as one piece.
+Piece whole_overlay(const Shared& s) {
+  const MetaMesh& x = s.exact;
+  const size_t nv = x.n_vertices(), nf = x.n_faces();
+  Piece p;
+  p.mesh = x.mesh;
+  p.pos = {x.source_position, x.target_position};
+  p.overlay.resize(nv);
+  for (size_t v = 0; v < nv; ++v) p.overlay[v] = static_cast<int>(v);
+  p.on_feature = x.on_feature;
+  p.moved.assign(nv, 0);
+  p.original_normal = s.normal;
+  p.null_face = s.null_face;
+  p.component = x.face_component;
+  if (s.charts) {
+    p.chart = s.charts->face_chart;
+    p.corner = s.charts->face_corners;
+  } else {
+    p.chart.assign(nf, -1);
+    p.corner.resize(nf);
+  }
+  p.points.resize(nf);
+  return p;
+}
+
+// The overlay faces `faces` as a piece of their own: where it meets the rest of the mesh it has a
+// boundary, whose vertices the Remesher keeps (so the two regions of a parallel remesh agree there).
+// None if the faces do not make a surface OpenMesh takes (two fans of the region meeting at a vertex
+// of the other, in an order it cannot link).
+std::optional<Piece> overlay_region(const Shared& s, const std::vector<int>& faces) {
+  const MetaMesh& x = s.exact;
+  Piece p;
+  std::vector<int> local(x.n_vertices(), -1);
+  for (int f : faces)
+    for (auto v : x.mesh.fv_range(x.mesh.face_handle(f)))
+      if (local[v.idx()] < 0) {
+        local[v.idx()] = static_cast<int>(p.overlay.size());
+        p.overlay.push_back(v.idx());
+      }
+  const size_t nv = p.overlay.size(), nf = faces.size();
+  p.mesh.reserve(nv, 3 * nf / 2 + nv, nf);
+  for (int e = 0; e < 2; ++e) p.pos[e].reserve(nv), p.original_normal[e].reserve(nf);
+  for (int o : p.overlay) {
+    p.mesh.add_vertex(x.mesh.point(x.mesh.vertex_handle(o)));
+    p.pos[0].push_back(x.source_position[o]);
+    p.pos[1].push_back(x.target_position[o]);
+    p.on_feature.push_back(x.on_feature[o]);
+  }
+  p.moved.assign(nv, 0);
+  p.corner.resize(nf);
+  p.points.resize(nf);
+  for (size_t i = 0; i < nf; ++i) {
+    const int f = faces[i];
+    std::array<VertexHandle, 3> t;
+    int k = 0;
+    for (auto v : x.mesh.fv_range(x.mesh.face_handle(f))) t[k++] = p.mesh.vertex_handle(local[v.idx()]);
+    const auto added = p.mesh.add_face(t[0], t[1], t[2]);
+    if (!added.is_valid() || added.idx() != static_cast<int>(i)) return std::nullopt;
+    for (int e = 0; e < 2; ++e) p.original_normal[e].push_back(s.normal[e][f]);
+    p.null_face.push_back(s.null_face[f]);
+    p.component.push_back(x.face_component[f]);
+    p.chart.push_back(s.charts ? s.charts->face_chart[f] : -1);
+    if (s.charts) {
+      p.corner[i] = s.charts->face_corners[f];
+      for (auto& c : p.corner[i]) c.vertex = local[c.vertex];
+    }
+  }
+  return p;
+}
+
+class Remesher {
+ public:
+  // `budget`: this piece's share of the vertex budget. `region`: the piece is one of two remeshed
+  // apart; its boundary, where it meets the other, stays as it is, and no edge joins two of its
+  // boundary vertices that did not already (the other region could make the same edge, and the two
+  // would not glue).
+  Remesher(const Shared& shared, Piece piece, int budget, bool region)
+      : region_(region), exact_(shared.exact), charts_(shared.charts), locator_(shared.locator),
+        m_(std::move(piece.mesh)), pos_(std::move(piece.pos)), original_normal_(std::move(piece.original_normal)),
+        on_feature_(std::move(piece.on_feature)), moved_(std::move(piece.moved)), active_(std::move(piece.active)),
+        null_face_(std::move(piece.null_face)), overlay_(std::move(piece.overlay)),
+        component_(std::move(piece.component)), chart_(std::move(piece.chart)), corner_(std::move(piece.corner)),
+        points_(std::move(piece.points)) {
+    for (int e = 0; e < 2; ++e) {
+      tolerance_[e] = shared.tolerance[e];
+      length_[e] = shared.length[e];
+    }
+    locked_.assign(m_.n_vertices(), 0);
     for (auto v : m_.vertices()) {
+      if (m_.status(v).deleted()) continue;
       int component = -2;
       bool several = false, null = false;
       for (auto f : m_.vf_range(v)) {
-        const int c = exact.face_component[f.idx()];
+        const int c = component_[f.idx()];
         if (component != -2 && c != component) several = true;
         component = c;
         null = null || null_face_[f.idx()];
@@ -112,47 +226,131 @@ class Remesher {
       // A vertex where a source and a target vertex meet on a feature is a patch corner (a feature
       // vertex among them): kept. Other feature vertices lie on a patch side or a component
       // boundary and may only slide along it (try_collapse).
-      const bool corner = exact.on_feature[v.idx()] && exact.origin[v.idx()] == MetaVertexOrigin::kBothVertices;
-      locked_[v.idx()] = corner || (several && !exact.on_feature[v.idx()]) || null || m_.is_boundary(v);
+      const int o = overlay_[v.idx()];
+      const bool corner = on_feature_[v.idx()] && o >= 0 && exact_.origin[o] == MetaVertexOrigin::kBothVertices;
+      locked_[v.idx()] = corner || (several && !on_feature_[v.idx()]) || null || m_.is_boundary(v) ||
+                         (o >= 0 && !moved_[v.idx()] && shared.keep[o]);
     }
-    for (int v : options.keep)
-      if (v >= 0 && v < static_cast<int>(nv)) locked_[v] = 1;
-    budget_ = options.vertices;
-    alive_ = static_cast<int>(nv);
+    budget_ = budget;
+    alive_ = 0;
+    for (auto v : m_.vertices()) alive_ += !m_.status(v).deleted();
   }
 
-  RemeshResult run() {
-    RemeshResult out;
-    // Down to the budget from the overlay's resolution, then rounds in the manner of isotropic
-    // remeshing (Botsch and Kobbelt 2004), every operation judged at both ends: long edges split
-    // inside a chart, short ones collapsed, flips towards larger angles, tangential relaxation
-    // inside each chart's domain (the target length already allows for the density both ends
-    // need, see the constructor).
-    collapse_pass(out, true);
-    // Where the two ends differ in scale or stretch, an edge short enough at one end is long at the
-    // other, and the mesh stays above the budget: the target length grows until the budget is met
-    // (a few times at most).
-    for (int k = 0; k < 4 && alive_ > budget_ + budget_ / 10; ++k) {
-      const double grow = std::sqrt(static_cast<double>(alive_) / budget_);
-      length_[0] *= grow;
-      length_[1] *= grow;
-      collapse_pass(out, true);
-    }
-    for (int round = 0; round < 4; ++round) {
-      if (charts_) out.splits += split_pass();
-      collapse_pass(out, false);
-      sliver_pass(out);
-      out.flips += flip_pass();
+  // The whole remesh of one piece: down to the budget, then the rounds.
+  void run() {
+    coarsen();
+    for (int k = 0; k < 4 && alive_ > budget_ + budget_ / 10; ++k) grow(std::sqrt(static_cast<double>(alive_) / budget_));
+    rounds(4);
+  }
+
+  // Down to the budget from the overlay's resolution, shortest edges first.
+  void coarsen() { collapse_pass(true); }
+
+  // Where the two ends differ in scale or stretch, an edge short enough at one end is long at the
+  // other, and the mesh stays above the budget: the target length grows (by `factor`) and the
+  // collapses go on (run() and the parallel remesh call this a few times at most).
+  void grow(double factor) {
+    length_[0] *= factor;
+    length_[1] *= factor;
+    collapse_pass(true);
+  }
+
+  // Rounds in the manner of isotropic remeshing (Botsch and Kobbelt 2004), every operation judged
+  // at both ends: long edges split inside a chart, short ones collapsed, flips towards larger
+  // angles, tangential relaxation inside each chart's domain (the target length already allows for
+  // the density both ends need, see Shared); then flips until none is left (three rounds at most).
+  void rounds(int n) {
+    for (int round = 0; round < n; ++round) {
+      if (charts_) result_.splits += split_pass();
+      collapse_pass(false);
+      sliver_pass();
+      result_.flips += flip_pass();
       if (charts_)
-        for (int k = 0; k < 2; ++k) out.relaxed += relax_pass();
+        for (int k = 0; k < 2; ++k) result_.relaxed += relax_pass();
     }
     for (int round = 0; round < 3; ++round) {
       const int flips = flip_pass();
-      out.flips += flips;
+      result_.flips += flips;
       if (flips == 0) break;
     }
-    out.meta = finish();
-    return out;
+  }
+
+  int alive() const { return alive_; }
+  const double* length() const { return length_; }
+  void set_length(const double* length) { length_[0] = length[0], length_[1] = length[1]; }
+  const RemeshResult& counts() const { return result_; }
+  void add_counts(const RemeshResult& r) {
+    result_.collapses += r.collapses;
+    result_.flips += r.flips;
+    result_.splits += r.splits;
+    result_.relaxed += r.relaxed;
+  }
+
+  // The remeshed piece as the meta-mesh.
+  RemeshResult finish() {
+    result_.meta = finish_mesh();
+    return std::move(result_);
+  }
+
+  // Two regions remeshed apart, glued back into one piece along the boundary they share (its
+  // vertices are overlay vertices that neither moved). The vertices within `rings` rings of that
+  // seam are the glued piece's active ones: the seam's pass works there only.
+  // None if they do not glue into a manifold surface (not expected: the regions keep their
+  // boundary, and make no edge between two of its vertices; the caller then remeshes the whole).
+  static std::optional<Piece> glue(const Remesher& a, const Remesher& b, int rings) {
+    Piece p;
+    const size_t n_overlay = a.exact_.n_vertices();
+    std::vector<int> at(n_overlay, -1);
+    std::vector<char> seam;
+    std::vector<int> index;
+    for (const Remesher* r : {&a, &b}) {
+      const auto& m = r->m_;
+      index.assign(m.n_vertices(), -1);
+      for (auto v : m.vertices()) {
+        if (m.status(v).deleted()) continue;
+        const int i = v.idx(), o = r->overlay_[i];
+        const bool fixed = o >= 0 && !r->moved_[i];
+        if (fixed && at[o] >= 0) {
+          index[i] = at[o];
+          seam[at[o]] = 1;
+          continue;
+        }
+        index[i] = static_cast<int>(p.overlay.size());
+        if (fixed) at[o] = index[i];
+        p.mesh.add_vertex(to_om(r->pos_[0][i]));
+        for (int e = 0; e < 2; ++e) p.pos[e].push_back(r->pos_[e][i]);
+        p.overlay.push_back(o);
+        p.on_feature.push_back(r->on_feature_[i]);
+        p.moved.push_back(r->moved_[i]);
+        seam.push_back(0);
+      }
+      for (auto f : m.faces()) {
+        if (m.status(f).deleted()) continue;
+        const int i = f.idx();
+        const auto t = r->corners(f);
+        const auto added = p.mesh.add_face(p.mesh.vertex_handle(index[t[0]]), p.mesh.vertex_handle(index[t[1]]),
+                                           p.mesh.vertex_handle(index[t[2]]));
+        if (!added.is_valid()) return std::nullopt;
+        for (int e = 0; e < 2; ++e) p.original_normal[e].push_back(r->original_normal_[e][i]);
+        p.null_face.push_back(r->null_face_[i]);
+        p.component.push_back(r->component_[i]);
+        p.chart.push_back(r->chart_[i]);
+        Corners c = r->corner_[i];
+        for (auto& x : c)
+          if (x.vertex >= 0) x.vertex = index[x.vertex];
+        p.corner.push_back(c);
+        p.points.push_back(r->points_[i]);
+      }
+    }
+    // The seam's neighbourhood, ring by ring.
+    p.active = seam;
+    for (int ring = 0; ring < rings; ++ring) {
+      const auto last = p.active;
+      for (auto v : p.mesh.vertices())
+        if (last[v.idx()])
+          for (auto w : p.mesh.vv_range(v)) p.active[w.idx()] = 1;
+    }
+    return p;
   }
 
  private:
@@ -300,12 +498,14 @@ class Remesher {
 
   // The overlay vertex v as a sample still to cover, if it is one: an overlay vertex that has not
   // moved (a moved one was handed to a face when it moved).
-  bool is_sample(int v) const { return v < n_exact_ && !moved_[v]; }
+  bool is_sample(int v) const { return overlay_[v] >= 0 && !moved_[v]; }
+  // Whether the operations may touch vertex v (everywhere but in the seam's pass).
+  bool active(int v) const { return active_.empty() || active_[v]; }
 
   // Half-edge collapse of h (its start vertex into its end vertex), if every check passes.
   bool try_collapse(OpenMesh::HalfedgeHandle h, double longest = 4.0 / 3.0) {
     const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
-    if (locked_[u.idx()]) return false;
+    if (locked_[u.idx()] || !active(u.idx())) return false;
     if (on_feature_[u.idx()]) {
       // Along its side only: into one of exactly two feature neighbours (the side's own).
       if (!on_feature_[v.idx()]) return false;
@@ -348,13 +548,16 @@ class Remesher {
     // The topological test (OpenMesh's link condition) after the cheap geometric ones, which reject
     // most candidates and only read the mesh.
     if (!m_.is_collapse_ok(h)) return false;
+    if (region_ && m_.is_boundary(v))
+      for (auto w : m_.vv_range(u))
+        if (w != v && m_.is_boundary(w) && !m_.find_halfedge(v, w).is_valid()) return false;
     // The samples of the old fan (and u itself), each first tried against the face that replaces
     // its owner.
     auto& pts = scratch_.pts;
     auto& hint = scratch_.hint;
     pts.clear();
     hint.clear();
-    if (is_sample(u.idx())) pts.push_back(u.idx()), hint.push_back(-1);
+    if (is_sample(u.idx())) pts.push_back(overlay_[u.idx()]), hint.push_back(-1);
     int k = 0;
     for (auto f : m_.vf_range(u)) {
       const bool removed = f.idx() == gone[0] || f.idx() == gone[1];
@@ -382,7 +585,7 @@ class Remesher {
 
   // Collapses edges shorter than 0.8 of the target, shortest first: the first time (`to_budget`)
   // until the budget is reached, later all of them.
-  void collapse_pass(RemeshResult& out, bool to_budget) {
+  void collapse_pass(bool to_budget) {
     // Shortest first, by buckets of 1/1024 of the range (an exact heap of millions of entries spent
     // most of the pass's own time in cache misses); entries carry the stamp of their start vertex.
     constexpr int kBuckets = 1024;
@@ -392,6 +595,7 @@ class Remesher {
     std::vector<int> stamp(m_.n_vertices(), 0);
     auto push = [&](OpenMesh::HalfedgeHandle h) {
       const auto a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+      if (!active(a.idx()) && !active(b.idx())) return;
       const double l = relative_length(a.idx(), b.idx());
       if (!(l < kShort)) return;
       const int k = std::min(kBuckets - 1, static_cast<int>(l * (kBuckets / kShort)));
@@ -411,7 +615,7 @@ class Remesher {
       const auto u = m_.from_vertex_handle(h), v = m_.to_vertex_handle(h);
       if (m_.status(u).deleted() || stamp[u.idx()] != s) continue;
       if (!try_collapse(h)) continue;
-      ++out.collapses;
+      ++result_.collapses;
       // The edges around v changed length; entries of other edges stay valid (a collapse there
       // that was refused is tried again only when it becomes an edge around a later v).
       ++stamp[v.idx()];
@@ -422,7 +626,7 @@ class Remesher {
   // Slivers, whatever their edges' lengths: a triangle with an angle under 10 degrees at either end
   // loses its shortest edge there by a collapse (either way), under the usual checks, except that
   // the new edges may reach twice the target length.
-  int sliver_pass(RemeshResult& out) {
+  int sliver_pass() {
     int removed = 0;
     const double sliver = 10.0 * M_PI / 180.0;
     const size_t n_faces = m_.n_faces();
@@ -430,6 +634,7 @@ class Remesher {
       const auto f = m_.face_handle(static_cast<int>(fi));
       if (m_.status(f).deleted() || null_face_[fi]) continue;
       const auto t = corners(f);
+      if (!active(t[0]) && !active(t[1]) && !active(t[2])) continue;
       for (int e = 0; e < 2; ++e) {
         if (smallest_angle(pos_[e][t[0]], pos_[e][t[1]], pos_[e][t[2]]) >= sliver) continue;
         OpenMesh::HalfedgeHandle shortest;  // at this end
@@ -440,7 +645,7 @@ class Remesher {
         }
         if (try_collapse(shortest, 2.0) || try_collapse(m_.opposite_halfedge_handle(shortest), 2.0)) {
           ++removed;
-          ++out.collapses;
+          ++result_.collapses;
         }
         break;
       }
@@ -459,7 +664,7 @@ class Remesher {
       if (m_.status(e).deleted() || m_.is_boundary(e)) continue;
       const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
       const int a = m_.from_vertex_handle(h).idx(), b = m_.to_vertex_handle(h).idx();
-      if (relative_length(a, b) <= 4.0 / 3.0) continue;
+      if (!active(a) || !active(b) || relative_length(a, b) <= 4.0 / 3.0) continue;
       const int f0 = m_.face_handle(h).idx(), f1 = m_.face_handle(o).idx();
       const int chart = chart_[f0];
       if (chart < 0 || chart_[f1] != chart || null_face_[f0] || null_face_[f1]) continue;
@@ -493,6 +698,8 @@ class Remesher {
       on_feature_.push_back(0);
       moved_.push_back(1);
       locked_.push_back(0);
+      overlay_.push_back(-1);
+      if (!active_.empty()) active_.push_back(1);
       ++alive_;
       ++splits;
       const size_t nf = m_.n_faces();
@@ -585,7 +792,7 @@ class Remesher {
     std::vector<std::array<int, 3>> tris;
     for (auto vh : m_.vertices()) {
       const int v = vh.idx();
-      if (m_.status(vh).deleted() || locked_[v] || on_feature_[v]) continue;
+      if (m_.status(vh).deleted() || locked_[v] || on_feature_[v] || !active(v)) continue;
       int chart = -1;
       bool ok = true;
       ring.clear();
@@ -624,7 +831,7 @@ class Remesher {
       if (!(len > 0)) continue;
       dir *= 0.2 * shortest / len;
       std::vector<int> pts, owner, hint;
-      if (is_sample(v)) pts.push_back(v), hint.push_back(-1);
+      if (is_sample(v)) pts.push_back(overlay_[v]), hint.push_back(-1);
       for (size_t i = 0; i < ring.size(); ++i) {
         pts.insert(pts.end(), points_[ring[i]].begin(), points_[ring[i]].end());
         hint.resize(pts.size(), static_cast<int>(i));
@@ -662,7 +869,7 @@ class Remesher {
       if (m_.status(e).deleted() || m_.is_boundary(e) || !m_.is_flip_ok(e)) continue;
       const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
       const int a = m_.from_vertex_handle(h).idx(), b = m_.to_vertex_handle(h).idx();
-      if (locked_[a] && locked_[b]) continue;
+      if ((locked_[a] && locked_[b]) || !active(a) || !active(b)) continue;
       const auto f0 = m_.face_handle(h), f1 = m_.face_handle(o);
       if (null_face_[f0.idx()] || null_face_[f1.idx()] || component_[f0.idx()] != component_[f1.idx()]) continue;
       // Within one chart; without charts, never an edge between two feature vertices (it may be a
@@ -670,6 +877,7 @@ class Remesher {
       if (charts_ ? chart_[f0.idx()] != chart_[f1.idx()] : on_feature_[a] && on_feature_[b]) continue;
       const int c = m_.to_vertex_handle(m_.next_halfedge_handle(h)).idx();
       const int d = m_.to_vertex_handle(m_.next_halfedge_handle(o)).idx();
+      if (region_ && m_.is_boundary(m_.vertex_handle(c)) && m_.is_boundary(m_.vertex_handle(d))) continue;
       // (a, b, c) and (b, a, d) become (a, d, c) and (d, b, c).
       const std::array<int, 3> n0 = {a, d, c}, n1 = {d, b, c};
       if (charts_ && !(ccw_in_chart(f0.idx(), n0, -1, nullptr, {f1.idx()}) &&
@@ -728,7 +936,7 @@ class Remesher {
 
   // The surviving vertices and faces as a new mesh, with the overlay's attributes; a vertex that
   // moved or was added by a split is a refinement vertex of no input.
-  MetaMesh finish() {
+  MetaMesh finish_mesh() const {
     MetaMesh out;
     out.mesh.reserve(m_.n_vertices(), m_.n_edges(), m_.n_faces());
     std::vector<int> index(m_.n_vertices(), -1);
@@ -739,10 +947,11 @@ class Remesher {
       out.mesh.add_vertex(to_om(pos_[0][o]));
       out.source_position.push_back(pos_[0][o]);
       out.target_position.push_back(pos_[1][o]);
-      const bool same = o < n_exact_ && !moved_[o];
-      out.origin.push_back(same ? exact_.origin[o] : MetaVertexOrigin::kRefinement);
-      out.source_vertex.push_back(same ? exact_.source_vertex[o] : -1);
-      out.target_vertex.push_back(same ? exact_.target_vertex[o] : -1);
+      const int x = overlay_[o];
+      const bool same = x >= 0 && !moved_[o];
+      out.origin.push_back(same ? exact_.origin[x] : MetaVertexOrigin::kRefinement);
+      out.source_vertex.push_back(same ? exact_.source_vertex[x] : -1);
+      out.target_vertex.push_back(same ? exact_.target_vertex[x] : -1);
       out.on_feature.push_back(on_feature_[o]);
     }
     for (auto f : m_.faces()) {
@@ -756,20 +965,23 @@ class Remesher {
     return out;
   }
 
+  const bool region_;
   const MetaMesh& exact_;
-  TriMesh m_;
-  const int n_exact_;
   const MetaCharts* charts_ = nullptr;
-  std::array<std::vector<std::unique_ptr<PointLocator>>, 2> locator_;  // per end, per chart
+  const std::array<std::vector<std::unique_ptr<PointLocator>>, 2>& locator_;  // per end, per chart
+  TriMesh m_;
   std::array<std::vector<Eigen::Vector3d>, 2> pos_;  // per vertex, at each end (splits append)
   std::array<std::vector<Eigen::Vector3d>, 2> original_normal_;
   std::vector<char> locked_, on_feature_, moved_;    // per vertex
+  std::vector<char> active_;                         // per vertex (empty: every vertex is)
   std::vector<char> null_face_;                      // per face
+  std::vector<int> overlay_;                         // per vertex: its overlay vertex, or -1
   std::vector<int> component_, chart_;               // per face
   std::vector<Corners> corner_;  // per face: its corners in its chart
   std::vector<std::vector<int>> points_;  // per face: the overlay vertices (samples) it must stay near
   double tolerance_[2] = {0, 0}, length_[2] = {1, 1};
   int budget_ = 0, alive_ = 0;
+  RemeshResult result_;
   // Buffers of try_collapse, kept between calls.
   struct {
     std::vector<std::array<int, 3>> fan;
@@ -778,13 +990,140 @@ class Remesher {
   } scratch_;
 };
 
+// Two regions of about the same number of overlay faces for the parallel remesh, each a union of
+// whole charts: the first grown breadth-first over the charts' adjacency from a chart at one end of
+// it (so that the seam between the two is short), the second the rest (with the null components,
+// which have no chart). None where the overlay has fewer than two charts.
+std::vector<std::vector<int>> two_regions(const Shared& s) {
+  if (!s.charts || s.charts->charts.size() < 2) return {};
+  const TriMesh& m = s.exact.mesh;
+  const auto& chart = s.charts->face_chart;
+  const int n = static_cast<int>(s.charts->charts.size());
+  std::vector<int> size(n, 0);
+  int charted = 0;
+  for (int c : chart)
+    if (c >= 0 && c < n) ++size[c], ++charted;
+  std::vector<std::vector<int>> next(n);
+  for (auto e : m.edges()) {
+    if (m.is_boundary(e)) continue;
+    const int a = chart[m.face_handle(m.halfedge_handle(e, 0)).idx()], b = chart[m.face_handle(m.halfedge_handle(e, 1)).idx()];
+    if (a >= 0 && b >= 0 && a < n && b < n && a != b) next[a].push_back(b), next[b].push_back(a);
+  }
+  for (auto& x : next) {
+    std::sort(x.begin(), x.end());
+    x.erase(std::unique(x.begin(), x.end()), x.end());
+  }
+  // Breadth-first from `from`, then from each chart not reached yet (the adjacency of the charts of
+  // separate component pairs may be cut by a null component).
+  auto order_from = [&](int from) {
+    std::vector<int> order;
+    std::vector<char> seen(n, 0);
+    auto reach = [&](int start) {
+      if (seen[start]) return;
+      seen[start] = 1;
+      size_t i = order.size();
+      order.push_back(start);
+      for (; i < order.size(); ++i)
+        for (int c : next[order[i]])
+          if (!seen[c]) seen[c] = 1, order.push_back(c);
+    };
+    reach(from);
+    for (int c = 0; c < n; ++c) reach(c);
+    return order;
+  };
+  // The prefix of a breadth-first order nearest to half the faces, over every start (a chart may
+  // hold a sixth of the mesh, so one start can leave the halves far apart); where even the best is
+  // off by more than a tenth, the charts go largest first to the smaller side (a longer seam).
+  std::vector<char> first(n, 0);
+  long best = -1;
+  for (int start = 0; start < n && start < 256; ++start) {
+    const auto order = order_from(start);
+    long taken = 0;
+    for (size_t i = 0; i < order.size(); ++i) {
+      taken += size[order[i]];
+      const long off = std::labs(2 * taken - charted);
+      if (best < 0 || off < best) {
+        best = off;
+        first.assign(n, 0);
+        for (size_t j = 0; j <= i; ++j) first[order[j]] = 1;
+      }
+    }
+  }
+  if (10 * best > charted) {
+    std::vector<int> by_size(n);
+    for (int c = 0; c < n; ++c) by_size[c] = c;
+    std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return size[a] > size[b]; });
+    long side[2] = {0, 0};
+    for (int c : by_size) {
+      const int k = side[0] <= side[1] ? 0 : 1;
+      first[c] = k == 0;
+      side[k] += size[c];
+    }
+  }
+  std::vector<std::vector<int>> regions(2);
+  for (int f = 0; f < static_cast<int>(chart.size()); ++f)
+    regions[chart[f] >= 0 && chart[f] < n && first[chart[f]] ? 0 : 1].push_back(f);
+  if (regions[0].empty() || regions[1].empty()) return {};
+  return regions;
+}
+
 }  // namespace
 
 RemeshResult remesh_meta_mesh(const MetaMesh& exact, const std::vector<char>& null_node, const RemeshOptions& options) {
   if (options.vertices <= 0) throw Error(cat("the remesh's vertex budget must be positive (got ", options.vertices, ")"));
   if (!(options.tolerance > 0)) throw Error(cat("the remesh's tolerance must be positive (got ", options.tolerance, ")"));
   if (exact.n_vertices() == 0) return {exact};
-  return Remesher(exact, null_node, options).run();
+  const Shared shared(exact, null_node, options);
+  const auto regions = static_cast<int>(exact.n_faces()) >= options.parallel_faces ? two_regions(shared)
+                                                                                     : std::vector<std::vector<int>>{};
+  auto in_one_piece = [&] {
+    Remesher whole(shared, whole_overlay(shared), options.vertices, false);
+    whole.run();
+    return whole.finish();
+  };
+  std::optional<Piece> pieces[2];
+  if (regions.size() == 2)
+    on_two_threads([&] { pieces[0] = overlay_region(shared, regions[0]); },
+                   [&] { pieces[1] = overlay_region(shared, regions[1]); });
+  if (!pieces[0] || !pieces[1]) return in_one_piece();
+  // Two regions on two threads (issue 19), each with its share of the budget, both growing their
+  // target lengths together (as run() does for one) so that their densities agree; then the seam
+  // between them, where each kept its overlay vertices, is remeshed on its own.
+  double need[2] = {0, 0};
+  for (int r = 0; r < 2; ++r)
+    for (int f : regions[r]) need[r] += shared.need[f];
+  const double total = std::max(need[0] + need[1], 1e-300);
+  std::unique_ptr<Remesher> part[2];
+  auto both = [&](auto&& work) { on_two_threads([&] { work(0); }, [&] { work(1); }); };
+  // Both regions hold every vertex of the seam until the seam's own pass, which coarsens it: the
+  // budgets and the growth count them once, as if they were gone already.
+  int seam_vertices = 0;
+  for (auto v : pieces[0]->mesh.vertices()) seam_vertices += pieces[0]->mesh.is_boundary(v);
+  both([&](int r) {
+    const int budget = std::max(4, static_cast<int>(std::lround(options.vertices * need[r] / total))) + seam_vertices;
+    part[r] = std::make_unique<Remesher>(shared, std::move(*pieces[r]), budget, true);
+    pieces[r].reset();
+    part[r]->coarsen();
+  });
+  for (int k = 0; k < 4; ++k) {
+    const int alive = part[0]->alive() + part[1]->alive() - 2 * seam_vertices;
+    if (alive <= options.vertices + options.vertices / 10) break;
+    const double factor = std::sqrt(static_cast<double>(alive) / options.vertices);
+    both([&](int r) { part[r]->grow(factor); });
+  }
+  both([&](int r) { part[r]->rounds(4); });
+  auto glued = Remesher::glue(*part[0], *part[1], 3);
+  if (!glued) return in_one_piece();
+  Remesher seam(shared, std::move(*glued), options.vertices, false);
+  seam.set_length(part[0]->length());
+  seam.add_counts(part[0]->counts());
+  seam.add_counts(part[1]->counts());
+  part[0].reset();
+  part[1].reset();
+  seam.rounds(3);
+  auto out = seam.finish();
+  out.regions = 2;
+  return out;
 }
 
 AngleStats angle_stats(const MetaMesh& meta, int end, const std::vector<char>& null_node) {

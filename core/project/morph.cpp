@@ -104,6 +104,23 @@ MorphStage compute_morph(const Document& doc, const std::function<void(const std
   return stage;
 }
 
+std::pair<std::vector<PairJob>, std::vector<NullJob>> meta_mesh_jobs(const Document& doc, const MorphStage& stage) {
+  std::vector<PairJob> pairs;
+  for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
+  std::vector<NullJob> nulls;
+  for (const auto& n : stage.local.nulls) {
+    if (n.merged_into >= 0) continue;  // merged back into a neighbour: part of that pair's region
+    NullJob job{n.node, n.side, {}, stage.node_names[n.node]};
+    const auto& d = doc.model(n.side).decomposition;
+    for (auto c : n.components) {
+      const auto faces = d.faces_of(c);
+      job.faces.insert(job.faces.end(), faces.begin(), faces.end());
+    }
+    nulls.push_back(std::move(job));
+  }
+  return {std::move(pairs), std::move(nulls)};
+}
+
 MorphStage compute_morph(const Document& doc, GlobalStage global,
                          const std::function<void(const std::string&, int, int)>& progress, MetaMeshMode mode) {
   MorphStage stage;
@@ -123,19 +140,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
     }
     stage.timings.local += ms_since(t);
     stage.node_names = names_of(doc, stage.global);
-    std::vector<PairJob> pairs;
-    for (const auto& p : stage.local.pairs) pairs.push_back({p.node, local::to_layout_input(doc, p)});
-    std::vector<NullJob> nulls;
-    for (const auto& n : stage.local.nulls) {
-      if (n.merged_into >= 0) continue;  // merged back into a neighbour: part of that pair's region
-      NullJob job{n.node, n.side, {}, stage.node_names[n.node]};
-      const auto& d = doc.model(n.side).decomposition;
-      for (auto c : n.components) {
-        const auto faces = d.faces_of(c);
-        job.faces.insert(job.faces.end(), faces.begin(), faces.end());
-      }
-      nulls.push_back(std::move(job));
-    }
+    auto [pairs, nulls] = meta_mesh_jobs(doc, stage);
     try {
       stage.result = build_meta_mesh(doc.model(Side::kSource).decomposition.mesh(),
                                      doc.model(Side::kTarget).decomposition.mesh(), pairs, nulls,
@@ -236,6 +241,7 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
     stage.remesh["flips"] = r.flips;
     stage.remesh["splits"] = r.splits;
     stage.remesh["moves"] = r.relaxed;
+    stage.remesh["regions"] = r.regions;
     stage.remesh["remeshed"] = shape(stage.result.meta);
     stage.timings.remesh = ms_since(t0);
   }

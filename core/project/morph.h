@@ -5,6 +5,8 @@
 
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -65,6 +67,11 @@ MorphStage compute_morph(const Document& doc, const std::function<void(const std
 MorphStage compute_morph(const Document& doc, GlobalStage global,
                          const std::function<void(const std::string&, int, int)>& progress = {},
                          MetaMeshMode mode = MetaMeshMode::kOverlay);
+
+// What build_meta_mesh builds from the stage's local stage: every component pair's layout input and
+// every null component not merged into a neighbour's pair (compute_morph's meta-mesh; tests build the
+// overlay with its charts from it).
+std::pair<std::vector<PairJob>, std::vector<NullJob>> meta_mesh_jobs(const Document& doc, const MorphStage& stage);
 
 // report.json of `metamorph-cli morph` (issue 6): meta_mesh, param, fidelity, features, components
 // and timings_ms.

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -142,6 +143,63 @@ TEST(Remesh, CowTriceratopsHasFewerSliversAndFolds) {
   // 2026-12-20: 31795 -> 2673 vertices; folds at t = .25/.5/.75: 278 -> 51.
   const int fr = mid_frame_folds(doc, b.exact, b.remeshed.result.meta), fe = mid_frame_folds(doc, b.exact, b.exact.result.meta);
   EXPECT_LT(fr, fe / 2);
+}
+
+namespace {
+
+// The overlay with its patch domains (what compute_morph remeshes) and its null nodes.
+struct Overlay {
+  Document doc;
+  MorphStage stage;
+  MetaMesh meta;
+};
+Overlay overlay_with_charts(const std::string& asset) {
+  auto project = read_project_file(test::asset(asset));
+  project.meta_mesh.mesh = "exact";
+  Overlay o{Document::from_project(project, test::asset(""), asset), {}, {}};
+  o.stage = compute_morph(o.doc);
+  const auto [pairs, nulls] = meta_mesh_jobs(o.doc, o.stage);
+  o.meta = build_meta_mesh(o.doc.model(Side::kSource).decomposition.mesh(), o.doc.model(Side::kTarget).decomposition.mesh(),
+                           pairs, nulls, {}, MetaMeshMode::kOverlay, false, true)
+               .meta;
+  return o;
+}
+
+// Large overlays are remeshed as two regions on two threads and then the seam between them (issue
+// 19). Forced on the demos, that keeps every invariant of the remesh, and the mesh is about what one
+// thread makes of it: its size within a tenth, its shares of small angles within three points.
+// 2026-12-22, cow-triceratops: one thread 2757 vertices, 32.5 / 32.9 % under 20 degrees; two
+// threads 2846, 31.7 / 32.4 %.
+void check_two_threads(const std::string& asset, int budget) {
+  const auto o = overlay_with_charts(asset);
+  ASSERT_NE(o.meta.charts, nullptr);
+  const auto nulls = null_nodes(o.stage);
+  const RemeshOptions one{budget, 0.002, {}, std::numeric_limits<int>::max()}, two{budget, 0.002, {}, 0};
+  const auto a = remesh_meta_mesh(o.meta, nulls, one), b = remesh_meta_mesh(o.meta, nulls, two);
+  EXPECT_EQ(a.regions, 1);
+  ASSERT_EQ(b.regions, 2);
+  check_remesh(o.doc, o.meta, b.meta, budget);
+  EXPECT_GT(b.splits, 0);
+  EXPECT_NEAR(static_cast<double>(b.meta.n_vertices()), static_cast<double>(a.meta.n_vertices()), 0.1 * a.meta.n_vertices());
+  for (int end = 0; end < 2; ++end) {
+    const double one_thread = angle_stats(a.meta, end, nulls).under_20, two_threads = angle_stats(b.meta, end, nulls).under_20;
+    EXPECT_LT(two_threads, one_thread + 0.03) << end;
+    EXPECT_LT(two_threads, angle_stats(o.meta, end, nulls).under_20 - 0.05) << end;
+  }
+  // The same every time: each region is remeshed the same way whichever thread finishes first.
+  const auto c = remesh_meta_mesh(o.meta, nulls, two);
+  ASSERT_EQ(c.meta.n_vertices(), b.meta.n_vertices());
+  EXPECT_EQ(c.meta.source_position, b.meta.source_position);
+  EXPECT_EQ(c.meta.target_position, b.meta.target_position);
+}
+
+}  // namespace
+
+TEST(Remesh, TUOnTwoThreadsIsTheMeshOfOne) { check_two_threads("T-U.mmproj", 164); }
+
+TEST(Remesh, CowTriceratopsOnTwoThreadsIsTheMeshOfOne) {
+  MM_REQUIRE_DEMO_MESHES();
+  check_two_threads("cow-triceratops.mmproj", 2904);
 }
 
 // A vertex that carries a vertex keyframe stays a vertex of the remesh, where it was, so the keyframe
