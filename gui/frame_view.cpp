@@ -329,8 +329,9 @@ void FrameView::request_meta(FrameContext& ctx, const std::string& key) {
         auto data = std::make_shared<MetaData>();
         data->doc = std::make_unique<Document>(Document::from_project(project, base, name));
         data->stage = compute_morph(*data->doc, [&progress](const std::string&, int done, int total) {
-          // Cancelled (cancel_meta) or superseded by an edit: stop after this component pair. Not an
-          // mm::Error, which the pipeline would take for a failed pair.
+          // Cancelled (cancel_meta) or superseded by an edit: stop after this component pair, or
+          // within a few milliseconds in the remesh (which reports as it goes, on both threads).
+          // Not an mm::Error, which the pipeline would take for a failed pair.
           if (progress.superseded) throw std::runtime_error("the meta-mesh was cancelled");
           progress.fraction = total > 0 ? static_cast<float>(done) / static_cast<float>(total) : -1.0f;
         });
@@ -616,8 +617,8 @@ void FrameView::supersede(FrameContext& ctx, const char* channel, const char* la
 
 void FrameView::cancel_meta(FrameContext& ctx) {
   if (!meta_computing_) return;
-  // The running job stops after its current component pair (or never starts); nothing of it is
-  // kept, and no older morph is shown for the edited document.
+  // The running job stops after its current component pair or in the remesh (or never starts);
+  // nothing of it is kept, and no older morph is shown for the edited document.
   supersede(ctx, "frame-meta", "Cancelling the meta-mesh", [this] {
     meta_computing_ = false;
     meta_cancelled_ = true;

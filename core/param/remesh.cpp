@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -108,7 +110,13 @@ struct Shared {
   std::array<std::vector<Eigen::Vector3d>, 2> normal;  // per overlay face, per end: its unit normal
   std::vector<double> need;  // per overlay face: its share of the larger relative area of its two ends
   std::vector<char> keep;    // per overlay vertex: RemeshOptions::keep
+  // Set when the progress callback threw (a cancel) on one thread: the other stops too.
+  mutable std::atomic<bool> stop{false};
 };
+
+// What the region that did not cancel throws when the other did (remesh_meta_mesh rethrows the
+// callback's own exception, which on_two_threads gives precedence).
+struct Stopped {};
 
 // One piece of the mesh being remeshed (the whole overlay, one of two regions of it, or the two
 // regions' results glued back together), with what the operations track per vertex and per face.
@@ -202,7 +210,7 @@ class Remesher {
   // boundary vertices that did not already (the other region could make the same edge, and the two
   // would not glue).
   Remesher(const Shared& shared, Piece piece, int budget, bool region)
-      : region_(region), exact_(shared.exact), charts_(shared.charts), locator_(shared.locator),
+      : region_(region), shared_(shared), exact_(shared.exact), charts_(shared.charts), locator_(shared.locator),
         m_(std::move(piece.mesh)), pos_(std::move(piece.pos)), original_normal_(std::move(piece.original_normal)),
         on_feature_(std::move(piece.on_feature)), moved_(std::move(piece.moved)), active_(std::move(piece.active)),
         null_face_(std::move(piece.null_face)), overlay_(std::move(piece.overlay)),
@@ -261,6 +269,7 @@ class Remesher {
   // the density both ends need, see Shared); then flips until none is left (three rounds at most).
   void rounds(int n) {
     for (int round = 0; round < n; ++round) {
+      done_ = 0.45 + 0.5 * round / n;
       if (charts_) result_.splits += split_pass();
       collapse_pass(false);
       sliver_pass();
@@ -268,11 +277,22 @@ class Remesher {
       if (charts_)
         for (int k = 0; k < 2; ++k) result_.relaxed += relax_pass();
     }
+    done_ = 0.95;
     for (int round = 0; round < 3; ++round) {
       const int flips = flip_pass();
       result_.flips += flips;
       if (flips == 0) break;
     }
+    done_ = 1;
+    tick(true);
+  }
+
+  // Progress (issue 19): `report` (called on this thread only; it may throw to cancel) gets this
+  // piece's share of the whole remesh, [lo, hi], as the passes go.
+  void report_to(const std::function<void(double)>* report, double lo, double hi) {
+    report_ = report;
+    report_lo_ = lo;
+    report_hi_ = hi;
   }
 
   int alive() const { return alive_; }
@@ -499,6 +519,20 @@ class Remesher {
   // The overlay vertex v as a sample still to cover, if it is one: an overlay vertex that has not
   // moved (a moved one was handed to a face when it moved).
   bool is_sample(int v) const { return overlay_[v] >= 0 && !moved_[v]; }
+  // Every few thousand steps of a pass (or now, `force`): a cancel asked for through the progress
+  // callback stops this piece, and with it the other region's at its next tick.
+  void tick(bool force = false) {
+    if (!force && (++ticks_ & 4095) != 0) return;
+    if (shared_.stop.load(std::memory_order_relaxed)) throw Stopped{};
+    if (!report_ || !*report_) return;
+    try {
+      (*report_)(report_lo_ + (report_hi_ - report_lo_) * std::min(1.0, done_));
+    } catch (...) {
+      shared_.stop = true;
+      throw;
+    }
+  }
+
   // Whether the operations may touch vertex v (everywhere but in the seam's pass).
   bool active(int v) const { return active_.empty() || active_[v]; }
 
@@ -605,7 +639,10 @@ class Remesher {
     };
     for (auto e : m_.edges())
       if (!m_.status(e).deleted()) push(m_.halfedge_handle(e, 0));
+    const int start = alive_;
     while (!to_budget || alive_ > budget_) {
+      if (to_budget && start > budget_) done_ = std::max(done_, 0.4 * (start - alive_) / (start - budget_));
+      tick();
       while (lowest < kBuckets && bucket[lowest].empty()) ++lowest;
       if (lowest == kBuckets) break;
       const auto [hi, s] = bucket[lowest].back();
@@ -630,7 +667,7 @@ class Remesher {
     int removed = 0;
     const double sliver = 10.0 * M_PI / 180.0;
     const size_t n_faces = m_.n_faces();
-    for (size_t fi = 0; fi < n_faces; ++fi) {
+    for (size_t fi = 0; fi < n_faces; ++fi, tick()) {
       const auto f = m_.face_handle(static_cast<int>(fi));
       if (m_.status(f).deleted() || null_face_[fi]) continue;
       const auto t = corners(f);
@@ -659,7 +696,7 @@ class Remesher {
     int splits = 0;
     const int limit = budget_ + budget_ / 4;
     const size_t n_edges = m_.n_edges();
-    for (size_t ei = 0; ei < n_edges && alive_ < limit; ++ei) {
+    for (size_t ei = 0; ei < n_edges && alive_ < limit; ++ei, tick()) {
       const auto e = m_.edge_handle(static_cast<int>(ei));
       if (m_.status(e).deleted() || m_.is_boundary(e)) continue;
       const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
@@ -791,6 +828,7 @@ class Remesher {
     std::vector<int> ring;
     std::vector<std::array<int, 3>> tris;
     for (auto vh : m_.vertices()) {
+      tick();
       const int v = vh.idx();
       if (m_.status(vh).deleted() || locked_[v] || on_feature_[v] || !active(v)) continue;
       int chart = -1;
@@ -866,6 +904,7 @@ class Remesher {
   int flip_pass() {
     int flips = 0;
     for (auto e : m_.edges()) {
+      tick();
       if (m_.status(e).deleted() || m_.is_boundary(e) || !m_.is_flip_ok(e)) continue;
       const auto h = m_.halfedge_handle(e, 0), o = m_.halfedge_handle(e, 1);
       const int a = m_.from_vertex_handle(h).idx(), b = m_.to_vertex_handle(h).idx();
@@ -966,6 +1005,7 @@ class Remesher {
   }
 
   const bool region_;
+  const Shared& shared_;
   const MetaMesh& exact_;
   const MetaCharts* charts_ = nullptr;
   const std::array<std::vector<std::unique_ptr<PointLocator>>, 2>& locator_;  // per end, per chart
@@ -982,6 +1022,11 @@ class Remesher {
   double tolerance_[2] = {0, 0}, length_[2] = {1, 1};
   int budget_ = 0, alive_ = 0;
   RemeshResult result_;
+  // Progress: the callback and this piece's span of the whole, how far it is in that span, and a
+  // step counter (tick).
+  const std::function<void(double)>* report_ = nullptr;
+  double report_lo_ = 0, report_hi_ = 1, done_ = 0;
+  unsigned ticks_ = 0;
   // Buffers of try_collapse, kept between calls.
   struct {
     std::vector<std::array<int, 3>> fan;
@@ -1078,6 +1123,7 @@ RemeshResult remesh_meta_mesh(const MetaMesh& exact, const std::vector<char>& nu
                                                                                      : std::vector<std::vector<int>>{};
   auto in_one_piece = [&] {
     Remesher whole(shared, whole_overlay(shared), options.vertices, false);
+    whole.report_to(&options.progress, 0, 1);
     whole.run();
     return whole.finish();
   };
@@ -1103,6 +1149,8 @@ RemeshResult remesh_meta_mesh(const MetaMesh& exact, const std::vector<char>& nu
     const int budget = std::max(4, static_cast<int>(std::lround(options.vertices * need[r] / total))) + seam_vertices;
     part[r] = std::make_unique<Remesher>(shared, std::move(*pieces[r]), budget, true);
     pieces[r].reset();
+    // The first region runs on this thread: it reports for both.
+    if (r == 0) part[r]->report_to(&options.progress, 0.05, 0.9);
     part[r]->coarsen();
   });
   for (int k = 0; k < 4; ++k) {
@@ -1115,6 +1163,7 @@ RemeshResult remesh_meta_mesh(const MetaMesh& exact, const std::vector<char>& nu
   auto glued = Remesher::glue(*part[0], *part[1], 3);
   if (!glued) return in_one_piece();
   Remesher seam(shared, std::move(*glued), options.vertices, false);
+  seam.report_to(&options.progress, 0.9, 1);
   seam.set_length(part[0]->length());
   seam.add_counts(part[0]->counts());
   seam.add_counts(part[1]->counts());

@@ -35,6 +35,7 @@
 // shaped at both ends: the share of small angles there is the map's (issue 15), not the remesh's.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "core/param/meta_mesh.h"
@@ -49,6 +50,9 @@ struct RemeshOptions {
   // Overlays of at least this many faces (with two charts or more) are remeshed as two regions on
   // two threads, then the seam between them (remesh.cpp, remesh_meta_mesh).
   int parallel_faces = 40000;
+  // Called now and then on the calling thread with the share done, in [0, 1] (may be empty). An
+  // exception it throws stops the remesh (both threads) and leaves remesh_meta_mesh: a cancel.
+  std::function<void(double)> progress;
 };
 
 struct RemeshResult {

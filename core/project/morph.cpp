@@ -231,10 +231,13 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
       for (size_t v = 0; v < ids.size(); ++v)
         if (ids[v] >= 0 && static_cast<size_t>(ids[v]) < inside.size() && inside[ids[v]]) keep.push_back(static_cast<int>(v));
     }
-    if (progress) progress("remesh", 0, 1);
-    auto r = remesh_meta_mesh(stage.result.meta, null_node, {budget, spec.tolerance, keep});
+    // Progress in thousandths; the editor's callback throws to cancel, which stops the remesh too.
+    if (progress) progress("remesh", 0, 1000);
+    RemeshOptions options{budget, spec.tolerance, keep};
+    if (progress) options.progress = [&](double done) { progress("remesh", std::min(999, static_cast<int>(1000 * done)), 1000); };
+    auto r = remesh_meta_mesh(stage.result.meta, null_node, options);
     stage.result.meta = std::move(r.meta);
-    if (progress) progress("remesh", 1, 1);
+    if (progress) progress("remesh", 1000, 1000);
     stage.remesh["budget"] = budget;
     stage.remesh["tolerance"] = spec.tolerance;
     stage.remesh["collapses"] = r.collapses;

@@ -55,7 +55,9 @@ std::vector<RefusedPair> null_refused_pairs(const Document& doc, GlobalStage& gl
 // "central__none"; other characters that are not ASCII letters, digits, '+', '-', '.' or '_' become '_'.
 std::string group_name(const std::string& node_name);
 
-// Runs every stage. `progress(stage, done, total)` reports the meta-mesh stage per component pair.
+// Runs every stage. `progress(stage, done, total)` reports the meta-mesh stage per component pair
+// ("meta-mesh") and the remesh in thousandths ("remesh"); an exception it throws stops the morph
+// there (the editor's cancel).
 // A component pair that the local stage refuses (a boundary without counterpart that blocks its
 // patch layout) or whose compatible layouts cannot be built does not block the morph (ours, issue
 // 21): its components become null components for this morph (global::with_pairs_nulled) and a

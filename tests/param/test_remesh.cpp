@@ -8,6 +8,8 @@
 
 #include <limits>
 #include <map>
+#include <stdexcept>
+#include <thread>
 #include <set>
 #include <tuple>
 
@@ -196,6 +198,44 @@ void check_two_threads(const std::string& asset, int budget) {
 }  // namespace
 
 TEST(Remesh, TUOnTwoThreadsIsTheMeshOfOne) { check_two_threads("T-U.mmproj", 164); }
+
+// The remesh reports its progress on the calling thread, rising to 1, and a callback that throws
+// (the editor's cancel) stops it on both threads and leaves with that exception; nothing of it
+// stays, so the next remesh of the same overlay is the same as one never cancelled.
+TEST(Remesh, ReportsProgressAndStopsOnBothThreadsWhenTheCallbackThrows) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto o = overlay_with_charts("cow-triceratops.mmproj");
+  const auto nulls = null_nodes(o.stage);
+  for (const int parallel_faces : {std::numeric_limits<int>::max(), 0}) {
+    SCOPED_TRACE(parallel_faces);
+    RemeshOptions options{2904, 0.002, {}, parallel_faces};
+    std::vector<double> seen;
+    const auto caller = std::this_thread::get_id();
+    bool other_thread = false;
+    options.progress = [&](double done) {
+      seen.push_back(done);
+      other_thread = other_thread || std::this_thread::get_id() != caller;
+    };
+    const auto plain = remesh_meta_mesh(o.meta, nulls, options);
+    EXPECT_EQ(plain.regions, parallel_faces == 0 ? 2 : 1);
+    EXPECT_FALSE(other_thread);
+    ASSERT_GT(seen.size(), 10u);
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_GE(seen.front(), 0.0);
+    EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+    for (const size_t stop_at : {size_t{1}, seen.size() / 2, seen.size() - 1}) {
+      size_t calls = 0;
+      options.progress = [&](double) {
+        if (++calls == stop_at) throw std::runtime_error("cancelled");
+      };
+      EXPECT_THROW(remesh_meta_mesh(o.meta, nulls, options), std::runtime_error) << stop_at;
+      EXPECT_EQ(calls, stop_at);
+    }
+    options.progress = {};
+    const auto again = remesh_meta_mesh(o.meta, nulls, options);
+    EXPECT_EQ(again.meta.source_position, plain.meta.source_position);
+  }
+}
 
 TEST(Remesh, CowTriceratopsOnTwoThreadsIsTheMeshOfOne) {
   MM_REQUIRE_DEMO_MESHES();
