@@ -762,6 +762,10 @@ void App::draw_status_bar(const Rect& rect) {
   const auto activities = worker_->activities();
   std::string right;
   float fraction = -1;
+  // Opening a project or its meshes, running or queued, can be cancelled here (the views cancel
+  // their own stages in their panels): the document stays as it was.
+  const bool cancellable = std::any_of(activities.begin(), activities.end(),
+                                       [](const Worker::Activity& a) { return a.channel == "document"; });
   if (!activities.empty()) {
     right = activities.front().label;
     fraction = activities.front().fraction;
@@ -769,7 +773,8 @@ void App::draw_status_bar(const Rect& rect) {
   } else if (doc_) {
     right = cat(count(static_cast<long long>(doc_->project().constraints.size()), "constraint"), unsaved() ? "  |  unsaved changes" : "");
   }
-  const float right_width = ImGui::CalcTextSize(right.c_str()).x + (activities.empty() ? 0 : 90 * ui_scale_);
+  const float right_width = ImGui::CalcTextSize(right.c_str()).x + (activities.empty() ? 0 : 90 * ui_scale_) +
+                            (cancellable ? ImGui::CalcTextSize("Cancel").x + 24 * ui_scale_ : 0);
   // Left: the last message on one line, shortened to fit; the whole of it in a tooltip.
   const float room = rect.size().x - right_width - 40 * ui_scale_;
   std::string shown = status_.empty() ? std::string("Ready") : status_;
@@ -800,6 +805,14 @@ void App::draw_status_bar(const Rect& rect) {
     ImGui::SameLine();
   }
   ImGui::TextDisabled("%s", right.c_str());
+  if (cancellable) {
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel"))
+      worker_->cancel("document", "Cancelling",
+                      [this] { message(doc_ ? "Cancelled; the open project is as it was" : "Cancelled"); });
+    probes_["status/cancel"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                    {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  }
   ImGui::End();
 }
 

@@ -282,6 +282,7 @@ void ComponentView::document_replaced(const Document* doc) {
   ++generation_;
   requested_ = ~std::uint64_t{0};
   computing_ = false;
+  cancelled_ = false;
   error_.clear();
   stage_.reset();
   status_.clear();
@@ -362,6 +363,7 @@ void ComponentView::sync(FrameContext& ctx) {
 void ComponentView::request_stage(FrameContext& ctx) {
   requested_ = ctx.doc->revision();
   computing_ = true;
+  cancelled_ = false;
   const Project project = ctx.doc->project();
   const fs::path base = ctx.doc->base_dir();
   const std::string name = ctx.doc->name();
@@ -369,11 +371,15 @@ void ComponentView::request_stage(FrameContext& ctx) {
   ctx.worker->submit(
       "component-stage", "Computing local features and patch layouts",
       [this, project, base, name, revision, generation = generation_](Worker::Progress& progress) -> Worker::Finish {
+        // Superseded (an edit) or cancelled: stop between the steps and between pairs; the result
+        // is dropped either way.
         auto stage = std::make_shared<Stage>();
         stage->revision = revision;
         stage->doc = std::make_unique<Document>(Document::from_project(project, base, name));
+        if (progress.superseded) return {};
         const Document& doc = *stage->doc;
         const GlobalStage global = compute_global(doc);
+        if (progress.superseded) return {};
         stage->local = local::compute_local(doc, global);
         const size_t n = stage->local.pairs.size();
         stage->pairs.resize(n);
@@ -413,6 +419,22 @@ void ComponentView::request_stage(FrameContext& ctx) {
         error_ = message;
         error(cat("Component view: the local stage failed: ", message));
       });
+}
+
+void ComponentView::cancel_stage(FrameContext& ctx) {
+  if (!computing_) return;
+  ctx.worker->cancel("component-stage", "Cancelling the local stage", [this, generation = generation_] {
+    if (generation != generation_) return;
+    computing_ = false;
+    cancelled_ = true;
+    stage_.reset();
+    status_.clear();
+    selected_ = -1;
+    uploaded_ = false;
+    patch_map_.reset();
+    patch_map_key_.clear();
+    map_requested_.clear();
+  });
 }
 
 void ComponentView::stage_arrived() {
@@ -1171,7 +1193,7 @@ void ComponentView::draw_viewport(FrameContext& ctx, int s) {
   draw->AddText(ImVec2(st.rect.min.x + 8 * sc, st.rect.min.y + 5 * sc), IM_COL32(230, 232, 236, 255), header.c_str());
   if (!stage_ && ctx.doc)
     draw->AddText(ImVec2(st.rect.min.x + 8 * sc, st.rect.min.y + 30 * sc), IM_COL32(200, 200, 200, 255),
-                  "Computing local features...");
+                  cancelled_ ? "Cancelled" : "Computing local features...");
   // The link vertex under the mouse (a ring: it can be dragged), and the one being dragged with the
   // vertex it would be dropped on.
   if (stage_ && selected_ >= 0) {
@@ -1226,7 +1248,18 @@ void ComponentView::draw_pair_list(FrameContext& ctx, const Rect& rect) {
     ImGui::End();
     return;
   }
-  if (computing_ || !stage_) ImGui::TextDisabled("%s", stage_ ? "Updating..." : "Computing the local stage...");
+  if (cancelled_) {
+    help("The local stage was cancelled: nothing is shown.");
+    if (ImGui::SmallButton("Compute")) request_stage(ctx);
+    probe(ctx, "component/stage/compute");
+  } else if (computing_ || !stage_) {
+    ImGui::TextDisabled("%s", stage_ ? "Updating..." : "Computing the local stage...");
+    if (computing_) {
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Cancel")) cancel_stage(ctx);
+      probe(ctx, "component/stage/cancel");
+    }
+  }
   error_text(error_);
   help(
       "Every component pair of the complete correspondence G_st: feature pairs (user / implied / assumed) and "
@@ -1295,7 +1328,9 @@ void ComponentView::draw_panel(FrameContext& ctx, const Rect& rect) {
   ImGui::SetNextWindowSize(ImVec2(rect.size().x, rect.size().y));
   ImGui::Begin("Component pair##component-panel", nullptr, kPanelFlags);
   if (!stage_ || selected_ < 0) {
-    help(stage_ ? "No component pair: pair components in the object view first." : "Computing...");
+    help(stage_      ? "No component pair: pair components in the object view first."
+         : cancelled_ ? "Cancelled: Compute in the pair list starts the local stage again."
+                      : "Computing...");
     ImGui::End();
     return;
   }

@@ -85,6 +85,9 @@ class ComponentView {
   // ---- State, for the App, tests and documentation ----
   // The stage of the current document revision is known (not being computed, no error).
   bool ready() const;
+  // The user cancelled the stage of the current revision (Cancel in the pair list): nothing of it,
+  // nor an older stage, is shown until "Compute" or the next edit.
+  bool cancelled() const { return cancelled_; }
   const std::string& error() const { return error_; }
   const std::vector<ComponentPairStatus>& pairs() const { return status_; }
   // Selects a pair (index into pairs()); frames the cameras on it.
@@ -162,6 +165,7 @@ class ComponentView {
   bool link_names(LayoutLinkSpec& link) const;
   void resolve_enter(FrameContext& ctx);
   void request_patch_map(FrameContext& ctx);
+  void cancel_stage(FrameContext& ctx);
   void draw_patch_maps(FrameContext& ctx);
   // The layout side and the position in its path of the inter-link vertex nearest to a window
   // position within `radius` logical pixels and visible; {-1, -1} if none.
@@ -175,6 +179,7 @@ class ComponentView {
   std::uint64_t generation_ = 0;                 // bumped by document_replaced: results for older documents are dropped
   std::uint64_t requested_ = ~std::uint64_t{0};  // revision the stage was requested for
   bool computing_ = false;
+  bool cancelled_ = false;
   std::string error_;
   std::shared_ptr<const Stage> stage_;
   std::vector<ComponentPairStatus> status_;

@@ -605,14 +605,9 @@ void FrameView::start_export(FrameContext& ctx, ExportFormat format, const fs::p
 }
 
 void FrameView::supersede(FrameContext& ctx, const char* channel, const char* label, std::function<void()> then) {
-  ctx.worker->submit(
-      channel, label,
-      [this, then = std::move(then), generation = generation_](Worker::Progress&) -> Worker::Finish {
-        return [this, then, generation] {
-          if (generation == generation_) then();
-        };
-      },
-      [](const std::string&) {});
+  ctx.worker->cancel(channel, label, [this, then = std::move(then), generation = generation_] {
+    if (generation == generation_) then();
+  });
 }
 
 void FrameView::cancel_meta(FrameContext& ctx) {

@@ -31,6 +31,12 @@ void Worker::submit(const std::string& channel, std::string label, Job job, OnEr
   wakeup_.notify_all();
 }
 
+void Worker::cancel(const std::string& channel, std::string label, Finish then) {
+  // A job of the channel that does nothing: it supersedes the others, and runs after the one that
+  // is running has stopped (jobs run one at a time).
+  submit(channel, std::move(label), [then = std::move(then)](Progress&) -> Finish { return then; }, {});
+}
+
 void Worker::run() {
   for (;;) {
     Task task;
@@ -96,8 +102,8 @@ bool Worker::busy(const std::string& channel) const {
 std::vector<Worker::Activity> Worker::activities() const {
   std::lock_guard lock(mutex_);
   std::vector<Activity> out;
-  if (running_) out.push_back({running_->label, running_->progress->fraction.load()});
-  for (const auto& t : queue_) out.push_back({t.label, -1});
+  if (running_) out.push_back({running_->channel, running_->label, running_->progress->fraction.load()});
+  for (const auto& t : queue_) out.push_back({t.channel, t.label, -1});
   return out;
 }
 

@@ -39,6 +39,10 @@ class Worker {
 
   // Queues a job. `on_error` runs on the UI thread with the message of an exception the job threw.
   void submit(const std::string& channel, std::string label, Job job, OnError on_error);
+  // Cancels the channel's jobs: the queued ones are dropped, a running one is told it is superseded
+  // (and its result discarded), and `then` runs on the UI thread once that job has ended, at the
+  // apply point (the view drops its pending state there).
+  void cancel(const std::string& channel, std::string label, Finish then);
   // UI thread: runs the finish (or error) functions of the jobs that completed and were not
   // superseded. Returns how many ran.
   int deliver();
@@ -47,7 +51,7 @@ class Worker {
   bool busy(const std::string& channel) const;
 
   struct Activity {
-    std::string label;
+    std::string channel, label;
     float fraction = -1;
   };
   // What is queued or running, for the progress indicator.

@@ -85,6 +85,16 @@ void Driver::move(const glm::dvec2& p) {
   frames(1);
 }
 
+void Driver::press_widget(const std::string& name) {
+  auto rect = app_->widget_rect(name);
+  ASSERT_TRUE(rect) << "no widget called " << name << " in the last frame";
+  const glm::vec2 c = rect->centre();
+  app_->inject(InputEvent::mouse_move(c.x, c.y));
+  app_->inject(InputEvent::mouse_button(MouseButton::kLeft, true, {}));
+  app_->inject(InputEvent::mouse_button(MouseButton::kLeft, false, {}));
+  frames(4);
+}
+
 void Driver::click(const glm::dvec2& p, Modifiers mods, MouseButton button) {
   move(p);
   app_->inject(InputEvent::mouse_button(button, true, mods));

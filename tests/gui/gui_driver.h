@@ -51,6 +51,9 @@ class Driver {
   void type(const std::string& text);
   // Clicks the centre of a widget the UI named (App::widget_rect); fails the test if it is absent.
   void click_widget(const std::string& name, Modifiers mods = {});
+  // The same without waiting for the editor to be idle afterwards (a few frames only), for a widget
+  // anywhere, the status bar's included: to click while a job of the test holds the worker.
+  void press_widget(const std::string& name);
   bool has_widget(const std::string& name) const;
 
   // Component id by name, and a window position where it is visible.

@@ -8,12 +8,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "core/base/error.h"
 #include "gui/input.h"
 #include "gui/component_view.h"
+#include "gui/worker.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -126,6 +129,47 @@ TEST(ComponentView, TUPairsAreCompatibleAndAVertexPairIsAddedAndUndone) {
 std::string first_source_name(const std::string& pair) {
   std::string left = pair.substr(0, pair.find(" \u2194 "));
   return left.substr(0, left.find(", "));
+}
+
+// Issue 19: the local stage can be cancelled from the pair list without leaving anything of it (or
+// the stage of an older revision) on screen, and computed again. The worker is held busy by a job of
+// the test so that the cancel comes while the stage's job waits (deterministic; a running job stops
+// between its steps and pairs the same way).
+TEST(ComponentView, TheLocalStageCanBeCancelledAndComputedAgain) {
+  Driver d("component-view-cancel");
+  d.open(asset("T-U.mmproj"));
+  std::atomic<bool> release{false};
+  d.app().worker().submit(
+      "test-hold", "Holding the worker",
+      [&release](Worker::Progress&) -> Worker::Finish {
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return [] {};
+      },
+      [](const std::string&) {});
+  d.app().set_view(ViewKind::kComponent);
+  ComponentView& v = d.app().component_view();
+  d.frames(3);
+  ASSERT_TRUE(d.has_widget("component/stage/cancel")) << "no Cancel while the local stage is computed";
+  d.screenshot("computing.png");
+  d.press_widget("component/stage/cancel");  // a click that does not wait for the held worker
+  release = true;
+  d.idle();
+  EXPECT_TRUE(v.cancelled());
+  EXPECT_FALSE(v.ready());
+  EXPECT_TRUE(v.pairs().empty());
+  EXPECT_TRUE(v.error().empty()) << v.error();
+  EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
+  d.screenshot("cancelled.png");
+  // Not computed again by itself.
+  d.frames(5);
+  d.idle();
+  EXPECT_TRUE(v.cancelled());
+  // Computed again on request.
+  ASSERT_TRUE(d.has_widget("component/stage/compute"));
+  d.click_widget("component/stage/compute");
+  wait_ready(d);
+  EXPECT_FALSE(v.cancelled());
+  EXPECT_FALSE(v.pairs().empty());
 }
 
 TEST(ComponentView, DoubleClickInTheObjectViewEntersWithThePair) {

@@ -2,11 +2,14 @@
 // recent projects, switching views, HiDPI scaling.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <thread>
 
 #include "core/project/project.h"
 #include "gui/file_dialog.h"
+#include "gui/worker.h"
 #include "tests/gui/gui_driver.h"
 
 namespace mm::gui::test {
@@ -245,6 +248,38 @@ TEST(Shell, ErrorsOpeningLeaveTheCurrentProject) {
   EXPECT_NE(d.app().status().find("broken.mmproj"), std::string::npos) << d.app().status();
   EXPECT_EQ(d.doc().text(), before);
   EXPECT_EQ(d.doc().file().filename(), "T-U.mmproj");
+}
+
+// Issue 19: opening a project can be cancelled from the status bar; the project that was open stays,
+// unchanged, and nothing of the other is installed. The worker is held busy by a job of the test so
+// that the cancel comes while the open waits (deterministic; a running open is dropped the same way
+// when it ends).
+TEST(Shell, OpeningCanBeCancelledFromTheStatusBar) {
+  Driver d("shell-open-cancel");
+  d.open(asset("T-U.mmproj"));
+  const std::string before = d.doc().text();
+  std::ofstream(d.dir() / "other.mmproj") << read_text(asset("T-U.mmproj"));
+  for (const char* f : {"T.obj", "U.obj"}) fs::copy_file(asset(f), d.dir() / f);
+  std::atomic<bool> release{false};
+  d.app().worker().submit(
+      "test-hold", "Holding the worker",
+      [&release](Worker::Progress&) -> Worker::Finish {
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return [] {};
+      },
+      [](const std::string&) {});
+  d.app().open(d.dir() / "other.mmproj");
+  d.frames(3);
+  ASSERT_TRUE(d.has_widget("status/cancel")) << "no Cancel in the status bar while a project opens";
+  d.screenshot("opening.png");
+  d.press_widget("status/cancel");  // a click that does not wait for the held worker
+  release = true;
+  d.idle();
+  EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
+  EXPECT_NE(d.app().status().find("Cancelled"), std::string::npos) << d.app().status();
+  EXPECT_EQ(d.doc().file().filename(), "T-U.mmproj");
+  EXPECT_EQ(d.doc().text(), before);
+  EXPECT_FALSE(d.has_widget("status/cancel"));
 }
 
 TEST(Shell, TheComponentViewReplacesTheObjectViewAndComesBack) {
