@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
+#include <chrono>
 
 namespace mm::gui::test {
 
@@ -83,6 +85,16 @@ void Driver::open(const std::filesystem::path& project) {
 void Driver::move(const glm::dvec2& p) {
   app_->inject(InputEvent::mouse_move(p.x, p.y));
   frames(1);
+}
+
+WorkerHold::WorkerHold(Worker& worker) {
+  worker.submit(
+      "test-hold", "Holding the worker",
+      [released = released_](Worker::Progress&) -> Worker::Finish {
+        while (!*released) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return [] {};
+      },
+      [](const std::string&) {});
 }
 
 void Driver::press_widget(const std::string& name) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "gui/app.h"
 #include "tests/demo_meshes.h"
 #include "gui/object_view.h"
+#include "gui/worker.h"
 
 namespace mm::gui::test {
 
@@ -26,6 +28,20 @@ using Rgb = std::array<int, 3>;
 // so two components of one colour differ in brightness but not in chromaticity.
 double distance(const Rgb& a, const Rgb& b);
 double chroma_distance(const Rgb& a, const Rgb& b);
+
+// A job of the test that keeps the editor's single worker busy until released (or destroyed), so
+// that what the test does meanwhile finds the editor's own jobs queued: deterministic cancels.
+class WorkerHold {
+ public:
+  explicit WorkerHold(Worker& worker);
+  ~WorkerHold() { release(); }
+  WorkerHold(const WorkerHold&) = delete;
+  WorkerHold& operator=(const WorkerHold&) = delete;
+  void release() { *released_ = true; }
+
+ private:
+  std::shared_ptr<std::atomic<bool>> released_ = std::make_shared<std::atomic<bool>>(false);
+};
 
 class Driver {
  public:

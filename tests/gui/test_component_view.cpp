@@ -138,21 +138,14 @@ std::string first_source_name(const std::string& pair) {
 TEST(ComponentView, TheLocalStageCanBeCancelledAndComputedAgain) {
   Driver d("component-view-cancel");
   d.open(asset("T-U.mmproj"));
-  std::atomic<bool> release{false};
-  d.app().worker().submit(
-      "test-hold", "Holding the worker",
-      [&release](Worker::Progress&) -> Worker::Finish {
-        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        return [] {};
-      },
-      [](const std::string&) {});
+  WorkerHold hold(d.app().worker());
   d.app().set_view(ViewKind::kComponent);
   ComponentView& v = d.app().component_view();
   d.frames(3);
   ASSERT_TRUE(d.has_widget("component/stage/cancel")) << "no Cancel while the local stage is computed";
   d.screenshot("computing.png");
   d.press_widget("component/stage/cancel");  // a click that does not wait for the held worker
-  release = true;
+  hold.release();
   d.idle();
   EXPECT_TRUE(v.cancelled());
   EXPECT_FALSE(v.ready());

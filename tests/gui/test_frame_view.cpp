@@ -471,20 +471,13 @@ TEST(FrameView, AGuessedCorrespondenceIsSaid) {
 TEST(FrameView, TheMetaMeshCanBeCancelledAndComputedAgain) {
   Driver d("frame-view-cancel");
   d.open(asset("T-U.mmproj"));
-  std::atomic<bool> release{false};
-  d.app().worker().submit(
-      "test-hold", "Holding the worker",
-      [&release](Worker::Progress&) -> Worker::Finish {
-        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        return [] {};
-      },
-      [](const std::string&) {});
+  WorkerHold hold(d.app().worker());
   d.app().set_view(ViewKind::kFrame);
   FrameView& v = d.app().frame_view();
   d.frames(3);
   ASSERT_TRUE(d.has_widget("frame/meta/cancel")) << "no Cancel while the meta-mesh is computed";
   click_now(d, "frame/meta/cancel");
-  release = true;
+  hold.release();
   d.idle();
   EXPECT_TRUE(v.meta_cancelled());
   EXPECT_FALSE(v.meta_ready());

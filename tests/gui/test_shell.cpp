@@ -260,20 +260,13 @@ TEST(Shell, OpeningCanBeCancelledFromTheStatusBar) {
   const std::string before = d.doc().text();
   std::ofstream(d.dir() / "other.mmproj") << read_text(asset("T-U.mmproj"));
   for (const char* f : {"T.obj", "U.obj"}) fs::copy_file(asset(f), d.dir() / f);
-  std::atomic<bool> release{false};
-  d.app().worker().submit(
-      "test-hold", "Holding the worker",
-      [&release](Worker::Progress&) -> Worker::Finish {
-        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        return [] {};
-      },
-      [](const std::string&) {});
+  WorkerHold hold(d.app().worker());
   d.app().open(d.dir() / "other.mmproj");
   d.frames(3);
   ASSERT_TRUE(d.has_widget("status/cancel")) << "no Cancel in the status bar while a project opens";
   d.screenshot("opening.png");
   d.press_widget("status/cancel");  // a click that does not wait for the held worker
-  release = true;
+  hold.release();
   d.idle();
   EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
   EXPECT_NE(d.app().status().find("Cancelled"), std::string::npos) << d.app().status();
