@@ -326,11 +326,12 @@ DistortionResult minimise_distortion(const std::vector<std::array<int, 3>>& tria
   return result;
 }
 
-MapDistortion map_distortion(const MetaMesh& meta, const std::vector<char>& judged) {
+MapDistortion map_distortion(const MetaMesh& meta, const std::vector<char>& judged, const std::vector<char>& left_out) {
   MapDistortion out;
   std::vector<int> faces;
   for (size_t f = 0; f < meta.face_component.size(); ++f) {
     const int c = meta.face_component[f];
+    if (f < left_out.size() && left_out[f]) continue;
     if (c >= 0 && c < static_cast<int>(judged.size()) && judged[c]) faces.push_back(static_cast<int>(f));
   }
   if (faces.empty()) return out;

@@ -86,13 +86,15 @@ DistortionResult minimise_distortion(const std::vector<std::array<int, 3>>& tria
 // own frames, J from source to target and d = max(sigma_max, 1 / sigma_min) (1 for an isometry up
 // to scale). Faces of normalised area under kNearDegenerateShare on either side are counted and left
 // out, as the peer's script does. `judged` per G_st node (MetaMesh::face_component): false for null
-// components, whose faces have no map.
+// components, whose faces have no map. `left_out` (empty, or per meta-mesh face): faces of judged
+// nodes not judged either (the small null components merged into a neighbour's pair).
 inline constexpr double kNearDegenerateShare = 1e-12;
 struct MapDistortion {
   double mean = 0, p95 = 0, max = 0;
   int faces = 0;           // judged and not near-degenerate
   int near_degenerate = 0;  // judged faces left out
 };
-MapDistortion map_distortion(const MetaMesh& meta, const std::vector<char>& judged);
+MapDistortion map_distortion(const MetaMesh& meta, const std::vector<char>& judged,
+                             const std::vector<char>& left_out = {});
 
 }  // namespace mm

@@ -1,7 +1,10 @@
 #include "core/project/morph.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <chrono>
 #include <optional>
 #include <set>
@@ -233,7 +236,10 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
     }
     // Progress in thousandths; the editor's callback throws to cancel, which stops the remesh too.
     if (progress) progress("remesh", 0, 1000);
-    RemeshOptions options{budget, spec.tolerance, keep};
+    RemeshOptions options;
+    options.vertices = budget;
+    options.tolerance = spec.tolerance;
+    options.keep = keep;
     if (progress) options.progress = [&](double done) { progress("remesh", std::min(999, static_cast<int>(1000 * done)), 1000); };
     auto r = remesh_meta_mesh(stage.result.meta, null_node, options);
     stage.result.meta = std::move(r.meta);
@@ -254,13 +260,70 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
   return stage;
 }
 
+std::vector<char> merged_null_faces(const Document& doc, const MorphStage& stage) {
+  const MetaMesh& meta = stage.result.meta;
+  std::vector<char> out;
+  for (const auto& n : stage.local.nulls) {
+    if (n.merged_into < 0) continue;
+    const auto& d = doc.model(n.side).decomposition;
+    const TriMesh& mesh = d.mesh();
+    auto point = [&](VertexHandle v) {
+      const auto p = mesh.point(v);
+      return Eigen::Vector3d(p[0], p[1], p[2]);
+    };
+    std::vector<char> in_null(mesh.n_faces(), 0);
+    Eigen::AlignedBox3d box, whole;
+    for (auto c : n.components)
+      for (auto f : d.faces_of(c)) {
+        in_null[f.idx()] = 1;
+        for (auto v : mesh.fv_range(f)) box.extend(point(v));
+      }
+    if (box.isEmpty()) continue;
+    for (auto v : mesh.vertices()) whole.extend(point(v));
+    // Room for the remesh's chords (within its tolerance of the surface) around the component.
+    const double pad = std::max(0.25 * box.diagonal().norm(), 0.01 * whole.diagonal().norm());
+    const Eigen::AlignedBox3d near(box.min() - Eigen::Vector3d::Constant(pad), box.max() + Eigen::Vector3d::Constant(pad));
+    struct Candidate {
+      std::array<Eigen::Vector3d, 3> p;
+      Eigen::AlignedBox3d box;
+      bool null = false;
+    };
+    std::vector<Candidate> candidates;
+    for (auto f : mesh.faces()) {
+      Candidate c;
+      int k = 0;
+      for (auto v : mesh.fv_range(f)) c.box.extend(c.p[k++] = point(v));
+      if (!c.box.intersects(near)) continue;
+      c.null = in_null[f.idx()];
+      candidates.push_back(c);
+    }
+    const auto& at = n.side == Side::kSource ? meta.source_position : meta.target_position;
+    if (out.empty()) out.assign(meta.n_faces(), 0);
+    for (auto f : meta.mesh.faces()) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (auto v : meta.mesh.fv_range(f)) centre += at[v.idx()] / 3.0;
+      if (!near.contains(centre)) continue;
+      double best = INFINITY;
+      bool null = false;
+      for (const auto& c : candidates) {
+        if (c.box.exteriorDistance(centre) >= best) continue;
+        const double dist = point_triangle_distance(centre, c.p[0], c.p[1], c.p[2]);
+        if (dist < best) best = dist, null = c.null;
+      }
+      if (null) out[f.idx()] = 1;
+    }
+  }
+  return out;
+}
+
 nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage, const MetaMeshCheck& check) {
   nlohmann::ordered_json j;
   j["meta_mesh"] = {{"vertices", check.vertices}, {"triangles", check.triangles}, {"closed", check.closed},
                     {"manifold", check.manifold}, {"genus", check.genus}};
   std::vector<char> judged;
   for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
-  const auto distortion = map_distortion(stage.result.meta, judged);
+  const auto merged_nulls = merged_null_faces(doc, stage);
+  const auto distortion = map_distortion(stage.result.meta, judged, merged_nulls);
   j["param"] = {{"maps", doc.project().maps},
                 {"distortion", distortion.mean},
                 {"distortion_p95", distortion.p95},
@@ -268,6 +331,7 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
                 {"distortion_faces", distortion.faces},
                 {"near_degenerate_faces", distortion.near_degenerate},
                 {"near_degenerate_share", kNearDegenerateShare},
+                {"merged_null_faces", std::count(merged_nulls.begin(), merged_nulls.end(), 1)},
                 {"flipped_triangles", stage.result.stats.flipped_triangles},
                 {"degenerate_triangles", check.degenerate_source},
                 {"degenerate_at_target", check.degenerate_target},

@@ -75,6 +75,13 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
 // overlay with its charts from it).
 std::pair<std::vector<PairJob>, std::vector<NullJob>> meta_mesh_jobs(const Document& doc, const MorphStage& stage);
 
+// Per meta-mesh face (empty when there are none): whether it lies on a small null component that
+// the local stage merged into its neighbour's pair. Its faces belong to that pair, but it has no
+// counterpart and shrinks to its attachment at the other end, so the map's distortion figure leaves
+// it out as it leaves out the other null components (issue 15). A face lies on it where its centre,
+// at the null component's end, is nearer to one of the component's triangles than to any other.
+std::vector<char> merged_null_faces(const Document& doc, const MorphStage& stage);
+
 // report.json of `metamorph-cli morph` (issue 6): meta_mesh, param, fidelity, features, components
 // and timings_ms.
 nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage, const MetaMeshCheck& check);

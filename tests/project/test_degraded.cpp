@@ -7,11 +7,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
 #include "core/mesh/shapes.h"
+#include "core/param/distortion.h"
+#include "core/param/fidelity.h"
 #include "core/project/morph.h"
 #include "tests/demo_projects.h"
 #include "tests/support.h"
@@ -155,6 +159,64 @@ TEST(DegradedMorph, OneComponentMeshesWithThreeLandmarksAreNotAGuess) {
 TEST(DegradedMorph, TheDemosMorphWithoutWarningsOfTheCorrespondence) {
   const auto stage = compute_morph(Document::open(test::asset("T-U.mmproj")));
   EXPECT_TRUE(stage.warnings.empty()) << stage.warnings.front();
+}
+
+// Issue 15, report.json `param`: the map's distortion figure leaves out null components, and also
+// the small ones the local stage merged into a neighbour's pair (the cow's teats and horns, which
+// have no counterpart and shrink to where they are attached at the triceratops: they alone gave
+// faces of distortion 3000 and a figure of 26.8 on the demo). Each of the six has faces left out,
+// every face left out lies on one of them at the source, and T-U, whose null component is a node of
+// its own, leaves out nothing more.
+// 2026-12-22, remeshed: 26.8 -> 11.8, 384 faces left out; exact overlay: 7.2, 1218 faces.
+TEST(DegradedMorph, TheDistortionFigureLeavesOutMergedNullComponents) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const MorphStage stage = compute_morph(doc);
+  const auto& meta = stage.result.meta;
+  const auto left_out = merged_null_faces(doc, stage);
+  ASSERT_EQ(left_out.size(), meta.n_faces());
+  const auto& d = doc.model(Side::kSource).decomposition;
+  const TriMesh& mesh = d.mesh();
+  int merged = 0;
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const auto& n : stage.local.nulls) {
+    if (n.merged_into < 0) continue;
+    ASSERT_EQ(n.side, Side::kSource);
+    ++merged;
+    Eigen::AlignedBox3d box;
+    for (auto c : n.components)
+      for (auto f : d.faces_of(c))
+        for (auto v : mesh.fv_range(f)) box.extend(Eigen::Vector3d(mesh.point(v)[0], mesh.point(v)[1], mesh.point(v)[2]));
+    boxes.push_back(box);
+  }
+  EXPECT_EQ(merged, 6);  // four teats, two horns
+  std::vector<int> per_null(boxes.size(), 0);
+  int total = 0;
+  for (auto f : meta.mesh.faces()) {
+    if (!left_out[f.idx()]) continue;
+    ++total;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (auto v : meta.mesh.fv_range(f)) centre += meta.source_position[v.idx()] / 3.0;
+    bool inside = false;
+    for (size_t k = 0; k < boxes.size(); ++k)
+      if (boxes[k].exteriorDistance(centre) < 1e-3 * boxes[k].diagonal().norm()) inside = true, ++per_null[k];
+    EXPECT_TRUE(inside) << "face " << f.idx() << " at " << centre.transpose() << " is on no merged null component";
+  }
+  for (size_t k = 0; k < per_null.size(); ++k) EXPECT_GT(per_null[k], 0) << "merged null " << k;
+  std::vector<char> judged;
+  for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
+  const auto with = map_distortion(meta, judged), without = map_distortion(meta, judged, left_out);
+  EXPECT_EQ(without.faces + without.near_degenerate, with.faces + with.near_degenerate - total);
+  EXPECT_LT(without.mean, 0.6 * with.mean);
+  const auto check = check_meta_mesh(meta, mesh, doc.model(Side::kTarget).decomposition.mesh());
+  const auto report = morph_report(doc, stage, check);
+  EXPECT_EQ(report["param"]["merged_null_faces"].get<int>(), total);
+  EXPECT_DOUBLE_EQ(report["param"]["distortion"].get<double>(), without.mean);
+
+  const auto tu = Document::open(test::asset("T-U.mmproj"));
+  const MorphStage tu_stage = compute_morph(tu);
+  const auto tu_left_out = merged_null_faces(tu, tu_stage);
+  EXPECT_EQ(std::count(tu_left_out.begin(), tu_left_out.end(), 1), 0);
 }
 
 TEST(GroupNames, PlainAsciiWithoutSpaces) {
