@@ -30,6 +30,14 @@ using ::testing::Not;
 
 namespace {
 
+RemeshOptions options(int vertices, double tolerance, int parallel_faces = RemeshOptions{}.parallel_faces) {
+  RemeshOptions o;
+  o.vertices = vertices;
+  o.tolerance = tolerance;
+  o.parallel_faces = parallel_faces;
+  return o;
+}
+
 std::vector<char> null_nodes(const MorphStage& stage) {
   std::vector<char> out;
   for (const auto& n : stage.global.common.nodes) out.push_back(n.null());
@@ -83,7 +91,9 @@ void check_remesh(const Document& doc, const MetaMesh& exact, const MetaMesh& me
   }
   EXPECT_GT(moved, 0) << "the relaxation moved no vertex";
   for (size_t v = 0; v < exact.n_vertices(); ++v)
-    if (exact.on_feature[v] && exact.origin[v] == MetaVertexOrigin::kBothVertices) EXPECT_TRUE(kept.count(v)) << v;
+    if (exact.on_feature[v] && exact.origin[v] == MetaVertexOrigin::kBothVertices) {
+      EXPECT_TRUE(kept.count(v)) << v;
+    }
   // Every component keeps faces.
   EXPECT_EQ(std::set<int>(meta.face_component.begin(), meta.face_component.end()),
             std::set<int>(exact.face_component.begin(), exact.face_component.end()));
@@ -176,7 +186,7 @@ void check_two_threads(const std::string& asset, int budget) {
   const auto o = overlay_with_charts(asset);
   ASSERT_NE(o.meta.charts, nullptr);
   const auto nulls = null_nodes(o.stage);
-  const RemeshOptions one{budget, 0.002, {}, std::numeric_limits<int>::max()}, two{budget, 0.002, {}, 0};
+  const RemeshOptions one = options(budget, 0.002, std::numeric_limits<int>::max()), two = options(budget, 0.002, 0);
   const auto a = remesh_meta_mesh(o.meta, nulls, one), b = remesh_meta_mesh(o.meta, nulls, two);
   EXPECT_EQ(a.regions, 1);
   ASSERT_EQ(b.regions, 2);
@@ -208,7 +218,7 @@ TEST(Remesh, ReportsProgressAndStopsOnBothThreadsWhenTheCallbackThrows) {
   const auto nulls = null_nodes(o.stage);
   for (const int parallel_faces : {std::numeric_limits<int>::max(), 0}) {
     SCOPED_TRACE(parallel_faces);
-    RemeshOptions options{2904, 0.002, {}, parallel_faces};
+    RemeshOptions options = ::options(2904, 0.002, parallel_faces);
     std::vector<double> seen;
     const auto caller = std::this_thread::get_id();
     bool other_thread = false;
@@ -276,7 +286,7 @@ TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
   const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
   ASSERT_EQ(stage.result.meta.charts, nullptr);
-  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), {164, 0.002, {}});
+  const auto r = remesh_meta_mesh(stage.result.meta, null_nodes(stage), options(164, 0.002));
   EXPECT_EQ(r.relaxed, 0);
   EXPECT_EQ(r.splits, 0);
   std::set<Key> exact;
@@ -288,8 +298,8 @@ TEST(Remesh, WithoutChartsEveryVertexStaysAnOverlayVertex) {
 TEST(Remesh, RefusesABudgetOrToleranceThatIsNotPositive) {
   const auto doc = test::open_exact(test::asset("T-U.mmproj"));
   const auto stage = compute_morph(doc);
-  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {0, 0.002, {}}), Error);
-  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), {100, 0.0, {}}), Error);
+  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), options(0, 0.002)), Error);
+  EXPECT_THROW(remesh_meta_mesh(stage.result.meta, null_nodes(stage), options(100, 0.0)), Error);
 }
 
 TEST(Remesh, TheProjectSettingRoundTripsAndBadValuesAreRefused) {
