@@ -197,7 +197,8 @@ std::optional<Piece> overlay_region(const Shared& s, const std::vector<int>& fac
     p.chart.push_back(s.charts ? s.charts->face_chart[f] : -1);
     if (s.charts) {
       p.corner[i] = s.charts->face_corners[f];
-      for (auto& c : p.corner[i]) c.vertex = local[c.vertex];
+      for (auto& c : p.corner[i])
+        if (c.vertex >= 0) c.vertex = local[c.vertex];  // a face without a chart has no corners there
     }
   }
   return p;
