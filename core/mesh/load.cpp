@@ -46,8 +46,9 @@ std::string counted(std::optional<std::int64_t> count, std::int64_t limit, const
   throw Error(cat(where, "the mesh has ", counted(count, limits::kMaxTriangles, "faces"), "; Metamorph reads meshes of up to ",
                   limits::kMaxTriangles, " triangles (see docs/limits.md). Decimate the mesh first"));
 }
-[[noreturn]] void refuse_polygon(const std::string& where, std::int64_t corners) {
-  throw Error(cat(where, "a face has ", corners, " corners; Metamorph triangulates polygons of up to ",
+[[noreturn]] void refuse_polygon(const std::string& where, std::optional<std::int64_t> corners) {
+  throw Error(cat(where, "a face has ", counted(corners, limits::kMaxPolygonCorners, "corners"),
+                  "; Metamorph triangulates polygons of up to ",
                   limits::kMaxPolygonCorners, " corners (see docs/limits.md). Split the polygon in your modelling tool"));
 }
 
@@ -697,8 +698,14 @@ PolygonSoup read_ply(std::string_view contents, const std::string& name, const s
         const double count = values.next(p.count_type);
         if (!(count >= 0 && count == std::floor(count)))
           throw Error(cat(values.where(), "a list of ", e.name, " ", i + 1, " has the count ", count));
+        // A count past what an int64 holds is refused without converting it (the conversion would
+        // be undefined); any other list is read item by item, each read checking the end.
+        constexpr double kHuge = 9.0e18;
         if (faces && k == indices && count > static_cast<double>(limits::kMaxPolygonCorners))
-          refuse_polygon(values.where(), static_cast<std::int64_t>(count));
+          refuse_polygon(values.where(), count < kHuge ? std::optional<std::int64_t>(static_cast<std::int64_t>(count)) : std::nullopt);
+        if (!(count < kHuge))
+          throw Error(cat(values.where(), "a list of ", e.name, " ", i + 1, " has the count ", count,
+                          ", more than the file can hold; the file is damaged"));
         for (std::uint64_t c = 0; c < static_cast<std::uint64_t>(count); ++c) {  // each read checks the end
           const double v = values.next(p.type);
           if (faces && k == indices)

@@ -83,6 +83,25 @@ TEST(Limits, APlyHeaderClaiming20MFacesIsRefused) {
   EXPECT_THAT(e, HasSubstr("docs/limits.md"));
 }
 
+// A PLY list count past what an int64 holds (found by the `mesh` fuzz target under UBSan, 2026-12-22:
+// converting 5.6e26 to an integer is undefined; regression tests/fuzz/regressions/mesh/
+// ply-list-count-past-int64.ply) is refused with a message, for a face and for any other list.
+TEST(Limits, APlyListCountPastInt64IsRefused) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string face =
+      head + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+             "555555555555555555555555555 0 1 2\n";
+  auto e = refusal(face, MeshFormat::kPly, "huge.ply");
+  EXPECT_THAT(e, HasSubstr("a face has more than 255 corners"));
+  const std::string other =
+      head + "element face 1\nproperty list uchar int vertex_indices\nelement extra 1\nproperty list int int values\n"
+             "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n555555555555555555555555555 1\n";
+  e = refusal(other, MeshFormat::kPly, "huge.ply");
+  EXPECT_THAT(e, HasSubstr("a list of extra 1 has the count"));
+  EXPECT_THAT(e, HasSubstr("more than the file can hold"));
+}
+
 TEST(Limits, ABinaryStlHeaderClaiming20MTrianglesIsRefused) {
   const auto e = refusal(binary_stl_header(20'000'000) + std::string(50, '\0'), MeshFormat::kStl, "claim.stl");
   EXPECT_THAT(e, HasSubstr("20000000 faces"));
