@@ -1037,9 +1037,9 @@ class Remesher {
 };
 
 // Two regions of about the same number of overlay faces for the parallel remesh, each a union of
-// whole charts: the first grown breadth-first over the charts' adjacency from a chart at one end of
-// it (so that the seam between the two is short), the second the rest (with the null components,
-// which have no chart). None where the overlay has fewer than two charts.
+// whole charts: the first a prefix of a breadth-first order over the charts' adjacency (so that the
+// seam between the two is short; see below for the fallback), the second the rest (with the null
+// components, which have no chart). None where the overlay has fewer than two charts.
 std::vector<std::vector<int>> two_regions(const Shared& s) {
   if (!s.charts || s.charts->charts.size() < 2) return {};
   const TriMesh& m = s.exact.mesh;
