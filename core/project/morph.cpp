@@ -263,6 +263,8 @@ MorphStage compute_morph(const Document& doc, GlobalStage global,
 std::vector<char> merged_null_faces(const Document& doc, const MorphStage& stage) {
   const MetaMesh& meta = stage.result.meta;
   std::vector<char> out;
+  // Each mesh's bounding-box diagonal, measured once for all its merged nulls.
+  std::optional<double> diagonal[2];
   for (const auto& n : stage.local.nulls) {
     if (n.merged_into < 0) continue;
     const auto& d = doc.model(n.side).decomposition;
@@ -272,16 +274,21 @@ std::vector<char> merged_null_faces(const Document& doc, const MorphStage& stage
       return Eigen::Vector3d(p[0], p[1], p[2]);
     };
     std::vector<char> in_null(mesh.n_faces(), 0);
-    Eigen::AlignedBox3d box, whole;
+    Eigen::AlignedBox3d box;
     for (auto c : n.components)
       for (auto f : d.faces_of(c)) {
         in_null[f.idx()] = 1;
         for (auto v : mesh.fv_range(f)) box.extend(point(v));
       }
     if (box.isEmpty()) continue;
-    for (auto v : mesh.vertices()) whole.extend(point(v));
+    auto& whole = diagonal[side_index(n.side)];
+    if (!whole) {
+      Eigen::AlignedBox3d all;
+      for (auto v : mesh.vertices()) all.extend(point(v));
+      whole = all.diagonal().norm();
+    }
     // Room for the remesh's chords (within its tolerance of the surface) around the component.
-    const double pad = std::max(0.25 * box.diagonal().norm(), 0.01 * whole.diagonal().norm());
+    const double pad = std::max(0.25 * box.diagonal().norm(), 0.01 * *whole);
     const Eigen::AlignedBox3d near(box.min() - Eigen::Vector3d::Constant(pad), box.max() + Eigen::Vector3d::Constant(pad));
     struct Candidate {
       std::array<Eigen::Vector3d, 3> p;

@@ -41,7 +41,6 @@ void wait_for_frame(Driver& d, std::optional<InterpolationMethod> method = std::
   FAIL() << "the frame view did not show a frame: " << d.app().status();
 }
 
-// Clicks a widget without waiting for the editor to be idle (Driver::click waits).
 // Scrolls the panel under a widget until the widget is above the status bar (the frame view's
 // panel is taller than the window: its Export section is at the end).
 void scroll_into_view(Driver& d, const std::string& name) {
@@ -54,15 +53,11 @@ void scroll_into_view(Driver& d, const std::string& name) {
   }
 }
 
+// Clicks a widget without waiting for the editor to be idle (Driver::click waits), after scrolling
+// it into view.
 void click_now(Driver& d, const std::string& name) {
   scroll_into_view(d, name);
-  const auto r = d.app().widget_rect(name);
-  ASSERT_TRUE(r) << name;
-  const glm::vec2 c = r->centre();
-  d.app().inject(InputEvent::mouse_move(c.x, c.y));
-  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, true, {}));
-  d.app().inject(InputEvent::mouse_button(MouseButton::kLeft, false, {}));
-  d.frames(4);
+  d.press_widget(name);
 }
 
 // Pixels of the frame view's viewport that differ between two screenshots.
