@@ -262,6 +262,24 @@ class SetMetaMeshSettingsCommand : public Command {
   Project::MetaMeshSpec mesh_before_;
 };
 
+// Places one side's mesh (issue 18: the target's alignment onto the source; MeshSpec::placement).
+// The components stay (set_placement replays the edits on the placed mesh) and the user's bones on
+// that side move with the mesh. Refused with placement_problem's reason.
+class SetPlacementCommand : public Command {
+ public:
+  SetPlacementCommand(Side side, Placement placement, std::string what = "Place")
+      : side_(side), placement_(placement), what_(std::move(what)) {}
+  std::string name() const override;
+  void apply(Document& doc) override;
+  void revert(Document& doc) override;
+
+ private:
+  Side side_;
+  Placement placement_, before_;
+  std::string what_;
+  nlohmann::json skeleton_before_;
+};
+
 // Replaces the interpolation settings (method, binding, blending, curves, time warps).
 class SetInterpolationSettingsCommand : public Command {
  public:

@@ -9,7 +9,7 @@ namespace mm {
 
 MeshModel make_mesh_model(LoadedMesh loaded, std::filesystem::path absolute_path) {
   Decomposition d(loaded.mesh, loaded.face_group, loaded.group_names);
-  return MeshModel{std::move(loaded), std::move(absolute_path), std::move(d)};
+  return MeshModel{std::move(loaded), std::move(absolute_path), std::move(d), Placement{}, {}};
 }
 
 MeshModel MeshModel::load(const std::filesystem::path& path) {
@@ -40,7 +40,13 @@ EditReport apply_edit(MeshModel& model, const DecompositionEdit& edit) {
       [&](const auto& e) -> EditReport {
         using T = std::decay_t<decltype(e)>;
         if constexpr (std::is_same_v<T, CutEdit>) {
-          return d.cut_by_plane(d.require(e.component).id, Plane{e.point, e.normal}, e.seed, e.above, e.below);
+          const Placement& p = model.placement;
+          if (p.is_identity())
+            return d.cut_by_plane(d.require(e.component).id, Plane{e.point, e.normal}, e.seed, e.above, e.below);
+          std::optional<Eigen::Vector3d> seed;
+          if (e.seed) seed = p.apply(*e.seed);
+          return d.cut_by_plane(d.require(e.component).id, Plane{p.apply(e.point), p.apply_direction(e.normal)}, seed,
+                                e.above, e.below);
         } else if constexpr (std::is_same_v<T, AssignEdit>) {
           return d.assign_by_loop(d.require(e.component).id, model.vertices(e.vertices), e.inside, e.outside);
         } else if constexpr (std::is_same_v<T, MergeEdit>) {
@@ -54,6 +60,52 @@ EditReport apply_edit(MeshModel& model, const DecompositionEdit& edit) {
         }
       },
       edit);
+}
+
+namespace {
+
+// Moves the points of `model` to `placement` of the file's points.
+void place_points(MeshModel& model, const Placement& placement) {
+  TriMesh& mesh = *model.loaded.mesh;
+  if (model.file_points.empty()) {
+    if (placement == model.placement) return;
+    // The points are the file's still (the placement is the identity): keep them.
+    model.file_points.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) model.file_points.push_back(to_eigen(mesh.point(v)));
+  }
+  const bool identity = placement.is_identity();
+  const Eigen::Matrix3d linear = placement.linear();
+  for (auto v : mesh.vertices()) {
+    const Eigen::Vector3d& p = model.file_points[v.idx()];
+    mesh.set_point(v, to_om(identity ? p : Eigen::Vector3d(linear * p + placement.translation)));
+  }
+  model.placement = placement;
+}
+
+}  // namespace
+
+void set_placement(MeshModel& model, const Placement& placement, const std::vector<DecompositionEdit>& edits) {
+  const Placement before = model.placement;
+  place_points(model, placement);
+  try {
+    Decomposition d(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
+    std::swap(d, model.decomposition);
+    try {
+      for (size_t i = 0; i < edits.size(); ++i) {
+        try {
+          apply_edit(model, edits[i]);
+        } catch (const Error& e) {
+          throw Error(cat("decomposition edit ", i + 1, " (", describe(edits[i]), ") fails on the placed mesh: ", e.what()));
+        }
+      }
+    } catch (...) {
+      std::swap(d, model.decomposition);
+      throw;
+    }
+  } catch (...) {
+    place_points(model, before);
+    throw;
+  }
 }
 
 void check_references(const Project& project, const MeshModel& source, const MeshModel& target, const std::string& file) {
@@ -107,6 +159,10 @@ Document Document::from_project(Project project, const std::filesystem::path& ba
         throw Error(cat(name, ": ", side_name(side), ".mesh: ", e.what()));
       }
     }();
+    if (!spec.placement.is_identity()) {
+      place_points(model, spec.placement);
+      model.decomposition = Decomposition(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
+    }
     for (size_t i = 0; i < spec.decomposition.size(); ++i) {
       try {
         apply_edit(model, spec.decomposition[i]);

@@ -22,6 +22,10 @@ struct MeshModel {
   LoadedMesh loaded;
   std::filesystem::path absolute_path;
   Decomposition decomposition;
+  // Where `loaded.mesh`'s points are placed (MeshSpec::placement), and the points as in the file
+  // (by vertex index), kept once the mesh was placed away from them (empty while they are the file's).
+  Placement placement;
+  std::vector<Eigen::Vector3d> file_points;
 
   // The vertex with file index `index` (0-based); throws mm::Error naming the valid range.
   VertexHandle vertex(int index) const;
@@ -31,9 +35,15 @@ struct MeshModel {
 };
 MeshModel make_mesh_model(LoadedMesh loaded, std::filesystem::path absolute_path);
 
-// Applies one decomposition edit of the project (names and file indices resolved against `model`).
+// Applies one decomposition edit of the project (names and file indices resolved against `model`;
+// a cut's plane and seed, in the file's coordinates, placed by model.placement first).
 // Throws mm::Error naming the problem; `model` is unchanged then.
 EditReport apply_edit(MeshModel& model, const DecompositionEdit& edit);
+
+// Places the model's points by `placement` (from the file's coordinates) and replays `edits` on the
+// initial components, so that the model is what opening the project with that placement gives.
+// Throws mm::Error naming the edit that fails; `model` is unchanged then.
+void set_placement(MeshModel& model, const Placement& placement, const std::vector<DecompositionEdit>& edits);
 
 class Document;
 

@@ -101,7 +101,7 @@ json verbatim(const JsonReader& r) {
 }
 
 MeshSpec mesh_from_json(const JsonReader& r) {
-  r.keys({"mesh", "decomposition", "colours"});
+  r.keys({"mesh", "decomposition", "colours", "placement"});
   MeshSpec m;
   m.mesh = r.at("mesh").string();
   if (m.mesh.empty()) r.at("mesh").fail("the mesh path must not be empty");
@@ -115,6 +115,18 @@ MeshSpec mesh_from_json(const JsonReader& r) {
       if ((v.array() < 0).any() || (v.array() > 1).any()) c->at(key.c_str()).fail("colour channels are in [0, 1]");
       m.colours[key] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
     }
+  }
+  if (auto p = r.optional("placement")) {
+    p->keys({"rotation", "scale", "translation"});
+    if (auto q = p->optional("rotation")) {
+      q->expect_array();
+      if (q->size() != 4) q->fail("expected a rotation quaternion [w, x, y, z]");
+      m.placement.rotation = Eigen::Quaterniond(q->index(0).number(), q->index(1).number(), q->index(2).number(),
+                                                q->index(3).number());
+    }
+    if (auto sc = p->optional("scale")) m.placement.scale = sc->number();
+    if (auto t = p->optional("translation")) m.placement.translation = t->vector3();
+    if (auto problem = placement_problem(m.placement)) p->fail(*problem);
   }
   return m;
 }
@@ -193,6 +205,13 @@ nlohmann::json project_to_json(const Project& p) {
     json colours = json::object();
     for (const auto& [name, c] : m.colours) colours[name] = {c[0], c[1], c[2]};
     j["colours"] = colours;
+    if (!m.placement.is_identity()) {
+      const auto& q = m.placement.rotation;
+      const auto& t = m.placement.translation;
+      j["placement"] = {{"rotation", {q.w(), q.x(), q.y(), q.z()}},
+                        {"scale", m.placement.scale},
+                        {"translation", {t.x(), t.y(), t.z()}}};
+    }
     return j;
   };
   json j = {{"format", "metamorph-project"}, {"version", kProjectVersion}};
@@ -248,6 +267,16 @@ std::optional<std::string> meta_mesh_problem(const Project::MetaMeshSpec& spec) 
   if (auto problem = mesh_kind_problem(spec.mesh)) return problem;
   if (auto problem = vertex_budget_problem(spec.vertices)) return problem;
   return tolerance_problem(spec.tolerance);
+}
+
+std::optional<std::string> placement_problem(const Placement& p) {
+  const double n = p.rotation.norm();
+  if (!std::isfinite(n) || std::abs(n - 1) > 1e-6)
+    return cat("the rotation must be a unit quaternion [w, x, y, z]; this one has length ", n);
+  if (!std::isfinite(p.scale) || p.scale < 1e-9 || p.scale > 1e9)
+    return cat("the scale must be a number from 1e-9 to 1e9; it is ", p.scale);
+  if (!p.translation.allFinite()) return std::string("the translation must be three finite numbers");
+  return std::nullopt;
 }
 
 Project project_from_json(const nlohmann::json& j, const std::string& file_name) {

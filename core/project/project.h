@@ -5,7 +5,8 @@
 //    "source": {"mesh": "cow.obj",                       // relative to the project file
 //               "decomposition": [edit, ...],            // applied in order to the initial groups
 //               "colours": {"head": [0.8, 0.2, 0.1]}},   // optional user colours by component name
-//    "target": {...},
+//    "target": {..., "placement": {"rotation": [w, x, y, z], "scale": s, "translation": [x, y, z]}},
+//                                                      // optional; see MeshSpec::placement
 //    "constraints": [{"source": ["head"], "target": ["head"]}, ...],   // in the order given
 //    "features": [{"source": {"type": "vertex", "vertices": [12]},
 //                  "target": {"type": "vertex", "vertices": [40]}}, ...],
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "core/base/side.h"
+#include "core/mesh/placement.h"
 
 namespace mm {
 
@@ -79,6 +81,12 @@ struct MeshSpec {
   std::string mesh;  // path as written in the project file (relative to it, or absolute)
   std::vector<DecompositionEdit> decomposition;
   std::map<std::string, Colour> colours;
+  // Where the mesh lies in the morph's space (issue 18: the target's automatic or edited alignment
+  // onto the source): its points are placed by it right after loading, and everything derived
+  // (components' statistics, maps, the morph, every view and export) sees the placed mesh. A cut's
+  // plane and seed stay in the file's coordinates (apply_edit places them), so a change of placement
+  // keeps the components. Written only when it is not the identity.
+  Placement placement;
   bool operator==(const MeshSpec&) const = default;
 };
 
@@ -157,6 +165,9 @@ struct Project {
 // setting, or nothing if they hold. The project reader and SetMetaMeshSettingsCommand share them.
 std::optional<std::string> maps_problem(const std::string& maps);
 std::optional<std::string> meta_mesh_problem(const Project::MetaMeshSpec& spec);
+// The rule of a placement (a unit rotation quaternion, a finite scale in [1e-9, 1e9], a finite
+// translation), as a message, or nothing if it holds. The reader and SetPlacementCommand share it.
+std::optional<std::string> placement_problem(const Placement& placement);
 
 inline constexpr int kProjectVersion = 1;
 

@@ -1,0 +1,52 @@
+// Automatic alignment of the target mesh onto the source (issue 18, item 1): the similarity
+// (rotation, uniform scale, translation) that lays the target over the source, for two meshes as
+// people find them (other units, another up axis, turned).
+//
+// The method:
+//  1. Both surfaces are sampled by area (`AlignOptions::samples` points each, stratified, with a fixed
+//     seed, so the result is the same on every run).
+//  2. The scale is the square root of the ratio of the surface areas, so that both have the same area;
+//     it is not refined, since ICP on two different shapes tends to shrink one into the other.
+//  3. Starts: the principal axes of the target's samples onto the source's, in every order and every
+//     sign that makes a rotation (24), and the rotation the files have (the identity), each with the
+//     centroids laid over each other.
+//  4. Each start is refined by symmetric ICP: every sample of either surface is matched to its nearest
+//     sample of the other, matches further than three times their median are dropped, and the best
+//     rotation and translation of the rest (Kabsch, core/interp/fit.h) is taken, until it settles.
+//  5. The result is the refined start with the smallest symmetric distance: the mean, over the samples
+//     of both surfaces, of the distance to the nearest sample of the other, as a fraction of the
+//     source's bounding-box diagonal. Starts within 1 % of the best are taken as ties and go by the
+//     smallest rotation from the files' own orientation: a symmetric shape is then not turned round.
+#pragma once
+
+#include <vector>
+
+#include "core/mesh/mesh.h"
+#include "core/mesh/placement.h"
+
+namespace mm {
+
+struct AlignOptions {
+  int samples = 3000;     // per surface
+  int iterations = 60;    // ICP iterations per start at most
+};
+
+struct Alignment {
+  Placement placement;  // the target's, from its file's coordinates onto the source's
+  // The symmetric distance (step 5) before (the files as they are, the target not moved) and after.
+  double distance_before = 0, distance_after = 0;
+  double rotation_degrees = 0;  // the angle of placement.rotation
+  int starts = 0;               // how many starts were refined
+};
+
+// Throws mm::Error when either mesh has no area. `source` is taken as it is; `target`'s points are
+// where `target_now` put them (the identity: as in its file), and the result places the target's
+// file coordinates.
+Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Placement& target_now = {},
+                       const AlignOptions& options = {});
+
+// The symmetric distance of step 5 between `source` and `target` moved by `move` (from where its
+// points are now), with `samples` samples per surface.
+double symmetric_distance(const TriMesh& source, const TriMesh& target, const Placement& move, int samples = 3000);
+
+}  // namespace mm
