@@ -27,7 +27,7 @@ Points sample_surface(const TriMesh& mesh, int n) {
     total += face_area(mesh, f);
     cumulative.push_back(total);
   }
-  if (!(total > 0)) throw Error("the mesh has no area to align");
+  if (!(total > 0)) throw Error("the source mesh has no area to align");
   std::mt19937_64 random(0x5eed);
   auto uniform = [&] { return static_cast<double>(random() >> 11) * 0x1.0p-53; };
   Points out;

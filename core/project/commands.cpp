@@ -459,15 +459,16 @@ void SetPlacementCommand::apply(Document& doc) {
   if (auto problem = placement_problem(placement_)) throw Error(cat("the ", side_name(side_), " mesh's placement: ", *problem));
   Project& project = doc.mutable_project();
   MeshSpec& spec = project.mesh(side_);
-  before_ = spec.placement;
+  MeshModel before = doc.model(side_);
   set_placement(doc.mutable_model(side_), placement_, spec.decomposition);
   spec.placement = placement_;
+  before_ = std::move(before);
   skeleton_before_ = project.skeleton;
   // The bones drawn on this side move with the mesh (a section this build cannot read stays).
   try {
     auto skeleton = skeleton_spec_from_json(project.skeleton, "project");
     for (auto& [name, bone] : skeleton.bones[side_index(side_)])
-      for (auto& p : bone.points) p = placement_.apply(before_.unapply(p));
+      for (auto& p : bone.points) p = placement_.apply(before_->placement.unapply(p));
     if (!skeleton.bones[side_index(side_)].empty()) project.skeleton = skeleton_spec_to_json(skeleton);
   } catch (const Error&) {
   }
@@ -475,9 +476,9 @@ void SetPlacementCommand::apply(Document& doc) {
 
 void SetPlacementCommand::revert(Document& doc) {
   Project& project = doc.mutable_project();
-  MeshSpec& spec = project.mesh(side_);
-  set_placement(doc.mutable_model(side_), before_, spec.decomposition);
-  spec.placement = before_;
+  project.mesh(side_).placement = before_->placement;
+  doc.mutable_model(side_) = std::move(*before_);
+  before_.reset();
   project.skeleton = skeleton_before_;
 }
 

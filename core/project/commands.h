@@ -275,8 +275,9 @@ class SetPlacementCommand : public Command {
 
  private:
   Side side_;
-  Placement placement_, before_;
+  Placement placement_;
   std::string what_;
+  std::optional<MeshModel> before_;  // restored as it was, the very mesh and decomposition
   nlohmann::json skeleton_before_;
 };
 

@@ -64,48 +64,44 @@ EditReport apply_edit(MeshModel& model, const DecompositionEdit& edit) {
 
 namespace {
 
-// Moves the points of `model` to `placement` of the file's points.
-void place_points(MeshModel& model, const Placement& placement) {
-  TriMesh& mesh = *model.loaded.mesh;
-  if (model.file_points.empty()) {
-    if (placement == model.placement) return;
-    // The points are the file's still (the placement is the identity): keep them.
-    model.file_points.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) model.file_points.push_back(to_eigen(mesh.point(v)));
-  }
+// The points of `mesh` (by vertex index).
+std::vector<Eigen::Vector3d> points_of(const TriMesh& mesh) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(mesh.n_vertices());
+  for (auto v : mesh.vertices()) out.push_back(to_eigen(mesh.point(v)));
+  return out;
+}
+
+// Sets the points of `mesh` to `placement` of `file_points`.
+void place_points(TriMesh& mesh, const std::vector<Eigen::Vector3d>& file_points, const Placement& placement) {
   const bool identity = placement.is_identity();
   const Eigen::Matrix3d linear = placement.linear();
   for (auto v : mesh.vertices()) {
-    const Eigen::Vector3d& p = model.file_points[v.idx()];
+    const Eigen::Vector3d& p = file_points[v.idx()];
     mesh.set_point(v, to_om(identity ? p : Eigen::Vector3d(linear * p + placement.translation)));
   }
-  model.placement = placement;
 }
 
 }  // namespace
 
 void set_placement(MeshModel& model, const Placement& placement, const std::vector<DecompositionEdit>& edits) {
-  const Placement before = model.placement;
-  place_points(model, placement);
-  try {
-    Decomposition d(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
-    std::swap(d, model.decomposition);
+  // A new mesh: whoever holds the old one (a view's upload, a job on the worker) keeps it unchanged.
+  std::vector<Eigen::Vector3d> file_points =
+      model.file_points.empty() ? points_of(*model.loaded.mesh) : model.file_points;  // empty: as in the file
+  auto mesh = std::make_shared<TriMesh>(*model.loaded.mesh);
+  place_points(*mesh, file_points, placement);
+  MeshModel placed{model.loaded, model.absolute_path,
+                   Decomposition(mesh, model.loaded.face_group, model.loaded.group_names), placement, {}};
+  placed.loaded.mesh = mesh;
+  for (size_t i = 0; i < edits.size(); ++i) {
     try {
-      for (size_t i = 0; i < edits.size(); ++i) {
-        try {
-          apply_edit(model, edits[i]);
-        } catch (const Error& e) {
-          throw Error(cat("decomposition edit ", i + 1, " (", describe(edits[i]), ") fails on the placed mesh: ", e.what()));
-        }
-      }
-    } catch (...) {
-      std::swap(d, model.decomposition);
-      throw;
+      apply_edit(placed, edits[i]);
+    } catch (const Error& e) {
+      throw Error(cat("decomposition edit ", i + 1, " (", describe(edits[i]), ") fails on the placed mesh: ", e.what()));
     }
-  } catch (...) {
-    place_points(model, before);
-    throw;
   }
+  placed.file_points = std::move(file_points);
+  model = std::move(placed);
 }
 
 void check_references(const Project& project, const MeshModel& source, const MeshModel& target, const std::string& file) {
@@ -160,7 +156,10 @@ Document Document::from_project(Project project, const std::filesystem::path& ba
       }
     }();
     if (!spec.placement.is_identity()) {
-      place_points(model, spec.placement);
+      // Nothing else holds the mesh yet: placed where it is.
+      model.file_points = points_of(*model.loaded.mesh);
+      place_points(*model.loaded.mesh, model.file_points, spec.placement);
+      model.placement = spec.placement;
       model.decomposition = Decomposition(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
     }
     for (size_t i = 0; i < spec.decomposition.size(); ++i) {

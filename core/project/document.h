@@ -41,8 +41,9 @@ MeshModel make_mesh_model(LoadedMesh loaded, std::filesystem::path absolute_path
 EditReport apply_edit(MeshModel& model, const DecompositionEdit& edit);
 
 // Places the model's points by `placement` (from the file's coordinates) and replays `edits` on the
-// initial components, so that the model is what opening the project with that placement gives.
-// Throws mm::Error naming the edit that fails; `model` is unchanged then.
+// initial components, so that the model is what opening the project with that placement gives. The
+// placed points go into a new mesh (loaded.mesh is replaced; holders of the old one keep it as it
+// was). Throws mm::Error naming the edit that fails; `model` is unchanged then.
 void set_placement(MeshModel& model, const Placement& placement, const std::vector<DecompositionEdit>& edits);
 
 class Document;

@@ -196,6 +196,12 @@ std::string describe(const DecompositionEdit& edit) {
       edit);
 }
 
+nlohmann::json placement_to_json(const Placement& p) {
+  const auto& q = p.rotation;
+  const auto& t = p.translation;
+  return {{"rotation", {q.w(), q.x(), q.y(), q.z()}}, {"scale", p.scale}, {"translation", {t.x(), t.y(), t.z()}}};
+}
+
 nlohmann::json project_to_json(const Project& p) {
   auto mesh = [](const MeshSpec& m) {
     json j = {{"mesh", m.mesh}};
@@ -205,13 +211,7 @@ nlohmann::json project_to_json(const Project& p) {
     json colours = json::object();
     for (const auto& [name, c] : m.colours) colours[name] = {c[0], c[1], c[2]};
     j["colours"] = colours;
-    if (!m.placement.is_identity()) {
-      const auto& q = m.placement.rotation;
-      const auto& t = m.placement.translation;
-      j["placement"] = {{"rotation", {q.w(), q.x(), q.y(), q.z()}},
-                        {"scale", m.placement.scale},
-                        {"translation", {t.x(), t.y(), t.z()}}};
-    }
+    if (!m.placement.is_identity()) j["placement"] = placement_to_json(m.placement);
     return j;
   };
   json j = {{"format", "metamorph-project"}, {"version", kProjectVersion}};

@@ -181,6 +181,8 @@ Project read_project_file(const std::filesystem::path& path);
 std::string project_text(const Project& project);
 
 nlohmann::json edit_to_json(const DecompositionEdit& edit);
+// {"rotation": [w, x, y, z], "scale": s, "translation": [x, y, z]}, as the project file writes it.
+nlohmann::json placement_to_json(const Placement& placement);
 // A one-line description of an edit for messages and the undo menu.
 std::string describe(const DecompositionEdit& edit);
 

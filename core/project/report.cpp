@@ -22,6 +22,7 @@ nlohmann::json mesh_report(const MeshModel& model) {
   for (const auto& r : model.loaded.repairs) repairs.push_back({{"kind", r.kind}, {"count", r.count}, {"message", r.message}});
   j["repairs"] = repairs;
   j["notes"] = model.loaded.notes;
+  if (!model.placement.is_identity()) j["placement"] = placement_to_json(model.placement);
   json components = json::array();
   const auto stats = d.all_stats();
   for (size_t i = 0; i < d.components().size(); ++i) {

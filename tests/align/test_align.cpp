@@ -1,10 +1,17 @@
-// Automatic alignment (issue 18, item 1; core/align/align.h).
+// Automatic alignment (issue 18, item 1; core/align/align.h): a known similarity is recovered, a
+// shape laid on itself stays where it is (a symmetric one is not turned round), the shared
+// four-legged pairs whose files lie on their sides are set upright onto each other whatever turn the
+// target had, and the demo's parts land on their own kind.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/align/align.h"
+#include "core/base/error.h"
 #include "core/mesh/load.h"
+#include "core/project/document.h"
 #include "tests/param/peer_pairs.h"
 #include "tests/support.h"
 
@@ -26,27 +33,112 @@ Placement turn(double degrees, const Eigen::Vector3d& axis, double scale, const 
   return p;
 }
 
-TEST(Align, PeerExperiment) {
+Eigen::Vector3d point_of(const LoadedMesh& m, int file_index) {
+  return to_eigen(m.mesh->point(m.mesh->vertex_handle(m.vertex_of_file_index[file_index])));
+}
+
+TEST(Align, RecoversAKnownSimilarity) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto cow = load_mesh(test::asset("cow.obj"));
+  const Placement away = turn(75, {1, 2, 0.5}, 0.01, {40, -3, 7});
+  const TriMesh turned = moved(*cow.mesh, away);
+  const Alignment a = align_meshes(*cow.mesh, turned);
+  const double diagonal = bounding_box_diagonal(*cow.mesh);
+  double worst = 0;
+  for (auto v : cow.mesh->vertices())
+    worst = std::max(worst, (a.placement.apply(to_eigen(turned.point(v))) - to_eigen(cow.mesh->point(v))).norm());
+  EXPECT_LT(worst / diagonal, 2e-3);
+  EXPECT_NEAR(a.placement.scale, 100, 1e-6);  // the areas' ratio
+  EXPECT_NEAR(a.rotation_degrees, 75, 0.2);
+  EXPECT_LT(a.distance_after, 2e-3);
+  EXPECT_GT(a.distance_before, 0.1);
+  EXPECT_EQ(a.starts, 25);
+}
+
+TEST(Align, AShapeLaidOnItselfStaysWhereItIsEvenWhenItIsSymmetric) {
+  // T.obj is symmetric under a half turn about its stem: both are as close; the files' own
+  // orientation wins the tie.
+  for (const char* name : {"T.obj", "U.obj"}) {
+    const auto mesh = load_mesh(test::asset(name));
+    const Alignment a = align_meshes(*mesh.mesh, *mesh.mesh);
+    EXPECT_LT(a.rotation_degrees, 0.5) << name;
+    EXPECT_DOUBLE_EQ(a.placement.scale, 1) << name;
+    EXPECT_LT(a.placement.translation.norm() / bounding_box_diagonal(*mesh.mesh), 1e-3) << name;
+    EXPECT_LT(a.distance_after, 1e-6) << name;
+  }
+}
+
+TEST(Align, SetsTheSharedFourLeggedPairsUprightOntoEachOtherWhateverTheTargetsTurn) {
   const auto pairs = test_peer::peer_pairs();
-  if (pairs.empty()) GTEST_SKIP() << "no peer pairs";
+  if (pairs.empty()) GTEST_SKIP() << "skipped: needs ../shared/peer/PAIRS.tsv";
+  int checked = 0;
   for (const auto& pair : pairs) {
+    // The pairs whose target file lies turned away from its source.
+    if (pair.name != "fourleg_star_381_382" && pair.name != "fourleg_star_381_397") continue;
+    ++checked;
     const auto s = load_mesh(pair.project.source.mesh), t = load_mesh(pair.project.target.mesh);
-    const Placement t75 = turn(75, {1, 2, 0.5}, 3.0, {5, -2, 1});
-    const TriMesh turned = moved(*t.mesh, t75);
-    for (int k = 0; k < 2; ++k) {
-      const TriMesh& tm = k ? turned : *t.mesh;
-      const auto a = align_meshes(*s.mesh, tm, k ? t75 : Placement{});
-      double sum = 0, sum0 = 0;
-      for (const auto& f : pair.project.features) {
-        const auto ps = to_eigen(s.mesh->point(s.mesh->vertex_handle(s.vertex_of_file_index[f.source.vertices[0]])));
-        const auto pt = to_eigen(t.mesh->point(t.mesh->vertex_handle(t.vertex_of_file_index[f.target.vertices[0]])));
-        sum += (a.placement.apply(pt) - ps).norm();
-        sum0 += (pt - ps).norm();
-      }
-      std::printf("%s %s: before %.4f after %.4f angle %.1f scale %.3f landmarks %.4f (files %.4f)\n", pair.name.c_str(),
-                  k ? "turned" : "as is", a.distance_before, a.distance_after, a.rotation_degrees, a.placement.scale,
-                  sum / pair.project.features.size() / bounding_box_diagonal(*s.mesh), sum0 / pair.project.features.size() / bounding_box_diagonal(*s.mesh));
+    const double diagonal = bounding_box_diagonal(*s.mesh);
+    // The mean distance of the landmarks (which the alignment does not see) to their partners.
+    auto landmarks = [&](const Placement& p) {
+      double sum = 0;
+      for (const auto& f : pair.project.features)
+        sum += (p.apply(point_of(t, f.target.vertices[0])) - point_of(s, f.source.vertices[0])).norm();
+      return sum / static_cast<double>(pair.project.features.size()) / diagonal;
+    };
+    const Alignment a = align_meshes(*s.mesh, *t.mesh);
+    EXPECT_LT(landmarks(a.placement), 0.1) << pair.name;
+    EXPECT_LT(landmarks(a.placement), landmarks(Placement{}) / 3) << pair.name;
+    EXPECT_LT(a.distance_after, a.distance_before / 3) << pair.name;
+    // The same target turned by 75 degrees, three times larger and elsewhere, placed as a mesh that
+    // was moved after loading: the same result.
+    const Placement away = turn(75, {1, 2, 0.5}, 3, {5, -2, 1});
+    const Alignment b = align_meshes(*s.mesh, moved(*t.mesh, away), away);
+    for (const auto& f : pair.project.features) {
+      const auto p = point_of(t, f.target.vertices[0]);
+      EXPECT_LT((b.placement.apply(p) - a.placement.apply(p)).norm() / diagonal, 5e-3) << pair.name;
     }
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+TEST(Align, TheDemosPartsLandOnTheirOwnKind) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto& cow = doc.model(Side::kSource).decomposition;
+  const auto& tri = doc.model(Side::kTarget).decomposition;
+  // The triceratops turned by 75 degrees first, so that nothing comes from the files' orientation.
+  const Placement away = turn(75, {0.3, 1, 0.2}, 1.7, {2, 1, -4});
+  const TriMesh turned = moved(tri.mesh(), away);
+  const Alignment a = align_meshes(cow.mesh(), turned, away);
+  for (const char* part : {"head", "body", "tail", "leg-front-left", "leg-front-right", "leg-back-left", "leg-back-right"}) {
+    const Eigen::Vector3d c = a.placement.apply(tri.stats(tri.require(part).id).centroid);
+    std::string nearest;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& comp : cow.components()) {
+      const double d = (cow.stats(comp.id).centroid - c).norm();
+      if (d < best) best = d, nearest = comp.name;
+    }
+    EXPECT_EQ(nearest, part);
+  }
+}
+
+TEST(Align, AMeshWithoutAreaIsRefused) {
+  TriMesh flat;
+  require_file_index(flat);
+  const auto a = flat.add_vertex({0, 0, 0}), b = flat.add_vertex({1, 0, 0}), c = flat.add_vertex({2, 0, 0});
+  flat.add_face(a, b, c);
+  const auto t = load_mesh(test::asset("T.obj"));
+  try {
+    align_meshes(*t.mesh, flat);
+    FAIL() << "aligned a mesh without area";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "the target mesh has no area to align");
+  }
+  try {
+    align_meshes(flat, *t.mesh);
+    FAIL() << "aligned onto a mesh without area";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "the source mesh has no area to align");
   }
 }
 

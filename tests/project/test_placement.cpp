@@ -79,8 +79,12 @@ TEST(Placement, PlacesThePointsKeepsTheComponentsAndUndoesExactly) {
   const std::string text = doc.text();
   const Placement p = turned();
 
+  const std::shared_ptr<const TriMesh> held = doc.model(Side::kTarget).loaded.mesh;  // as a view or job holds it
   doc.execute(std::make_unique<SetPlacementCommand>(Side::kTarget, p, "Align"));
   EXPECT_EQ(doc.undo_name(), "Align the target mesh");
+  EXPECT_NE(doc.model(Side::kTarget).loaded.mesh, held);
+  EXPECT_EQ(doc.model(Side::kTarget).decomposition.mesh_ptr(), doc.model(Side::kTarget).loaded.mesh);
+  for (auto v : held->vertices()) ASSERT_EQ(to_eigen(held->point(v)), file_points[v.idx()]);  // untouched
   const auto& model = doc.model(Side::kTarget);
   const auto placed = points(model);
   for (size_t i = 0; i < placed.size(); ++i) EXPECT_LT((placed[i] - p.apply(file_points[i])).norm(), 1e-12);
@@ -110,6 +114,7 @@ TEST(Placement, PlacesThePointsKeepsTheComponentsAndUndoesExactly) {
   doc.undo();
 
   doc.undo();
+  EXPECT_EQ(doc.model(Side::kTarget).loaded.mesh, held);  // the very mesh it had
   EXPECT_EQ(points(doc.model(Side::kTarget)), file_points);  // bit for bit
   EXPECT_EQ(doc.model(Side::kTarget).decomposition.face_labels(), labels);
   EXPECT_EQ(doc.text(), text);
