@@ -28,6 +28,7 @@ add_library(metamorph_gui STATIC
   gl.cpp
   image.cpp
   object_view.cpp
+  placement_panel.cpp
   platform_glfw.cpp
   renderer.cpp
   settings.cpp

@@ -19,11 +19,13 @@
 #include "gui/canvas.h"
 #include "gui/renderer.h"
 #include "gui/text.h"
+#include "gui/widgets.h"
 #include "gui/worker.h"
 
 namespace mm::gui {
 
 namespace fs = std::filesystem;
+using namespace widgets;
 
 namespace {
 // A pair that the morph treats as null components (issue 21): the component view's "refused" colour.
@@ -74,12 +76,6 @@ const glm::vec4 kHoleColour{0.9f, 0.15f, 0.1f, 1.0f};
 const glm::vec4 kPathColour{1.0f, 0.85f, 0.1f, 1.0f};
 const glm::vec4 kLivePathColour{1.0f, 0.95f, 0.6f, 0.85f};
 
-void probe(const FrameContext& ctx, const std::string& name) {
-  if (!ctx.probes) return;
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  (*ctx.probes)[name] = Rect{{a.x, a.y}, {b.x, b.y}};
-}
-
 std::string join_names(const Decomposition& d, const std::vector<ComponentId>& ids) {
   std::string s;
   for (ComponentId id : ids) {
@@ -114,6 +110,10 @@ struct ObjectView::SideData {
   std::map<ComponentId, Eigen::Vector3d> centroids;  // area-weighted, for the name labels
   std::vector<int> face_slots;
   std::uint64_t face_slots_revision = ~std::uint64_t{0}, face_slots_preview = ~std::uint64_t{0};
+  // The target's side: the source's edges drawn over it (PlacementPanel::show_source) and the mesh
+  // they were taken from.
+  PointBuffer ghost;
+  std::shared_ptr<const TriMesh> ghost_of;
   // Picking buffer cache.
   FaceIdImage ids;
   bool frame_pending = false;
@@ -163,6 +163,7 @@ void ObjectView::document_replaced(const Document* doc) {
   refusals_.reset();
   refusals_requested_ = refusals_seen_ = ~std::uint64_t{0};
   skeletons_.reset();
+  placement_.document_replaced();
   colour_preview_ = ColourPreview{};
   rename_for_ = {-1, -1};
   palette_ = {};
@@ -792,7 +793,10 @@ void ObjectView::apply_cut(FrameContext& ctx) {
   const Component* comp = dec.find(cut_.component);
   if (!comp) return;
   const int s = cut_.side;
-  CutEdit edit{comp->name, cut_.point, cut_.normal, cut_.seed, cut_.above, cut_.below};
+  // The plane was drawn on the placed mesh; the project keeps it in the file's coordinates.
+  const Placement& placed = ctx.doc->model(side_enum(s)).placement;
+  CutEdit edit{comp->name, placed.unapply(cut_.point), placed.unapply_direction(cut_.normal), placed.unapply(cut_.seed),
+               cut_.above, cut_.below};
   ctx.push(Action::execute(std::make_unique<EditDecompositionCommand>(side_enum(s), edit), [this, s](const Command&) {
     cut_ = CutState{};
     sides_[s].selection.clear();
@@ -1129,6 +1133,23 @@ void ObjectView::render(Renderer& renderer, float pixel_scale) {
         d.hover_dot.upload({glm::vec3(to_glm(d.mesh->point(st.hover.vertex)))});
         overlays.push_back({&d.hover_dot, true, glm::vec4(1, 1, 1, 1), 9.0f * pixel_scale, 2e-3f});
       }
+      if (s == 1 && placement_.show_source() && data_[0]->mesh) {
+        if (d.ghost_of != data_[0]->mesh) {
+          // At most about 200 000 edges: every k-th of a larger mesh.
+          const TriMesh& source = *data_[0]->mesh;
+          const size_t stride = std::max<size_t>(1, source.n_edges() / 200000);
+          std::vector<glm::vec3> segments;
+          for (size_t e = 0; e < source.n_edges(); e += stride) {
+            const auto h = source.halfedge_handle(source.edge_handle(static_cast<int>(e)), 0);
+            segments.emplace_back(to_glm(source.point(source.from_vertex_handle(h))));
+            segments.emplace_back(to_glm(source.point(source.to_vertex_handle(h))));
+          }
+          d.ghost.upload(segments);
+          d.ghost_of = data_[0]->mesh;
+        }
+        // On top of the target, faint: where the source lies.
+        overlays.push_back({&d.ghost, false, glm::vec4(1, 1, 1, 0.45f), 1.0f * pixel_scale, 1.0f});
+      }
     }
     if (doc_ && d.mesh) {
       if (skeletons_.hides_mesh(s)) {
@@ -1147,12 +1168,6 @@ namespace {
 const ImGuiWindowFlags kPanelFlags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
 
-void section(const char* title) {
-  ImGui::Spacing();
-  ImGui::TextColored(ImVec4(0.62f, 0.75f, 0.95f, 1.0f), "%s", title);
-  ImGui::Separator();
-}
-
 void colour_swatch(const glm::vec3& c, bool null = false) {
   const float h = ImGui::GetTextLineHeight();
   const ImVec2 p = ImGui::GetCursorScreenPos();
@@ -1163,19 +1178,6 @@ void colour_swatch(const glm::vec3& c, bool null = false) {
       draw->AddLine(ImVec2(p.x + std::max(0.0f, x), p.y + std::max(0.0f, -x)),
                     ImVec2(p.x + std::min(h, x + h), p.y + std::min(h, h - x)), IM_COL32(20, 20, 20, 200), 1.5f);
   ImGui::Dummy(ImVec2(h, h));
-}
-
-void help(const char* text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.72f, 0.74f, 0.78f, 1.0f));
-  ImGui::TextWrapped("%s", text);
-  ImGui::PopStyleColor();
-}
-
-void error_text(const std::string& text) {
-  if (text.empty()) return;
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.5f, 0.42f, 1.0f));
-  ImGui::TextWrapped("%s", text.c_str());
-  ImGui::PopStyleColor();
 }
 
 }  // namespace
@@ -1290,6 +1292,7 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
   }
 
   draw_selection_tools(ctx);
+  placement_.draw(ctx);
 
   section("Display");
   ImGui::Checkbox("Smooth shading", &display_.smooth);

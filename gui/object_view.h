@@ -23,6 +23,7 @@
 #include "gui/colours.h"
 #include "gui/correspondence.h"
 #include "gui/frame.h"
+#include "gui/placement_panel.h"
 #include "gui/skeleton_editor.h"
 
 namespace mm::gui {
@@ -146,6 +147,9 @@ class ObjectView {
   // The bones over both meshes, their editing and the skeleton-morph preview (thesis 5.2-5.3).
   SkeletonEditor& skeletons() { return skeletons_; }
   const SkeletonEditor& skeletons() const { return skeletons_; }
+  // The target's placement: automatic alignment and the fields (issue 18, gui/placement_panel.h).
+  PlacementPanel& placement() { return placement_; }
+  const PlacementPanel& placement() const { return placement_; }
   // The colours the view draws components with (before highlighting).
   const ComponentColours& colours() const { return colours_; }
   // Viewport-local logical position of a world point of `side`, or nothing behind the camera.
@@ -221,6 +225,7 @@ class ObjectView {
   std::uint64_t generation_ = 0;    // bumped by document_replaced: results of older documents are dropped
   std::uint64_t cut_requests_ = 0;  // cut previews ever requested
   SkeletonEditor skeletons_;
+  PlacementPanel placement_;
   bool framed_preview_ = false;     // the source view was framed on the skeleton-morph preview
   float panel_content_height_ = 0;  // the Correspondence panel's tallest content for this document
   ComponentColours colours_;

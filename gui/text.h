@@ -1,6 +1,7 @@
 // Small text helpers of the UI.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,13 @@ inline std::string count(long long n, std::string_view singular, std::string_vie
     out += plural;
   }
   return out;
+}
+
+// `value` with `decimals` digits after the point ("12.3").
+inline std::string format_fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
 }
 
 }  // namespace mm::gui

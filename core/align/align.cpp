@@ -235,25 +235,40 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
     refined.emplace_back(coarse.distance(p), p);
   }
   out.starts = static_cast<int>(refined.size());
-  // The best few (and every start within 1 % of the best, for the tie-break) on all samples.
+  // The files' own orientation (the first start), refined on all samples whatever its rank.
+  Placement files = surfaces.refine(refined.front().second, options.iterations);
+  const double files_distance = surfaces.distance(files);
+  // The best few (and every start within the tie of the best) on all samples.
   std::stable_sort(refined.begin(), refined.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const double tie = 1 + options.tie;
   size_t keep = std::min<size_t>(refined.size(), 4);
-  while (keep < refined.size() && refined[keep].first <= refined[0].first * 1.01) ++keep;
+  while (keep < refined.size() && refined[keep].first <= refined[0].first * tie) ++keep;
   refined.resize(keep);
   for (auto& [d, p] : refined) {
     p = surfaces.refine(p, options.iterations);
     d = surfaces.distance(p);
   }
-  double best = std::numeric_limits<double>::infinity();
+  double best = files_distance;
   for (const auto& [d, p] : refined) best = std::min(best, d);
   double best_angle = std::numeric_limits<double>::infinity();
-  for (const auto& [d, p] : refined) {
-    if (d > best * 1.01) continue;
-    const double angle = angle_degrees(p.rotation);
-    if (angle < best_angle) {
-      best_angle = angle;
-      out.placement = p;
-      out.distance_after = d;
+  if (out.distance_before <= best * (1 + options.keep_files)) {
+    // The files lie on each other already: nothing to move.
+    best_angle = 0;
+    out.placement = Placement{};
+    out.distance_after = out.distance_before;
+  } else if (files_distance <= best * (1 + options.keep_files)) {
+    best_angle = angle_degrees(files.rotation);
+    out.placement = files;
+    out.distance_after = files_distance;
+  } else {
+    for (const auto& [d, p] : refined) {
+      if (d > best * tie) continue;
+      const double angle = angle_degrees(p.rotation);
+      if (angle < best_angle) {
+        best_angle = angle;
+        out.placement = p;
+        out.distance_after = d;
+      }
     }
   }
   out.rotation_degrees = best_angle;

@@ -15,8 +15,12 @@
 //     rotation and translation of the rest (Kabsch, core/interp/fit.h) is taken, until it settles.
 //  5. The result is the refined start with the smallest symmetric distance: the mean, over the samples
 //     of both surfaces, of the distance to the nearest sample of the other, as a fraction of the
-//     source's bounding-box diagonal. Starts within 1 % of the best are taken as ties and go by the
-//     smallest rotation from the files' own orientation: a symmetric shape is then not turned round.
+//     source's bounding-box diagonal. Three rules keep what the files say where the shapes alone do
+//     not decide: the files as they lie (the target not moved at all) win unless the best start is
+//     closer by more than 15 %; else the refined start from the files' own orientation wins on the
+//     same terms (meshes people find mostly share their up axis, and two different shapes, a T and a
+//     U, often fit a little better lying across each other); and starts within 1 % of the best are
+//     ties that go by the smallest rotation, so a symmetric shape is not turned round.
 #pragma once
 
 #include <vector>
@@ -29,6 +33,11 @@ namespace mm {
 struct AlignOptions {
   int samples = 3000;     // per surface
   int iterations = 60;    // ICP iterations per start at most
+  // Starts whose symmetric distance is within this fraction of the best one's are ties (step 5).
+  double tie = 0.01;
+  // The files as they lie, else their orientation, are kept unless a move brings the surfaces closer
+  // by more than this fraction (step 5).
+  double keep_files = 0.15;
 };
 
 struct Alignment {

@@ -361,6 +361,10 @@ nlohmann::ordered_json morph_report(const Document& doc, const MorphStage& stage
   int null_nodes = 0;
   for (const auto& n : stage.global.common.nodes) null_nodes += n.null();
   j["components"] = {{"pairs", static_cast<int>(stage.global.common.nodes.size()) - null_nodes}, {"null", null_nodes}};
+  // Where each mesh lies in the morph's space when it is not where its file has it (issue 18).
+  for (Side side : {Side::kSource, Side::kTarget})
+    if (!doc.model(side).placement.is_identity())
+      j["placement"][side_name(side)] = placement_to_json(doc.model(side).placement);
   nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
   for (const auto& p : stage.result.pairs)
     pairs.push_back({{"pair", p.name},

@@ -68,6 +68,19 @@ TEST(Align, AShapeLaidOnItselfStaysWhereItIsEvenWhenItIsSymmetric) {
   }
 }
 
+TEST(Align, MeshesThatLieOnEachOtherAlreadyStayAsTheirFilesHaveThem) {
+  // The demo's U, turned a little further it would fit the T better lying across it (a 116 degree
+  // turn brings the surfaces 7 % closer): not worth turning the U on its side.
+  const auto t = load_mesh(test::asset("T.obj")), u = load_mesh(test::asset("U.obj"));
+  const Alignment a = align_meshes(*t.mesh, *u.mesh);
+  EXPECT_TRUE(a.placement.is_identity());
+  EXPECT_EQ(a.distance_after, a.distance_before);
+  // Turned on its side, three times larger and elsewhere, it is put back where its file has it.
+  const Placement away = turn(90, {1, 0, 0}, 3, {4, 0, -2});
+  const Alignment b = align_meshes(*t.mesh, moved(*u.mesh, away), away);
+  EXPECT_TRUE(b.placement.is_identity());
+}
+
 TEST(Align, SetsTheSharedFourLeggedPairsUprightOntoEachOtherWhateverTheTargetsTurn) {
   const auto pairs = test_peer::peer_pairs();
   if (pairs.empty()) GTEST_SKIP() << "skipped: needs ../shared/peer/PAIRS.tsv";

@@ -1,0 +1,104 @@
+// The target's placement in the object view (issue 18, item 1; gui/placement_panel.h): "Align to the
+// source" places the target by the automatic alignment as one undoable edit, shows the result, and
+// draws the source over the target on request; the turn fields convert exactly enough.
+#include <gtest/gtest.h>
+
+#include "core/project/project.h"
+#include "gui/placement_panel.h"
+#include "tests/gui/gui_driver.h"
+
+namespace mm::gui::test {
+namespace {
+
+TEST(Placement, TurnFieldsGiveBackTheRotation) {
+  for (const glm::dvec3 turns : {glm::dvec3(0, 0, 0), glm::dvec3(12, -40, 75), glm::dvec3(-170, 30, 5), glm::dvec3(90, 0, -90)}) {
+    const Eigen::Quaterniond q = rotation_of_turns(turns);
+    const Eigen::Quaterniond back = rotation_of_turns(turns_of(q));
+    EXPECT_LT(q.angularDistance(back), 1e-9) << turns.x << " " << turns.y << " " << turns.z;
+  }
+  // x first, then y, then z.
+  const Eigen::Quaterniond q = rotation_of_turns({90, 90, 0});
+  EXPECT_LT((q * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitX()).norm(), 1e-12);  // y -> z -> x
+}
+
+// T-U with the U turned on its side, larger and moved (the alignment puts it back as its file has it).
+std::filesystem::path turned_tu(const std::filesystem::path& dir) {
+  Project project = Document::open(asset("T-U.mmproj")).project();
+  project.source.mesh = asset("T.obj").string();
+  project.target.mesh = asset("U.obj").string();
+  project.target.placement.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+  project.target.placement.scale = 3;
+  project.target.placement.translation = {4, 0, -2};
+  const auto path = dir / "turned.mmproj";
+  write_file_atomically(path, project_text(project));
+  return path;
+}
+
+TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
+  Driver d("placement-align");
+  d.open(turned_tu(d.dir()));
+  const auto held = d.doc().model(Side::kTarget).loaded.mesh;
+  const Placement turned = d.doc().project().target.placement;
+  ASSERT_FALSE(turned.is_identity());
+  d.click_widget("placement/align");
+  d.idle();
+  d.frames(2);
+  ASSERT_TRUE(d.doc().project().target.placement.is_identity()) << d.app().status();
+  EXPECT_EQ(d.doc().undo_name(), "Align the target mesh");
+  EXPECT_NE(d.app().status().find("Aligned the target onto the source"), std::string::npos) << d.app().status();
+  EXPECT_NE(d.view().placement().result().find("apart on average"), std::string::npos);
+  EXPECT_NE(d.doc().model(Side::kTarget).loaded.mesh, held);
+  EXPECT_TRUE(d.frame_has_content());
+  EXPECT_TRUE(d.doc().model(Side::kTarget).decomposition.find("left"));  // the components it had
+
+  // Aligned already: said, and nothing is done.
+  d.click_widget("placement/align");
+  d.idle();
+  EXPECT_NE(d.app().status().find("aligned onto the source already"), std::string::npos) << d.app().status();
+  EXPECT_EQ(d.doc().history_size(), 1u);
+
+  d.key('Z', Modifiers{.ctrl = true});
+  d.idle();
+  EXPECT_EQ(d.doc().project().target.placement, turned);
+  EXPECT_EQ(d.doc().model(Side::kTarget).loaded.mesh, held);
+  d.key('Z', Modifiers{.shift = true, .ctrl = true});
+  d.idle();
+  EXPECT_TRUE(d.doc().project().target.placement.is_identity());
+  d.key('Z', Modifiers{.ctrl = true});
+  d.idle();
+  d.click_widget("placement/reset");
+  d.idle();
+  EXPECT_TRUE(d.doc().project().target.placement.is_identity());
+  EXPECT_EQ(d.doc().undo_name(), "Reset the placement of the target mesh");
+}
+
+TEST(Placement, TheSourceCanBeShownOverTheAlignedTarget) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("placement-demo");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.click_widget("placement/align");
+  d.idle();
+  ASSERT_FALSE(d.doc().project().target.placement.is_identity()) << d.app().status();
+  d.click_widget("placement/show-source");
+  d.frames(2);
+  ASSERT_TRUE(d.view().placement().show_source());
+  // The source's edges are drawn over the target's viewport: more light pixels there than without.
+  const Rect r = *d.app().widget_rect("viewport/target");
+  auto light = [&] {
+    int n = 0;
+    for (double y = r.min.y + 40; y < r.max.y - 10; y += 4)
+      for (double x = r.min.x + 10; x < r.max.x - 10; x += 4) {
+        const Rgb c = d.pixel({x, y});
+        n += c[0] > 200 && c[1] > 200 && c[2] > 200;
+      }
+    return n;
+  };
+  const int with = light();
+  d.screenshot("cow-triceratops-aligned.png");
+  d.click_widget("placement/show-source");
+  d.frames(2);
+  EXPECT_GT(with, light() + 50);
+}
+
+}  // namespace
+}  // namespace mm::gui::test
