@@ -107,6 +107,21 @@ TEST(Docs, ObjectViewScreenshots) {
   publish(e, "merge-note.png");
 }
 
+// Placing the target (docs/user-guide.md, "Placing the target onto the source"): the triceratops
+// aligned onto the cow, with the cow's edges over it.
+TEST(Docs, PlacementScreenshot) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("docs-placement");
+  d.open(asset("cow-triceratops.mmproj"));
+  d.click_widget("placement/align");
+  d.idle();
+  ASSERT_FALSE(d.doc().project().target.placement.is_identity()) << d.app().status();
+  d.view().placement().set_show_source(true);
+  rest(d);
+  d.frames(2);
+  publish(d, "placement-cow-triceratops.png");
+}
+
 // The frame view (docs/user-guide.md, "The frame view"): the T-U morph halfway, mesh and meta-skeleton.
 TEST(Docs, FrameViewScreenshot) {
   MM_REQUIRE_DEMO_MESHES();
