@@ -10,6 +10,7 @@
 #include <random>
 
 #include "core/base/error.h"
+#include "core/base/two_threads.h"
 #include "core/interp/fit.h"
 
 namespace mm {
@@ -225,29 +226,44 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
 
   Alignment out;
   out.distance_before = surfaces.distance(Placement{});
-  std::vector<std::pair<double, Placement>> refined;
-  for (const auto& r : rotations) {
-    Placement start;
-    start.rotation = Eigen::Quaterniond(r).normalized();
-    start.scale = scale;
-    start.translation = cs - scale * (r * ct);
-    const Placement p = coarse.refine(start, options.iterations);
-    refined.emplace_back(coarse.distance(p), p);
-  }
+  // Every start on the coarse samples, half of them on a second thread (the trees are read-only);
+  // the files' own orientation (the first start) also on all samples, whatever its rank.
+  std::vector<std::pair<double, Placement>> refined(rotations.size());
+  auto refine_starts = [&](size_t from, size_t step) {
+    for (size_t i = from; i < rotations.size(); i += step) {
+      Placement start;
+      start.rotation = Eigen::Quaterniond(rotations[i]).normalized();
+      start.scale = scale;
+      start.translation = cs - scale * (rotations[i] * ct);
+      const Placement p = coarse.refine(start, options.iterations);
+      refined[i] = {coarse.distance(p), p};
+    }
+  };
+  Placement files;
+  double files_distance = 0;
+  on_two_threads([&] { refine_starts(0, 2); },
+                 [&] {
+                   refine_starts(1, 2);
+                   Placement start;
+                   start.scale = scale;
+                   start.translation = cs - scale * ct;
+                   files = surfaces.refine(coarse.refine(start, options.iterations), options.iterations);
+                   files_distance = surfaces.distance(files);
+                 });
   out.starts = static_cast<int>(refined.size());
-  // The files' own orientation (the first start), refined on all samples whatever its rank.
-  Placement files = surfaces.refine(refined.front().second, options.iterations);
-  const double files_distance = surfaces.distance(files);
   // The best few (and every start within the tie of the best) on all samples.
   std::stable_sort(refined.begin(), refined.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const double tie = 1 + options.tie;
   size_t keep = std::min<size_t>(refined.size(), 4);
   while (keep < refined.size() && refined[keep].first <= refined[0].first * tie) ++keep;
   refined.resize(keep);
-  for (auto& [d, p] : refined) {
-    p = surfaces.refine(p, options.iterations);
-    d = surfaces.distance(p);
-  }
+  auto refine_fine = [&](size_t from) {
+    for (size_t i = from; i < refined.size(); i += 2) {
+      refined[i].second = surfaces.refine(refined[i].second, options.iterations);
+      refined[i].first = surfaces.distance(refined[i].second);
+    }
+  };
+  on_two_threads([&] { refine_fine(0); }, [&] { refine_fine(1); });
   double best = files_distance;
   for (const auto& [d, p] : refined) best = std::min(best, d);
   double best_angle = std::numeric_limits<double>::infinity();
