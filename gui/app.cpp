@@ -12,6 +12,7 @@
 #include <ctime>
 #include <set>
 
+#include "core/align/align.h"
 #include "core/base/error.h"
 #include "core/project/commands.h"
 #include "gui/component_view.h"
@@ -290,17 +291,31 @@ void App::start_recover(const Recovery& recovery) {
       [this, name](const std::string& what) { error(cat("Cannot recover ", name, ": ", what)); });
 }
 
-void App::new_from_meshes(const fs::path& source, const fs::path& target) {
-  after_saving_or_discarding([this, source, target] {
+void App::new_from_meshes(const fs::path& source, const fs::path& target, bool align) {
+  after_saving_or_discarding([this, source, target, align] {
     message("Loading the meshes...");
     worker_->submit(
-        "document", "Loading meshes",
-        [this, source, target](Worker::Progress&) -> Worker::Finish {
+        "document", align ? "Loading and aligning the meshes" : "Loading meshes",
+        [this, source, target, align](Worker::Progress&) -> Worker::Finish {
           auto doc = std::make_shared<Document>(Document::from_meshes(source, target));
-          return [this, doc] {
-            const std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
-                                         doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
+          std::optional<Alignment> alignment;
+          if (align)
+            alignment = align_meshes(*doc->model(Side::kSource).loaded.mesh, *doc->model(Side::kTarget).loaded.mesh);
+          return [this, doc, alignment] {
+            std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
+                                   doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
             install(std::make_unique<Document>(std::move(*doc)), text);
+            if (!alignment) return;
+            if (alignment->placement.is_identity()) {
+              message(text + " The two meshes lie on each other as their files have them: the target was not moved.");
+              return;
+            }
+            // The first step of the history, so that Undo puts the target where its file has it.
+            const std::string aligned =
+                cat(text, " The target was aligned onto the source (turned by ", format_fixed(alignment->rotation_degrees, 1),
+                    " degrees, scaled by ", format_fixed(alignment->placement.scale, 3), "); Undo puts it back.");
+            actions_.push_back(Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"),
+                                               [this, aligned](const Command&) { message(aligned); }));
           };
         },
         [this](const std::string& what) { error(cat("Cannot start a project: ", what)); });
@@ -975,11 +990,16 @@ void App::draw_dialogs() {
     ImGui::TextWrapped("The source mesh morphs into the target mesh. OBJ groups become the initial components.");
     row("source", new_source_, FileAction::kNewSource);
     row("target", new_target_, FileAction::kNewTarget);
+    ImGui::Checkbox("Align the target onto the source", &new_align_);
+    probes_["new/align"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Turn, scale and move the target onto the source (undoable; the object view's Target placement)");
     ImGui::Spacing();
     ImGui::BeginDisabled(new_source_.empty() || new_target_.empty());
     if (ImGui::Button("Create")) {
       ImGui::CloseCurrentPopup();
-      new_from_meshes(new_source_, new_target_);
+      new_from_meshes(new_source_, new_target_, new_align_);
     }
     probes_["new/create"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                  {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};

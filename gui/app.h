@@ -70,7 +70,9 @@ class App {
   // Opens a project; asks first to save unsaved work, and offers its autosave if it is newer than
   // the file and differs from it (mm::find_recovery).
   void open(const std::filesystem::path& project);
-  void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target);
+  // `align`: the target is then aligned onto the source (core/align/align.h) as the first, undoable
+  // step of the history (the New dialog's "Align the target onto the source", on by default).
+  void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target, bool align = false);
   // Saves to the project file (asks for one if there is none). Returns false if it did not save.
   bool save();
   bool save_as(const std::filesystem::path& path);
@@ -203,6 +205,7 @@ class App {
   FileAction file_action_ = FileAction::kNone;
   bool new_dialog_ = false;
   std::string new_source_, new_target_;
+  bool new_align_ = true;
   bool about_ = false;
   bool help_ = false;  // the Help window (Help > User guide and shortcuts, F1)
   bool popup_open_ = false, tooltip_shown_ = false, system_font_ = false;

@@ -216,6 +216,20 @@ class Decoder {
 
   size_t index(size_t size) { return in_.byte() % (size + 2); }
 
+  // A placement (issue 18): usually a turn, scale and move; sometimes the identity, or one the
+  // project's rules refuse (a zero scale, a quaternion that is not unit).
+  Placement placement() {
+    const std::uint8_t mode = in_.byte() % 8;
+    Placement p;
+    if (mode == 2) return p;
+    Eigen::Quaterniond q(in_.in_range(-1, 1), in_.in_range(-1, 1), in_.in_range(-1, 1), in_.in_range(-1, 1));
+    if (q.norm() < 1e-3) q = Eigen::Quaterniond::Identity();
+    p.rotation = mode == 1 ? Eigen::Quaterniond(0.5, 0, 0, 0) : q.normalized();
+    p.scale = mode == 0 ? 0.0 : std::exp(in_.in_range(-1.5, 1.5));
+    p.translation = {in_.in_range(-4, 4), in_.in_range(-4, 4), in_.in_range(-4, 4)};
+    return p;
+  }
+
   // A point near component `name` of `s` (its centroid moved along its axes), or anywhere.
   Eigen::Vector3d point_near(Side s, const std::string& name) {
     const Component* c = component_record(s, name);
@@ -492,6 +506,7 @@ ScriptStats run_script(Document& doc, ByteReader& in, const ScriptOptions& optio
         break;
       }
       case 17: execute("split", std::make_unique<EditDecompositionCommand>(s, SplitEdit{d.component(s)})); break;
+      case 19: execute("set_placement", std::make_unique<SetPlacementCommand>(s, d.placement())); break;
       case 20: {
         std::string component = d.component(s);
         BoneEdit edit = d.bone_edit(s, component);

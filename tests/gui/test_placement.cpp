@@ -3,7 +3,9 @@
 // draws the source over the target on request; the turn fields convert exactly enough.
 #include <gtest/gtest.h>
 
+#include "core/mesh/load.h"
 #include "core/project/project.h"
+#include "core/project/report.h"
 #include "gui/placement_panel.h"
 #include "tests/gui/gui_driver.h"
 
@@ -98,6 +100,39 @@ TEST(Placement, TheSourceCanBeShownOverTheAlignedTarget) {
   d.click_widget("placement/show-source");
   d.frames(2);
   EXPECT_GT(with, light() + 50);
+}
+
+TEST(Placement, ANewProjectCanStartWithTheTargetAligned) {
+  Driver d("placement-new");
+  // The T and the U lie on each other already: nothing moves, and the status says so.
+  d.app().new_from_meshes(asset("T.obj"), asset("U.obj"), true);
+  d.idle();
+  ASSERT_NE(d.app().document(), nullptr) << d.app().status();
+  EXPECT_TRUE(d.doc().project().target.placement.is_identity());
+  EXPECT_EQ(d.doc().history_size(), 0u);
+  EXPECT_NE(d.app().status().find("the target was not moved"), std::string::npos) << d.app().status();
+
+  // A target turned on its side in its own file (written here), aligned as the first, undoable step.
+  TriMesh u = *load_mesh(asset("U.obj")).mesh;
+  for (auto v : u.vertices()) {
+    const auto p = u.point(v);
+    u.set_point(v, {3 * p[0] + 4, -3 * p[2], 3 * p[1] - 2});
+  }
+  const auto turned = d.dir() / "U-turned.obj";
+  write_file_atomically(turned, obj_text(u, {"u"}, std::vector<int>(u.n_faces(), 0), "U turned on its side"));
+  Driver e("placement-new-turned");
+  e.app().new_from_meshes(asset("T.obj"), turned, true);
+  e.idle();
+  ASSERT_FALSE(e.doc().project().target.placement.is_identity()) << e.app().status();
+  EXPECT_EQ(e.doc().history_size(), 1u);
+  EXPECT_EQ(e.doc().undo_name(), "Align the target mesh");
+  EXPECT_NE(e.app().status().find("The target was aligned onto the source"), std::string::npos) << e.app().status();
+  // The same area as the T: the U's own scale against the T, a third of it for the file's threefold size.
+  const double same_area = std::sqrt(total_area(*load_mesh(asset("T.obj")).mesh) / total_area(*load_mesh(asset("U.obj")).mesh));
+  EXPECT_NEAR(e.doc().project().target.placement.scale, same_area / 3, 1e-9);
+  e.key('Z', Modifiers{.ctrl = true});
+  e.idle();
+  EXPECT_TRUE(e.doc().project().target.placement.is_identity());
 }
 
 }  // namespace
