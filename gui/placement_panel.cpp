@@ -56,6 +56,9 @@ void PlacementPanel::document_replaced() {
 }
 
 void PlacementPanel::edit(FrameContext& ctx, const Placement& placement) {
+  // The fields show the document's placement again from the next frame: the new one, or the old
+  // one if the command is refused (its reason goes to the status bar).
+  fields_valid_ = false;
   if (placement == ctx.doc->project().target.placement) return;
   ctx.push(Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, placement, "Place")));
 }
@@ -150,7 +153,7 @@ void PlacementPanel::draw(FrameContext& ctx) {
     if (scale_ > 0)
       edit(ctx, from_fields());
     else
-      fields_valid_ = false;  // back to the document's
+      fields_valid_ = false;  // back to the document's: a scale must be positive
   }
   ImGui::DragFloat3("move", &move_.x, 0.01f, 0, 0, "%.3f");
   probe(ctx, "placement/move");

@@ -72,6 +72,23 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   d.idle();
   EXPECT_TRUE(d.doc().project().target.placement.is_identity());
   EXPECT_EQ(d.doc().undo_name(), "Reset the placement of the target mesh");
+
+  // A scale typed into its field (Ctrl+click to type) is one edit; a zero scale is not taken.
+  d.click_widget("placement/scale", Modifiers{.ctrl = true});
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("2.5");
+  d.key(key::kEnter);
+  d.idle();
+  EXPECT_NEAR(d.doc().project().target.placement.scale, 2.5, 1e-6) << d.app().status();
+  EXPECT_EQ(d.doc().undo_name(), "Place the target mesh");
+  const size_t history = d.doc().history_size();
+  d.click_widget("placement/scale", Modifiers{.ctrl = true});
+  d.key('A', Modifiers{.ctrl = true});
+  d.type("0");
+  d.key(key::kEnter);
+  d.idle();
+  EXPECT_NEAR(d.doc().project().target.placement.scale, 2.5, 1e-6);
+  EXPECT_EQ(d.doc().history_size(), history);
 }
 
 TEST(Placement, TheSourceCanBeShownOverTheAlignedTarget) {
