@@ -1292,7 +1292,6 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
   }
 
   draw_selection_tools(ctx);
-  placement_.draw(ctx);
 
   section("Display");
   ImGui::Checkbox("Smooth shading", &display_.smooth);
@@ -1312,6 +1311,7 @@ void ObjectView::draw_tools_panel(FrameContext& ctx, const Rect& rect) {
     for (auto& s : sides_) s.camera.reset_orientation();
     frame_all();
   }
+  placement_.draw(ctx);
   ImGui::End();
 }
 

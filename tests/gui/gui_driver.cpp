@@ -135,6 +135,16 @@ void Driver::type(const std::string& text) {
   idle();
 }
 
+void Driver::scroll_into_view(const std::string& name) {
+  for (int i = 0; i < 20; ++i) {
+    const auto r = app_->widget_rect(name), status = app_->widget_rect("status");
+    if (!r || !status || r->max.y < status->min.y - 4) return;
+    move({r->centre().x, status->min.y - 40});
+    app_->inject(InputEvent::scroll(0, -3));
+    frames(2);
+  }
+}
+
 bool Driver::has_widget(const std::string& name) const {
   return app_->widget_rect(name).has_value();
 }

@@ -71,6 +71,9 @@ class Driver {
   // anywhere, the status bar's included: to click while a job of the test holds the worker.
   void press_widget(const std::string& name);
   bool has_widget(const std::string& name) const;
+  // Scrolls the panel under a widget until the widget is above the status bar (panels taller than
+  // the window: the frame view's Export section, the object view's Target placement).
+  void scroll_into_view(const std::string& name);
 
   // Component id by name, and a window position where it is visible.
   ComponentId id(int side, const std::string& name) const;

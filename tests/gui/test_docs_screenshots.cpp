@@ -113,6 +113,7 @@ TEST(Docs, PlacementScreenshot) {
   MM_REQUIRE_DEMO_MESHES();
   Driver d("docs-placement");
   d.open(asset("cow-triceratops.mmproj"));
+  d.scroll_into_view("placement/show-source");  // the section is at the end of the Tools panel
   d.click_widget("placement/align");
   d.idle();
   ASSERT_FALSE(d.doc().project().target.placement.is_identity()) << d.app().status();

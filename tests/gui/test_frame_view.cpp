@@ -41,22 +41,10 @@ void wait_for_frame(Driver& d, std::optional<InterpolationMethod> method = std::
   FAIL() << "the frame view did not show a frame: " << d.app().status();
 }
 
-// Scrolls the panel under a widget until the widget is above the status bar (the frame view's
-// panel is taller than the window: its Export section is at the end).
-void scroll_into_view(Driver& d, const std::string& name) {
-  for (int i = 0; i < 20; ++i) {
-    const auto r = d.app().widget_rect(name), status = d.app().widget_rect("status");
-    if (!r || !status || r->max.y < status->min.y - 4) return;
-    d.move({r->centre().x, status->min.y - 40});
-    d.app().inject(InputEvent::scroll(0, -3));
-    d.frames(2);
-  }
-}
-
 // Clicks a widget without waiting for the editor to be idle (Driver::click waits), after scrolling
 // it into view.
 void click_now(Driver& d, const std::string& name) {
-  scroll_into_view(d, name);
+  d.scroll_into_view(name);
   d.press_widget(name);
 }
 
@@ -273,7 +261,7 @@ TEST(FrameView, ShowsTheSkeletonAloneAndExports) {
     const auto out = d.dir() / (format == ExportFormat::kObj ? "obj" : "glb");
     v.export_format() = format;
     v.export_folder() = out.string();
-    scroll_into_view(d, "frame/export");
+    d.scroll_into_view("frame/export");
     d.click_widget("frame/export");
     d.idle();
     EXPECT_FALSE(v.exporting());
@@ -327,7 +315,7 @@ TEST(FrameView, PngExportAtAChosenSize) {
   d.frames(2);
   // The Export section is at the end of the panel: scroll down to it.
   ASSERT_TRUE(d.has_widget("frame/export/png-height"));
-  scroll_into_view(d, "frame/export/png-height");
+  d.scroll_into_view("frame/export/png-height");
   // The size is typed into the labelled width and height fields (issue 21, item 9).
   for (const auto& [field, value] : {std::pair{"frame/export/png-width", "320"}, {"frame/export/png-height", "200"}}) {
     ASSERT_TRUE(d.has_widget(field)) << field;
@@ -410,7 +398,7 @@ TEST(FrameView, QualityPlotsHaveUnitsAndExplanations) {
   while (v.quality().empty()) d.frames(1);
   d.frames(2);
   ASSERT_TRUE(d.has_widget("frame/plot/flips"));
-  scroll_into_view(d, "frame/plot/flips");  // the panel is taller than the window
+  d.scroll_into_view("frame/plot/flips");  // the panel is taller than the window
   d.move(glm::dvec2(d.app().widget_rect("frame/plot/flips")->centre()));
   d.frames(30);
   EXPECT_TRUE(d.app().tooltip_shown()) << "no tooltip over the plot";

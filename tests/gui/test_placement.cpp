@@ -42,6 +42,7 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   const auto held = d.doc().model(Side::kTarget).loaded.mesh;
   const Placement turned = d.doc().project().target.placement;
   ASSERT_FALSE(turned.is_identity());
+  d.scroll_into_view("placement/align");
   d.click_widget("placement/align");
   d.idle();
   d.frames(2);
@@ -54,6 +55,7 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   EXPECT_TRUE(d.doc().model(Side::kTarget).decomposition.find("left"));  // the components it had
 
   // Aligned already: said, and nothing is done.
+  d.scroll_into_view("placement/align");
   d.click_widget("placement/align");
   d.idle();
   EXPECT_NE(d.app().status().find("aligned onto the source already"), std::string::npos) << d.app().status();
@@ -68,12 +70,14 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   EXPECT_TRUE(d.doc().project().target.placement.is_identity());
   d.key('Z', Modifiers{.ctrl = true});
   d.idle();
+  d.scroll_into_view("placement/reset");
   d.click_widget("placement/reset");
   d.idle();
   EXPECT_TRUE(d.doc().project().target.placement.is_identity());
   EXPECT_EQ(d.doc().undo_name(), "Reset the placement of the target mesh");
 
   // A scale typed into its field (Ctrl+click to type) is one edit; a zero scale is not taken.
+  d.scroll_into_view("placement/scale");
   d.click_widget("placement/scale", Modifiers{.ctrl = true});
   d.key('A', Modifiers{.ctrl = true});
   d.type("2.5");
@@ -82,6 +86,7 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   EXPECT_NEAR(d.doc().project().target.placement.scale, 2.5, 1e-6) << d.app().status();
   EXPECT_EQ(d.doc().undo_name(), "Place the target mesh");
   const size_t history = d.doc().history_size();
+  d.scroll_into_view("placement/scale");
   d.click_widget("placement/scale", Modifiers{.ctrl = true});
   d.key('A', Modifiers{.ctrl = true});
   d.type("0");
@@ -95,9 +100,11 @@ TEST(Placement, TheSourceCanBeShownOverTheAlignedTarget) {
   MM_REQUIRE_DEMO_MESHES();
   Driver d("placement-demo");
   d.open(asset("cow-triceratops.mmproj"));
+  d.scroll_into_view("placement/align");
   d.click_widget("placement/align");
   d.idle();
   ASSERT_FALSE(d.doc().project().target.placement.is_identity()) << d.app().status();
+  d.scroll_into_view("placement/show-source");
   d.click_widget("placement/show-source");
   d.frames(2);
   ASSERT_TRUE(d.view().placement().show_source());
@@ -114,6 +121,7 @@ TEST(Placement, TheSourceCanBeShownOverTheAlignedTarget) {
   };
   const int with = light();
   d.screenshot("cow-triceratops-aligned.png");
+  d.scroll_into_view("placement/show-source");
   d.click_widget("placement/show-source");
   d.frames(2);
   EXPECT_GT(with, light() + 50);

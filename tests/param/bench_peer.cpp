@@ -10,14 +10,17 @@
 // With `frames`, each pair is morphed with the default meta-mesh and every interpolation method, and
 // the table gives the mid-frame self-checks of report.json (issue 17) at t = .25, .5 and .75: the
 // volume kept against the blend of the end volumes, folds and triangles facing away from both ends.
+// With `aligned`, the target is first placed onto the source by the automatic alignment (issue 18,
+// core/align/align.h), as `metamorph-cli align` does.
 // Figures: docs/performance.md.
 //
-//   build/tests/param/bench_peer [harmonic|low-distortion ...] [remeshed|frames]
+//   build/tests/param/bench_peer [harmonic|low-distortion ...] [remeshed|frames] [aligned]
 #include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "core/align/align.h"
 #include "core/base/error.h"
 #include "core/interp/evaluator.h"
 #include "core/interp/quality.h"
@@ -29,10 +32,12 @@
 
 int main(int argc, char** argv) {
   std::vector<std::string> settings;
-  bool remeshed = false, frames = false;
+  bool remeshed = false, frames = false, aligned = false;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "remeshed")
       remeshed = true;
+    else if (std::string(argv[i]) == "aligned")
+      aligned = true;
     else if (std::string(argv[i]) == "frames")
       frames = true;
     else
@@ -60,6 +65,12 @@ int main(int argc, char** argv) {
         mm::Project project = pair.project;
         project.maps = setting;
         if (remeshed) project.meta_mesh.mesh = "remeshed";
+        if (aligned) {
+          const auto plain = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
+          project.target.placement = mm::align_meshes(*plain.model(mm::Side::kSource).loaded.mesh,
+                                                      *plain.model(mm::Side::kTarget).loaded.mesh)
+                                         .placement;
+        }
         const auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
         const auto stage = mm::compute_morph(doc);
         if (frames) {
