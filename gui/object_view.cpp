@@ -103,6 +103,7 @@ struct ObjectView::SideData {
   MeshGpu gpu;
   PointBuffer boundaries, holes, path, live_path, pick_dots, hover_dot;
   std::shared_ptr<const TriMesh> mesh;      // the mesh whose geometry is uploaded
+  std::filesystem::path mesh_path;          // the file it came from
   glm::dvec3 lo{-1}, hi{1};                 // bounding box
   double radius = 1;                        // half its diagonal
   std::vector<ComponentId> slot_component;  // slot -> component id, in the decomposition's order
@@ -181,6 +182,11 @@ void ObjectView::sync_geometry(const Document& doc, int s) {
   SideData& d = *data_[s];
   const Decomposition& dec = doc.model(side_enum(s)).decomposition;
   if (d.mesh != dec.mesh_ptr()) {
+    // A new placement of the same mesh (issue 18) keeps the view's orientation; it is framed again.
+    const MeshModel& model = doc.model(side_enum(s));
+    const bool placed_again = d.mesh && d.mesh_path == model.absolute_path && d.mesh->n_vertices() == dec.mesh().n_vertices() &&
+                              d.mesh->n_faces() == dec.mesh().n_faces();
+    d.mesh_path = model.absolute_path;
     d.mesh = dec.mesh_ptr();
     d.gpu.upload_geometry(*d.mesh);
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
@@ -191,7 +197,7 @@ void ObjectView::sync_geometry(const Document& doc, int s) {
     d.lo = lo;
     d.hi = hi;
     d.radius = std::max(glm::length(hi - lo) * 0.5, 1e-9);
-    sides_[s].camera.reset_orientation();
+    if (!placed_again) sides_[s].camera.reset_orientation();
     d.frame_pending = true;  // framed when the viewport's size is known
     d.ids.invalidate();
   }

@@ -42,6 +42,9 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   const auto held = d.doc().model(Side::kTarget).loaded.mesh;
   const Placement turned = d.doc().project().target.placement;
   ASSERT_FALSE(turned.is_identity());
+  // The user turned the target's view: a new placement keeps that view (and frames the mesh again).
+  const glm::dquat view = glm::normalize(glm::dquat(0.8, 0.1, 0.5, 0.2));
+  d.view().side(1).camera.set_rotation(view);
   d.scroll_into_view("placement/align");
   d.click_widget("placement/align");
   d.idle();
@@ -51,6 +54,9 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   EXPECT_NE(d.app().status().find("Aligned the target onto the source"), std::string::npos) << d.app().status();
   EXPECT_NE(d.view().placement().result().find("apart on average"), std::string::npos);
   EXPECT_NE(d.doc().model(Side::kTarget).loaded.mesh, held);
+  EXPECT_LT(glm::length(glm::dvec4(d.view().side(1).camera.rotation().w - view.w, d.view().side(1).camera.rotation().x - view.x,
+                                   d.view().side(1).camera.rotation().y - view.y, d.view().side(1).camera.rotation().z - view.z)),
+            1e-12);
   EXPECT_TRUE(d.frame_has_content());
   EXPECT_TRUE(d.doc().model(Side::kTarget).decomposition.find("left"));  // the components it had
 
