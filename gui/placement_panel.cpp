@@ -69,11 +69,12 @@ void PlacementPanel::align(FrameContext& ctx) {
   std::shared_ptr<const TriMesh> source = ctx.doc->model(Side::kSource).loaded.mesh;
   std::shared_ptr<const TriMesh> target = ctx.doc->model(Side::kTarget).loaded.mesh;
   const Placement now = ctx.doc->model(Side::kTarget).placement;
+  const std::vector<Landmark> landmarks = vertex_landmarks(*ctx.doc);
   ctx.worker->submit(
       "placement", "Aligning the target onto the source",
-      [this, source, target, now, generation = generation_](Worker::Progress&) -> Worker::Finish {
+      [this, source, target, now, landmarks, generation = generation_](Worker::Progress&) -> Worker::Finish {
         // The document's meshes are never changed in place (set_placement makes a new one).
-        const Alignment a = align_meshes(*source, *target, now);
+        const Alignment a = align_meshes(*source, *target, now, {}, landmarks);
         return [this, a, generation] {
           if (generation != generation_) return;
           aligning_ = false;
@@ -93,7 +94,8 @@ void PlacementPanel::draw(FrameContext& ctx) {
   if (found_) {
     const Alignment a = *found_;
     found_.reset();
-    result_ = cat("Aligned: the surfaces are ", format_fixed(100 * a.distance_after, 2),
+    result_ = cat(a.landmarks ? cat("Fitted to your ", a.landmarks, " feature-vertex pairs: t") : std::string("Aligned: t"),
+                  "he surfaces are ", format_fixed(100 * a.distance_after, 2),
                   " % of the source's size apart on average (", format_fixed(100 * a.distance_before, 2),
                   " % as the files lie).");
     if (a.placement == placement) {
@@ -124,7 +126,9 @@ void PlacementPanel::draw(FrameContext& ctx) {
   probe(ctx, "placement/align");
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("Turn, scale and move the target onto the source (principal axes and ICP); undoable");
+    ImGui::SetTooltip(
+        "Turn, scale and move the target onto the source (principal axes and ICP, or your feature-vertex pairs "
+        "when there are three or more); undoable");
   ImGui::SameLine();
   ImGui::BeginDisabled(placement.is_identity());
   if (ImGui::Button("Reset")) {

@@ -184,7 +184,7 @@ double angle_degrees(const Eigen::Quaterniond& q) {
 }  // namespace
 
 Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Placement& target_now,
-                       const AlignOptions& options) {
+                       const AlignOptions& options, const std::vector<Landmark>& landmarks) {
   MM_ASSERT(options.samples >= 3 && options.iterations >= 1, "at least 3 samples and 1 iteration");
   Points s = sample_surface(source, options.samples);
   Points t;
@@ -226,6 +226,23 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
 
   Alignment out;
   out.distance_before = surfaces.distance(Placement{});
+  if (landmarks.size() >= 3) {
+    Points from, to;
+    for (const auto& l : landmarks) {
+      from.push_back(scale * back.apply(l.target));
+      to.push_back(l.source);
+    }
+    const Similarity fit = best_similarity(from, to);
+    if (fit.spans_plane) {
+      out.placement.rotation = Eigen::Quaterniond(fit.rotation).normalized();
+      out.placement.scale = scale;
+      out.placement.translation = fit.target_centroid - fit.rotation * fit.source_centroid;
+      out.distance_after = surfaces.distance(out.placement);
+      out.rotation_degrees = angle_degrees(out.placement.rotation);
+      out.landmarks = static_cast<int>(landmarks.size());
+      return out;
+    }
+  }
   // Every start on the coarse samples, half of them on a second thread (the trees are read-only);
   // the files' own orientation (the first start) also on all samples, whatever its rank.
   std::vector<std::pair<double, Placement>> refined(rotations.size());

@@ -40,8 +40,15 @@ struct AlignOptions {
   double keep_files = 0.15;
 };
 
+// A landmark pair the user gave (a feature-vertex pair): its point on the source, and on the target
+// where the target's points are now.
+struct Landmark {
+  Eigen::Vector3d source, target;
+};
+
 struct Alignment {
   Placement placement;  // the target's, from its file's coordinates onto the source's
+  int landmarks = 0;    // landmark pairs it was fitted to (0: the surfaces alone decided)
   // The symmetric distance (step 5) before (the files as they are, the target not moved) and after.
   double distance_before = 0, distance_after = 0;
   double rotation_degrees = 0;  // the angle of placement.rotation
@@ -50,9 +57,11 @@ struct Alignment {
 
 // Throws mm::Error when either mesh has no area. `source` is taken as it is; `target`'s points are
 // where `target_now` put them (the identity: as in its file), and the result places the target's
-// file coordinates.
+// file coordinates. With three or more `landmarks` that span a plane on both meshes, the user's pairs
+// decide instead of steps 3-5: the rotation and translation that lay them best over each other
+// (Kabsch), at the area scale of step 2.
 Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Placement& target_now = {},
-                       const AlignOptions& options = {});
+                       const AlignOptions& options = {}, const std::vector<Landmark>& landmarks = {});
 
 // The symmetric distance of step 5 between `source` and `target` moved by `move` (from where its
 // points are now), with `samples` samples per surface.

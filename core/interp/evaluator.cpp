@@ -129,8 +129,9 @@ FrameEvaluator::FrameEvaluator(const MetaMesh& mesh, const SkeletonMorph& morph,
         warnings_.push_back(cat("meta-component ", describe(morph_.skeleton().bones[c].ref), " turns as a whole by ",
                                 std::lround(degrees), " degrees between the source and the target (more than ",
                                 kLargeTurnDegrees, "): the gradient method turns it the shorter way, which may "
-                                "fold it; check that the two meshes face the same way, or pair features that fix "
-                                "the turn"));
+                                "fold it; check that the two meshes face the same way (Align to the source in the "
+                                "object view's Target placement, or metamorph-cli align), or pair features that "
+                                "fix the turn"));
     // Bone keyframes turn the mesh through the keyed pose against the unkeyed one (evaluate); what
     // they move only the skeleton method follows. Vertex keyframes: precompute_keyed.
     plain_ = std::make_unique<SkeletonMorph>(morph_.with_keyframes({}));

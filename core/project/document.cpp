@@ -104,6 +104,18 @@ void set_placement(MeshModel& model, const Placement& placement, const std::vect
   model = std::move(placed);
 }
 
+std::vector<Landmark> vertex_landmarks(const Document& doc) {
+  std::vector<Landmark> out;
+  for (const auto& f : doc.project().features) {
+    if (f.source.type != FeatureType::kVertex || f.target.type != FeatureType::kVertex) continue;
+    const auto& s = doc.model(Side::kSource);
+    const auto& t = doc.model(Side::kTarget);
+    out.push_back({to_eigen(s.loaded.mesh->point(s.vertex(f.source.vertices.at(0)))),
+                   to_eigen(t.loaded.mesh->point(t.vertex(f.target.vertices.at(0))))});
+  }
+  return out;
+}
+
 void check_references(const Project& project, const MeshModel& source, const MeshModel& target, const std::string& file) {
   for (size_t i = 0; i < project.constraints.size(); ++i) {
     for (Side side : {Side::kSource, Side::kTarget}) {

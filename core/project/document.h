@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/align/align.h"
 #include "core/decomposition/decomposition.h"
 #include "core/mesh/load.h"
 #include "core/project/project.h"
@@ -129,6 +130,10 @@ class Document {
   uint64_t next_state_ = 0, saved_state_ = 0;
   uint64_t revision_ = 0;
 };
+
+// The project's feature-vertex pairs as landmarks for the alignment (core/align/align.h), at the
+// placed meshes' points; lines and loops are left out.
+std::vector<Landmark> vertex_landmarks(const Document& doc);
 
 // Checks that constraints and features of `project` refer to existing components and vertices of
 // `source` and `target`; throws mm::Error naming the JSON path of the first problem.

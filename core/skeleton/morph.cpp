@@ -273,7 +273,8 @@ SkeletonMorph::SkeletonMorph(MetaSkeleton skeleton, const KeyframeSpec& keyframe
       warnings_.push_back(cat("meta-bone ", describe(skeleton_.bones[b].ref), " turns by ", std::lround(degrees),
                               " degrees between the source and the target (more than ", kLargeTurnDegrees,
                               "): the morph turns it the shorter way, which may swing it through the body; check "
-                              "that the two meshes face the same way, pair features that fix the turn, or add a "
+                              "that the two meshes face the same way (Align to the source in the object view's "
+                              "Target placement, or metamorph-cli align), pair features that fix the turn, or add a "
                               "keyframe of that bone halfway"));
   }
 }

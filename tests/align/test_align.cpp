@@ -135,6 +135,47 @@ TEST(Align, TheDemosPartsLandOnTheirOwnKind) {
   }
 }
 
+TEST(Align, ThreeOrMoreLandmarkPairsDecide) {
+  // U.obj turned, scaled and moved; four of its vertices paired with themselves on the original.
+  const auto u = load_mesh(test::asset("U.obj"));
+  const Placement away = turn(75, {1, 2, 0.5}, 3, {5, -2, 1});
+  const TriMesh turned = moved(*u.mesh, away);
+  std::vector<Landmark> landmarks;
+  for (int v : {0, 40, 81, 161})
+    landmarks.push_back({to_eigen(u.mesh->point(u.mesh->vertex_handle(v))), to_eigen(turned.point(turned.vertex_handle(v)))});
+  const Alignment a = align_meshes(*u.mesh, turned, Placement{}, {}, landmarks);
+  EXPECT_EQ(a.landmarks, 4);
+  const double diagonal = bounding_box_diagonal(*u.mesh);
+  for (auto v : u.mesh->vertices())
+    EXPECT_LT((a.placement.apply(to_eigen(turned.point(v))) - to_eigen(u.mesh->point(v))).norm() / diagonal, 1e-9);
+  // Two pairs are too few: the surfaces decide.
+  landmarks.resize(2);
+  EXPECT_EQ(align_meshes(*u.mesh, turned, Placement{}, {}, landmarks).landmarks, 0);
+
+  // The shared hands: the fingertips, which the surfaces alone pull apart (the spread fingers turn
+  // the ICP by 12 degrees, and the tips end 8 % of the hand's size apart), stay as near each other as
+  // the files have them (4.5 %: the vulcan hand was modelled on the plain one, in its place).
+  const auto pairs = test_peer::peer_pairs();
+  if (pairs.empty()) GTEST_SKIP() << "skipped (the hands): needs ../shared/peer/PAIRS.tsv";
+  for (const auto& pair : pairs) {
+    if (pair.name != "hand_vulcan_0") continue;
+    const auto s = load_mesh(pair.project.source.mesh), t = load_mesh(pair.project.target.mesh);
+    std::vector<Landmark> tips;
+    for (const auto& f : pair.project.features)
+      tips.push_back({point_of(s, f.source.vertices[0]), point_of(t, f.target.vertices[0])});
+    auto apart = [&](const Placement& p) {
+      double sum = 0;
+      for (const auto& l : tips) sum += (p.apply(l.target) - l.source).norm();
+      return sum / static_cast<double>(tips.size()) / bounding_box_diagonal(*s.mesh);
+    };
+    const Alignment fitted = align_meshes(*s.mesh, *t.mesh, Placement{}, {}, tips);
+    const Alignment surfaces = align_meshes(*s.mesh, *t.mesh);
+    EXPECT_EQ(fitted.landmarks, 5);
+    EXPECT_LT(apart(fitted.placement), apart(Placement{}) * 1.01);  // the best fit of the tips (in squares)
+    EXPECT_LT(apart(fitted.placement), apart(surfaces.placement) * 0.6);
+  }
+}
+
 TEST(Align, AMeshWithoutAreaIsRefused) {
   TriMesh flat;
   require_file_index(flat);

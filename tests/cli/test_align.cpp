@@ -33,6 +33,7 @@ TEST(CliAlign, PrintsTheAlignmentAndWritesItIntoTheProject) {
   // The U and the T lie on each other as their files have them: the alignment puts the U back.
   EXPECT_EQ(j["placement"], json::parse(R"({"rotation": [1, 0, 0, 0], "scale": 1, "translation": [0, 0, 0]})"));
   EXPECT_EQ(j["starts"], 25);
+  EXPECT_EQ(j["landmarks"], 0);  // T-U pairs lines, not vertices
   EXPECT_EQ(j["distance"]["aligned"], j["distance"]["files"]);  // not moved at all
   EXPECT_GT(j["distance"]["current"].get<double>(), 3 * j["distance"]["aligned"].get<double>());
   EXPECT_FALSE(j.contains("written"));
