@@ -1066,6 +1066,10 @@ void App::draw_help() {
                "Shift + right button: pan. Wheel: zoom.",
                "F or Frame all: fit the meshes in their views. Rest the mouse on a mesh for its component, face "
                "and vertex."});
+      section("Placing the target",
+              {"Target placement (end of the Tools panel): Align to the source turns, scales and moves the target "
+               "onto the source (undoable); turn, scale and move edit it by hand; Overlay the source draws the "
+               "source's edges over the target. The New dialog aligns by default."});
       section("Pairing components",
               {"Click a component to select it, Shift-click to add more; its candidates on the other mesh blink.",
                "Enter (or Pair) makes the constraint 'the selected source group corresponds to the selected target "
