@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   std::string screenshot, size = "1600x1000", view = "object";
   int frames = 3;
   float ui_scale = 0;
-  bool names = false;
+  bool names = false, no_align = false;
   cli.add_option("files", files, "A project (.mmproj), or two meshes: SOURCE TARGET (.obj, .off, .ply, .stl)")
       ->expected(0, 2);
   cli.add_option("--screenshot", screenshot,
@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   cli.add_option("--view", view, "The view to show: object, component or frame")
       ->check(CLI::IsMember({"object", "component", "frame"}));
   cli.add_flag("--names", names, "Show component names in the viewports");
+  cli.add_flag("--no-align", no_align,
+               "With two meshes: leave the target where its file has it (by default it is aligned onto the source, "
+               "an undoable first step)");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -59,7 +62,7 @@ int main(int argc, char** argv) {
     if (files.size() == 1)
       app.open(files[0]);
     else if (files.size() == 2)
-      app.new_from_meshes(files[0], files[1]);
+      app.new_from_meshes(files[0], files[1], !no_align);
     else if (!shot)
       app.offer_unsaved_recovery();
 
