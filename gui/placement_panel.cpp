@@ -94,10 +94,10 @@ void PlacementPanel::draw(FrameContext& ctx) {
   if (found_) {
     const Alignment a = *found_;
     found_.reset();
-    result_ = cat(a.landmarks ? cat("Fitted to your ", a.landmarks, " feature-vertex pairs: t") : std::string("Aligned: t"),
-                  "he surfaces are ", format_fixed(100 * a.distance_after, 2),
-                  " % of the source's size apart on average (", format_fixed(100 * a.distance_before, 2),
-                  " % as the files lie).");
+    const std::string apart = cat("the surfaces are ", format_fixed(100 * a.distance_after, 2),
+                                  " % of the source's size apart on average (", format_fixed(100 * a.distance_before, 2),
+                                  " % as the files lie).");
+    result_ = a.landmarks ? cat("Fitted to your ", a.landmarks, " feature-vertex pairs: ", apart) : cat("Aligned: ", apart);
     if (a.placement == placement) {
       ctx.message("The target is aligned onto the source already.");
     } else {
@@ -138,30 +138,41 @@ void PlacementPanel::draw(FrameContext& ctx) {
   ImGui::EndDisabled();
   if (!result_.empty()) help(result_);
 
-  // Typed or dragged values become one command when the field is let go.
+  // Typed or dragged values become one command when the field is let go; the other parts stay
+  // exactly as the document has them.
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 3.5f);
-  auto from_fields = [&] {
-    Placement p;
-    p.rotation = rotation_of_turns(glm::dvec3(turn_));
-    p.scale = scale_;
-    p.translation = Eigen::Vector3d(move_.x, move_.y, move_.z);
-    return p;
-  };
   ImGui::DragFloat3("turn", &turn_.x, 0.5f, -360, 360, "%.1f");
   probe(ctx, "placement/turn");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Turns in degrees about x, then y, then z");
-  if (ImGui::IsItemDeactivatedAfterEdit()) edit(ctx, from_fields());
+  if (ImGui::IsItemDeactivatedAfterEdit()) {
+    Placement p = placement;
+    p.rotation = rotation_of_turns(glm::dvec3(turn_));
+    edit(ctx, p);
+  }
   ImGui::DragFloat("scale", &scale_, 0.005f * std::max(scale_, 1e-6f), 1e-6f, 1e6f, "%.4g", ImGuiSliderFlags_Logarithmic);
   probe(ctx, "placement/scale");
   if (ImGui::IsItemDeactivatedAfterEdit()) {
-    if (scale_ > 0)
-      edit(ctx, from_fields());
-    else
+    if (scale_ > 0) {
+      Placement p = placement;
+      p.scale = scale_;
+      edit(ctx, p);
+    } else {
       fields_valid_ = false;  // back to the document's: a scale must be positive
+    }
   }
-  ImGui::DragFloat3("move", &move_.x, 0.01f, 0, 0, "%.3f");
+  // Moves in steps of a thousandth of the source's size per pixel dragged.
+  const auto& source = ctx.doc->model(Side::kSource).loaded.mesh;
+  if (size_of_ != source) {
+    size_of_ = source;
+    source_size_ = std::max(bounding_box_diagonal(*source), 1e-12);
+  }
+  ImGui::DragFloat3("move", &move_.x, static_cast<float>(source_size_ * 1e-3), 0, 0, "%.4g");
   probe(ctx, "placement/move");
-  if (ImGui::IsItemDeactivatedAfterEdit()) edit(ctx, from_fields());
+  if (ImGui::IsItemDeactivatedAfterEdit()) {
+    Placement p = placement;
+    p.translation = Eigen::Vector3d(move_.x, move_.y, move_.z);
+    edit(ctx, p);
+  }
   ImGui::PopItemWidth();
   ImGui::Checkbox("Overlay the source", &show_source_);
   probe(ctx, "placement/show-source");

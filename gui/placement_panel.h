@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -45,6 +46,9 @@ class PlacementPanel {
   bool fields_valid_ = false;
   glm::vec3 turn_{0}, move_{0};
   float scale_ = 1;
+  // The source's bounding-box diagonal (the move field's step), measured once per mesh.
+  std::shared_ptr<const TriMesh> size_of_;
+  double source_size_ = 1;
 };
 
 // The turns about x, then y, then z (degrees) of a rotation, and back.
