@@ -1039,6 +1039,7 @@ void ObjectView::draw_overlays(FrameContext& ctx, int s) {
     const MeshModel& m = ctx.doc->model(side_enum(s));
     header += cat("  ", m.loaded.display_name, "  (",
                   count(static_cast<long long>(m.decomposition.components().size()), "component"), ")");
+    if (!m.placement.is_identity()) header += "  placed";  // not where its file has it (Target placement)
     if (skeletons_.hides_mesh(s)) header += cat("  - skeleton morph at f = ", std::round(skeletons_.f * 100) / 100);
   }
   const ImVec2 text_size = ImGui::CalcTextSize(header.c_str());
