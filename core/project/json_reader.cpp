@@ -123,6 +123,12 @@ Eigen::Vector3d JsonReader::vector3() const {
   return {index(0).number(), index(1).number(), index(2).number()};
 }
 
+Eigen::Quaterniond JsonReader::quaternion() const {
+  expect_array();
+  if (size() != 4) fail("expected a rotation quaternion [w, x, y, z]");
+  return {index(0).number(), index(1).number(), index(2).number(), index(3).number()};
+}
+
 std::vector<std::string> JsonReader::string_list() const {
   expect_array();
   std::vector<std::string> out;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -43,6 +44,8 @@ class JsonReader {
   int integer() const;
   bool boolean() const;
   Eigen::Vector3d vector3() const;
+  // An array [w, x, y, z] as written (not normalised), else "expected a rotation quaternion [w, x, y, z]".
+  Eigen::Quaterniond quaternion() const;
   std::vector<std::string> string_list() const;
   std::vector<int> int_list() const;
 

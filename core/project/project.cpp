@@ -118,12 +118,7 @@ MeshSpec mesh_from_json(const JsonReader& r) {
   }
   if (auto p = r.optional("placement")) {
     p->keys({"rotation", "scale", "translation"});
-    if (auto q = p->optional("rotation")) {
-      q->expect_array();
-      if (q->size() != 4) q->fail("expected a rotation quaternion [w, x, y, z]");
-      m.placement.rotation = Eigen::Quaterniond(q->index(0).number(), q->index(1).number(), q->index(2).number(),
-                                                q->index(3).number());
-    }
+    if (auto q = p->optional("rotation")) m.placement.rotation = q->quaternion();
     if (auto sc = p->optional("scale")) m.placement.scale = sc->number();
     if (auto t = p->optional("translation")) m.placement.translation = t->vector3();
     if (auto problem = placement_problem(m.placement)) p->fail(*problem);

@@ -18,9 +18,7 @@ json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()});
 json quat(const Eigen::Quaterniond& q) { return json::array({q.w(), q.x(), q.y(), q.z()}); }
 
 Eigen::Quaterniond read_quaternion(const JsonReader& r) {
-  r.expect_array();
-  if (r.size() != 4) r.fail("expected a rotation quaternion [w, x, y, z]");
-  Eigen::Quaterniond q(r.index(0).number(), r.index(1).number(), r.index(2).number(), r.index(3).number());
+  const Eigen::Quaterniond q = r.quaternion();
   if (!(q.norm() > 1e-12)) r.fail("a rotation quaternion must not be zero");
   return q.normalized();
 }
