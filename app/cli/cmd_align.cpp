@@ -28,14 +28,13 @@ void add_align_command(CLI::App& app) {
     auto doc = mm::Document::open(*project);
     const auto& source = doc.model(mm::Side::kSource);
     const auto& target = doc.model(mm::Side::kTarget);
-    const double current = mm::symmetric_distance(*source.loaded.mesh, *target.loaded.mesh, mm::Placement{});
     const mm::Alignment a = mm::align_meshes(*source.loaded.mesh, *target.loaded.mesh, target.placement, {},
                                              *surfaces_only ? std::vector<mm::Landmark>{} : mm::vertex_landmarks(doc));
     nlohmann::ordered_json j;
     j["placement"] = mm::placement_to_json(a.placement);
     j["rotation_degrees"] = a.rotation_degrees;
     // Mean distances between the surfaces, as fractions of the source's bounding-box diagonal.
-    j["distance"] = {{"files", a.distance_before}, {"current", current}, {"aligned", a.distance_after}};
+    j["distance"] = {{"files", a.distance_before}, {"current", a.distance_now}, {"aligned", a.distance_after}};
     j["starts"] = a.starts;
     j["landmarks"] = a.landmarks;  // feature-vertex pairs fitted (0: by the surfaces)
     if (!out->empty()) {

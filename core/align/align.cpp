@@ -226,6 +226,7 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
 
   Alignment out;
   out.distance_before = surfaces.distance(Placement{});
+  out.distance_now = surfaces.distance(target_now);
   if (landmarks.size() >= 3) {
     Points from, to;
     for (const auto& l : landmarks) {
@@ -244,28 +245,25 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
     }
   }
   // Every start on the coarse samples, half of them on a second thread (the trees are read-only);
-  // the files' own orientation (the first start) also on all samples, whatever its rank.
+  // the files' own orientation (the first start, on the second thread) then also on all samples,
+  // whatever its rank.
   std::vector<std::pair<double, Placement>> refined(rotations.size());
-  auto refine_starts = [&](size_t from, size_t step) {
-    for (size_t i = from; i < rotations.size(); i += step) {
-      Placement start;
-      start.rotation = Eigen::Quaterniond(rotations[i]).normalized();
-      start.scale = scale;
-      start.translation = cs - scale * (rotations[i] * ct);
-      const Placement p = coarse.refine(start, options.iterations);
-      refined[i] = {coarse.distance(p), p};
-    }
+  auto refine_start = [&](size_t i) {
+    Placement start;
+    start.rotation = Eigen::Quaterniond(rotations[i]).normalized();
+    start.scale = scale;
+    start.translation = cs - scale * (rotations[i] * ct);
+    const Placement p = coarse.refine(start, options.iterations);
+    refined[i] = {coarse.distance(p), p};
   };
   Placement files;
   double files_distance = 0;
-  on_two_threads([&] { refine_starts(0, 2); },
+  on_two_threads([&] { for (size_t i = 1; i < rotations.size(); i += 2) refine_start(i); },
                  [&] {
-                   refine_starts(1, 2);
-                   Placement start;
-                   start.scale = scale;
-                   start.translation = cs - scale * ct;
-                   files = surfaces.refine(coarse.refine(start, options.iterations), options.iterations);
+                   refine_start(0);
+                   files = surfaces.refine(refined[0].second, options.iterations);
                    files_distance = surfaces.distance(files);
+                   for (size_t i = 2; i < rotations.size(); i += 2) refine_start(i);
                  });
   out.starts = static_cast<int>(refined.size());
   // The best few (and every start within the tie of the best) on all samples.
@@ -306,12 +304,6 @@ Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Place
   }
   out.rotation_degrees = best_angle;
   return out;
-}
-
-double symmetric_distance(const TriMesh& source, const TriMesh& target, const Placement& move, int samples) {
-  Surfaces surfaces(sample_surface(source, samples), sample_surface(target, samples));
-  surfaces.diagonal = std::max(bounding_box_diagonal(source), 1e-300);
-  return surfaces.distance(move);
 }
 
 }  // namespace mm

@@ -49,8 +49,9 @@ struct Landmark {
 struct Alignment {
   Placement placement;  // the target's, from its file's coordinates onto the source's
   int landmarks = 0;    // landmark pairs it was fitted to (0: the surfaces alone decided)
-  // The symmetric distance (step 5) before (the files as they are, the target not moved) and after.
-  double distance_before = 0, distance_after = 0;
+  // The symmetric distance (step 5) before (the files as they are, the target not moved), where
+  // `target_now` has the target, and after.
+  double distance_before = 0, distance_now = 0, distance_after = 0;
   double rotation_degrees = 0;  // the angle of placement.rotation
   int starts = 0;               // how many starts were refined
 };
@@ -62,9 +63,5 @@ struct Alignment {
 // (Kabsch), at the area scale of step 2.
 Alignment align_meshes(const TriMesh& source, const TriMesh& target, const Placement& target_now = {},
                        const AlignOptions& options = {}, const std::vector<Landmark>& landmarks = {});
-
-// The symmetric distance of step 5 between `source` and `target` moved by `move` (from where its
-// points are now), with `samples` samples per surface.
-double symmetric_distance(const TriMesh& source, const TriMesh& target, const Placement& move, int samples = 3000);
 
 }  // namespace mm
