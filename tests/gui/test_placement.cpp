@@ -83,21 +83,19 @@ TEST(Placement, AligningTheTargetIsOneUndoableEditAndTheViewFollows) {
   EXPECT_EQ(d.doc().undo_name(), "Reset the placement of the target mesh");
 
   // A scale typed into its field (Ctrl+click to type) is one edit; a zero scale is not taken.
-  d.scroll_into_view("placement/scale");
-  d.click_widget("placement/scale", Modifiers{.ctrl = true});
-  d.key('A', Modifiers{.ctrl = true});
-  d.type("2.5");
-  d.key(key::kEnter);
-  d.idle();
+  auto type_scale = [&](const std::string& text) {
+    d.scroll_into_view("placement/scale");
+    d.click_widget("placement/scale", Modifiers{.ctrl = true});
+    d.key('A', Modifiers{.ctrl = true});
+    d.type(text);
+    d.key(key::kEnter);
+    d.idle();
+  };
+  type_scale("2.5");
   EXPECT_NEAR(d.doc().project().target.placement.scale, 2.5, 1e-6) << d.app().status();
   EXPECT_EQ(d.doc().undo_name(), "Place the target mesh");
   const size_t history = d.doc().history_size();
-  d.scroll_into_view("placement/scale");
-  d.click_widget("placement/scale", Modifiers{.ctrl = true});
-  d.key('A', Modifiers{.ctrl = true});
-  d.type("0");
-  d.key(key::kEnter);
-  d.idle();
+  type_scale("0");
   EXPECT_NEAR(d.doc().project().target.placement.scale, 2.5, 1e-6);
   EXPECT_EQ(d.doc().history_size(), history);
 }

@@ -26,6 +26,7 @@
 #include "core/interp/quality.h"
 #include "core/interp/stage.h"
 #include "core/param/distortion.h"
+#include "core/project/commands.h"
 #include "core/project/document.h"
 #include "core/project/morph.h"
 #include "peer_pairs.h"
@@ -65,13 +66,12 @@ int main(int argc, char** argv) {
         mm::Project project = pair.project;
         project.maps = setting;
         if (remeshed) project.meta_mesh.mesh = "remeshed";
-        if (aligned) {
-          const auto plain = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
-          project.target.placement = mm::align_meshes(*plain.model(mm::Side::kSource).loaded.mesh,
-                                                      *plain.model(mm::Side::kTarget).loaded.mesh)
-                                         .placement;
-        }
-        const auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
+        auto doc = mm::Document::from_project(project, mm::test_peer::peer_folder(), pair.name);
+        if (aligned)
+          doc.execute(std::make_unique<mm::SetPlacementCommand>(
+              mm::Side::kTarget,
+              mm::align_meshes(*doc.model(mm::Side::kSource).loaded.mesh, *doc.model(mm::Side::kTarget).loaded.mesh)
+                  .placement));
         const auto stage = mm::compute_morph(doc);
         if (frames) {
           const mm::MetaMesh& meta = stage.result.meta;
