@@ -16,7 +16,7 @@ target_link_libraries(metamorph_core PRIVATE OpenSSL::Crypto)
 target_compile_definitions(metamorph_core PUBLIC _USE_MATH_DEFINES)
 
 # One recipe per module; a module folder adds its sources with target_sources(metamorph_core ...).
-foreach(module base mesh align decomposition global local patches param skeleton interp project)
+foreach(module base mesh align decomposition parts global local patches param skeleton interp project)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,580 @@
+// Automatic parts from the mean-curvature-flow skeleton (issue 18, item 2); the method is described
+// in auto_parts.h.
+#include "core/parts/auto_parts.h"
+
+#include <CGAL/Mean_curvature_flow_skeletonization.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <queue>
+#include <thread>
+
+#include "core/base/error.h"
+
+namespace mm {
+
+const char* part_kind_name(PartKind kind) {
+  switch (kind) {
+    case PartKind::kBody: return "body";
+    case PartKind::kLeg: return "leg";
+    case PartKind::kHead: return "head";
+    case PartKind::kNeck: return "neck";
+    case PartKind::kTail: return "tail";
+    case PartKind::kHorn: return "horn";
+    case PartKind::kEar: return "ear";
+    case PartKind::kLimb: return "limb";
+  }
+  return "limb";
+}
+
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<SurfaceMesh>;
+
+// The skeleton as a rooted tree (step 1): per point its position, surface area and radius.
+struct Tree {
+  std::vector<Eigen::Vector3d> point;
+  std::vector<double> area, radius;
+  std::vector<std::vector<int>> adjacent;
+  std::vector<int> parent;
+  std::vector<std::vector<int>> children;
+  std::vector<char> alive;
+  int root = 0;
+  int dropped_edges = 0;  // edges left out to make a tree (the mesh has handles)
+};
+
+Tree skeleton_tree(const TriMesh& mesh) {
+  SurfaceMesh surface;
+  std::vector<SurfaceMesh::Vertex_index> index(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    index[v.idx()] = surface.add_vertex(Kernel::Point_3(p[0], p[1], p[2]));
+  }
+  for (auto f : mesh.faces()) {
+    std::array<SurfaceMesh::Vertex_index, 3> corners;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) corners[k++] = index[v.idx()];
+    if (surface.add_face(corners[0], corners[1], corners[2]) == SurfaceMesh::null_face())
+      throw Error("the mesh is not an oriented manifold surface, which the skeleton needs");
+  }
+  Skeletonization::Skeleton skeleton;
+  std::string failure;
+  std::thread([&] {
+    try {
+      Skeletonization flow(surface);
+      flow.contract_until_convergence();
+      flow.convert_to_skeleton(skeleton);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }).join();
+  if (!failure.empty()) throw Error(cat("the skeleton could not be computed (", failure, ")"));
+
+  // Each mesh vertex's share of the surface.
+  std::vector<double> vertex_area(mesh.n_vertices(), 0.0);
+  for (auto f : mesh.faces()) {
+    const double a = face_area(mesh, f) / 3;
+    for (auto v : mesh.fv_range(f)) vertex_area[v.idx()] += a;
+  }
+
+  Tree t;
+  const int n = static_cast<int>(boost::num_vertices(skeleton));
+  t.point.resize(n);
+  t.area.assign(n, 0.0);
+  t.radius.assign(n, -1.0);
+  t.adjacent.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& p = skeleton[i].point;
+    t.point[i] = {p.x(), p.y(), p.z()};
+    double sum = 0;
+    for (auto v : skeleton[i].vertices) {
+      const auto& q = mesh.point(VertexHandle(static_cast<int>(v.idx())));
+      sum += (to_eigen(q) - t.point[i]).norm();
+      t.area[i] += vertex_area[v.idx()];
+    }
+    if (!skeleton[i].vertices.empty()) t.radius[i] = sum / static_cast<double>(skeleton[i].vertices.size());
+  }
+  for (auto [e, end] = boost::edges(skeleton); e != end; ++e) {
+    const int a = static_cast<int>(boost::source(*e, skeleton)), b = static_cast<int>(boost::target(*e, skeleton));
+    t.adjacent[a].push_back(b);
+    t.adjacent[b].push_back(a);
+  }
+  // Points without vertices take their neighbours' mean radius.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int i = 0; i < n; ++i) {
+      if (t.radius[i] >= 0) continue;
+      double sum = 0;
+      int count = 0;
+      for (int j : t.adjacent[i])
+        if (t.radius[j] >= 0) sum += t.radius[j], ++count;
+      if (count) t.radius[i] = sum / count, changed = true;
+    }
+  }
+  for (auto& r : t.radius) r = std::max(r, 0.0);
+  return t;
+}
+
+// Roots the tree at `root` by breadth-first search (edges closing a cycle are dropped); returns the
+// points in that order.
+std::vector<int> root_at(Tree& t, int root) {
+  const int n = static_cast<int>(t.point.size());
+  t.root = root;
+  t.parent.assign(n, -2);
+  t.children.assign(n, {});
+  std::vector<int> order{root};
+  t.parent[root] = -1;
+  int tree_edges = 0, edges = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int i = order[k];
+    for (int j : t.adjacent[i]) {
+      ++edges;
+      if (t.parent[j] != -2) continue;
+      t.parent[j] = i;
+      t.children[i].push_back(j);
+      order.push_back(j);
+      ++tree_edges;
+    }
+  }
+  t.dropped_edges = edges / 2 - tree_edges;
+  return order;
+}
+
+// Step 2: the point whose removal leaves the most even areas.
+int area_centroid(Tree& t) {
+  const std::vector<int> order = root_at(t, 0);
+  std::vector<double> below(t.point.size(), 0.0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    below[*it] += t.area[*it];
+    if (t.parent[*it] >= 0) below[t.parent[*it]] += below[*it];
+  }
+  const double total = below[0];
+  int best = 0;
+  double best_max = std::numeric_limits<double>::infinity();
+  for (int i : order) {
+    double worst = total - below[i];
+    for (int c : t.children[i]) worst = std::max(worst, below[c]);
+    if (worst < best_max) best_max = worst, best = i;
+  }
+  return best;
+}
+
+std::vector<int> alive_children(const Tree& t, int i) {
+  std::vector<int> out;
+  for (int c : t.children[i])
+    if (t.alive[c]) out.push_back(c);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// A chain of skeleton points from a fork (exclusive) out to the next fork or end (inclusive).
+struct Branch {
+  int fork = -1;
+  std::vector<int> points;
+  std::vector<int> children;  // branches leaving from points.back()
+};
+
+// The chain from `start` (a child of a fork) out to the next point that forks or ends.
+std::vector<int> chain_from(const Tree& t, int start) {
+  std::vector<int> chain{start};
+  for (;;) {
+    const auto next = alive_children(t, chain.back());
+    if (next.size() != 1) return chain;
+    chain.push_back(next.front());
+  }
+}
+
+// Step 2's folding of small leaf branches into their parents, until none is left.
+void prune(Tree& t, const AutoPartsOptions& options, double total_area) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int leaf = 0; leaf < static_cast<int>(t.point.size()); ++leaf) {
+      if (!t.alive[leaf] || leaf == t.root || !alive_children(t, leaf).empty()) continue;
+      std::vector<int> chain{leaf};
+      int fork = t.parent[leaf];
+      while (fork != t.root && alive_children(t, fork).size() == 1) {
+        chain.push_back(fork);
+        fork = t.parent[fork];
+      }
+      double area = 0;
+      std::vector<double> radii;
+      for (int i : chain) area += t.area[i], radii.push_back(t.radius[i]);
+      const double reach = (t.point[leaf] - t.point[fork]).norm() - t.radius[fork];
+      const bool whole_rest = fork == t.root && alive_children(t, fork).size() == 1;
+      if (whole_rest) continue;
+      if (area < options.min_area / 3 * total_area || reach < options.min_reach * median(radii)) {
+        for (int i : chain) t.alive[i] = 0, t.area[fork] += t.area[i];
+        changed = true;
+      }
+    }
+  }
+}
+
+// How a plane at one skeleton point crosses the part: the strip nearest the point.
+struct Crossing {
+  bool clean = false;
+  double radius = 0;
+  Eigen::Vector3d seed = Eigen::Vector3d::Zero();
+  Plane plane;
+};
+
+Crossing crossing_at(const Decomposition& d, ComponentId c, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                     double round) {
+  Crossing out;
+  out.plane = {centre, normal};
+  const auto strips = d.plane_crossings(c, out.plane);
+  if (strips.empty()) return out;
+  const TriMesh& mesh = d.mesh();
+  size_t nearest_strip = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s < strips.size(); ++s)
+    for (auto f : strips[s]) {
+      const Eigen::Vector3d p = face_centroid(mesh, f);
+      const double dist = (p - centre).norm();
+      if (dist < nearest) nearest = dist, nearest_strip = s, out.seed = p;
+    }
+  double sum = 0, farthest = 0;
+  for (auto f : strips[nearest_strip]) {
+    const double dist = (face_centroid(mesh, f) - centre).norm();
+    sum += dist;
+    farthest = std::max(farthest, dist);
+  }
+  out.radius = sum / static_cast<double>(strips[nearest_strip].size());
+  // The loop must go round the skeleton point: no gap of more than a quarter turn between its
+  // triangles, seen from the point in the plane.
+  const Eigen::Vector3d n = normal.normalized();
+  const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
+  std::vector<double> angles;
+  for (auto f : strips[nearest_strip]) {
+    const Eigen::Vector3d q = face_centroid(mesh, f) - centre;
+    angles.push_back(std::atan2(q.dot(w), q.dot(u)));
+  }
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2 * M_PI - angles.back();
+  for (size_t k = 1; k < angles.size(); ++k) gap = std::max(gap, angles[k] - angles[k - 1]);
+  out.clean = farthest <= round * out.radius && strips[nearest_strip].size() >= 3 && gap <= M_PI / 2;
+  return out;
+}
+
+struct Builder {
+  const AutoPartsOptions& options;
+  Decomposition d;
+  const Tree& t;
+  std::vector<Branch> branches;
+  double total_area = 0;
+  std::string body_name;
+  AutoParts out;
+  int next_name = 1;
+
+  // Step 3 for one branch whose parent part is `parent`, `parent_radius` round.
+  // The area of a branch and everything beyond it.
+  double subtree_area(int b) const {
+    double a = 0;
+    for (int i : branches[b].points) a += t.area[i];
+    for (int c : branches[b].children) a += subtree_area(c);
+    return a;
+  }
+
+  // `children`, each short one that forks again replaced by its own children (recursively).
+  std::vector<int> looked_through(const std::vector<int>& children, double radius) const {
+    std::vector<int> out;
+    for (int c : children) {
+      const auto& pts = branches[c].points;
+      double length = (t.point[pts.front()] - t.point[branches[c].fork]).norm();
+      for (size_t i = 1; i < pts.size(); ++i) length += (t.point[pts[i]] - t.point[pts[i - 1]]).norm();
+      if (!branches[c].children.empty() && length < radius) {
+        for (int g : looked_through(branches[c].children, radius)) out.push_back(g);
+      } else {
+        out.push_back(c);
+      }
+    }
+    return out;
+  }
+
+  // `rest_of_parent`: the branch is the rest of `parent` (not to be cut off).
+  void visit(int b, const std::string& parent, double parent_radius, bool rest_of_parent = false) {
+    const Branch& branch = branches[b];
+    const auto& pts = branch.points;
+    const int n = static_cast<int>(pts.size());
+    std::vector<double> along(n, 0.0);
+    for (int i = 0; i < n; ++i)
+      along[i] = (i ? along[i - 1] : 0.0) + (t.point[pts[i]] - t.point[i ? pts[i - 1] : branch.fork]).norm();
+    auto position = [&](int i) { return i < 0 ? t.point[branch.fork] : t.point[pts[std::min(i, n - 1)]]; };
+    const ComponentId parent_id = d.require(parent).id;
+    // The loop round the branch at each of its points (radius 0 where the plane is not clean there).
+    std::vector<Crossing> loops(n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d tangent = position(i + 2) - position(i - 2);
+      if (tangent.norm() < 1e-12) continue;
+      loops[i] = crossing_at(d, parent_id, t.point[pts[i]], tangent.normalized(), options.round);
+    }
+    int start = -1;
+    for (int i = 0; i < n && start < 0; ++i)
+      if (loops[i].clean) start = i;
+    // Where the branch leaves its parent: a leaf branch where its loop first falls below
+    // `continuation` of the parent's radius; a branch that forks again (a neck with a head) at the
+    // narrowest loop before it widens again (by 10 %).
+    int at = -1;
+    if (start >= 0 && branch.children.empty()) {
+      for (int i = start; i < n && at < 0; ++i)
+        if (loops[i].clean && loops[i].radius < (parent == body_name ? 1.0 : 0.8) * options.continuation * parent_radius) at = i;
+    } else if (start >= 0) {
+      for (int i = start; i < n; ++i) {
+        if (!loops[i].clean) continue;
+        if (along.back() - along[i] < 0.5 * loops[i].radius) break;
+        if (at < 0 || loops[i].radius < loops[at].radius) at = i;
+        else if (loops[i].radius > 1.1 * loops[at].radius) break;
+      }
+      if (at >= 0 && loops[at].radius >= options.neck * parent_radius) at = -1;
+    }
+    // A part's largest branch is the rest of it (a head's snout), not a part of its own.
+    if (rest_of_parent) at = -1;
+    std::string here = parent;
+    double here_radius = parent_radius;
+    std::string why;
+    // A cut that meets another boundary is tried a little further out (eight points at most).
+    for (int i = at, tries = 0; at >= 0 && i < n && tries < 8; ++i) {
+      if (!loops[i].clean) continue;
+      ++tries;
+      const Crossing& cut = loops[i];
+      const std::string name = d.unique_name("part-" + std::to_string(next_name));
+      Decomposition trial = d;
+      try {
+        trial.cut_by_plane(parent_id, cut.plane, cut.seed, name, parent);
+        const ComponentStats stats = trial.stats(trial.require(name).id);
+        if (stats.area < options.min_area * total_area)
+          throw Error(cat("it would be ", 100 * stats.area / total_area, " % of the surface, less than ", 100 * options.min_area, " %"));
+        if (trial.stats(trial.require(parent).id).area < stats.area)
+          throw Error(cat("it would be larger than what is left of `", parent, "`"));
+        ++next_name;
+        d = std::move(trial);
+        out.cuts.push_back({parent, cut.plane, cut.seed, name, parent});
+        AutoPart part;
+        part.name = name;
+        part.kind = PartKind::kLimb;
+        part.parent = parent;
+        part.attach = cut.plane.point;
+        part.radius = cut.radius;
+        part.centroid = stats.centroid;
+        part.area = stats.area / total_area;
+        const Eigen::Vector3d out_to = branch.children.empty() ? t.point[pts.back()] : stats.centroid;
+        part.direction = (out_to - part.attach).norm() > 1e-12 ? (out_to - part.attach).normalized()
+                                                                : cut.plane.normal.normalized();
+        out.parts.push_back(part);
+        here = name;
+        // The part's own radius, for its parts: its widest clean loop beyond the cut.
+        here_radius = cut.radius;
+        for (int j = i; j < n; ++j)
+          if (loops[j].clean) here_radius = std::max(here_radius, loops[j].radius);
+        why.clear();
+        break;
+      } catch (const Error& e) {
+        why = e.what();
+      }
+    }
+    if (!why.empty())
+      out.notes.push_back(cat("the branch of the skeleton at (", loops[at].plane.point.transpose(), ") was not cut off: ", why));
+    // Of a part's branches, the largest is the rest of it (a head's snout); short branches that fork
+    // again at once (shorter than the part's radius) are looked through.
+    std::vector<int> next = branch.children;
+    if (here != body_name) next = looked_through(branch.children, here_radius);
+    int rest = -1;
+    if (here != body_name && (here != parent || rest_of_parent))
+      for (int c : next)
+        if (rest < 0 || subtree_area(c) > subtree_area(rest)) rest = c;
+    for (int c : next) visit(c, here, here_radius, c == rest);
+  }
+};
+
+}  // namespace
+
+AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, const AutoPartsOptions& options) {
+  const Component* whole = decomposition.find(component);
+  if (!whole) throw Error(cat("there is no component with id ", component));
+  if (decomposition.components().size() != 1)
+    throw Error(cat("automatic parts start from a mesh in one component; this one has ",
+                    decomposition.components().size(), " (undo the cuts, or merge them, first)"));
+  const TriMesh& mesh = decomposition.mesh();
+  AutoParts out;
+  AutoPart body;
+  body.name = whole->name;
+  body.kind = PartKind::kBody;
+  const TopologySummary topology = topology_summary(mesh);
+  if (!topology.closed() || topology.pieces != 1) {
+    out.notes.push_back(cat("no automatic parts: the mesh ",
+                            !topology.closed() ? cat("has ", topology.boundary_loops, " holes")
+                                               : cat("is in ", topology.pieces, " pieces"),
+                            ", and the skeleton they come from needs one closed surface; cut it by hand"));
+    out.parts.push_back(body);
+    return out;
+  }
+  Tree t;
+  try {
+    t = skeleton_tree(mesh);
+  } catch (const Error& e) {
+    out.notes.push_back(cat("no automatic parts: ", e.what()));
+    out.parts.push_back(body);
+    return out;
+  }
+  out.skeleton_points = static_cast<int>(t.point.size());
+  const int root = area_centroid(t);
+  root_at(t, root);
+  if (t.dropped_edges > 0)
+    out.notes.push_back(cat("the mesh has handles (genus ", topology.genus,
+                            "): their loops in the skeleton were opened, and cuts that cannot separate a part are skipped"));
+  t.alive.assign(t.point.size(), 1);
+  const double total_area = std::accumulate(t.area.begin(), t.area.end(), 0.0);
+  prune(t, options, total_area);
+
+  Builder builder{options, decomposition, t, {}, total_area, body.name, {}, 1};
+  // Branches, from the root outwards.
+  std::vector<int> top;
+  std::queue<std::pair<int, int>> todo;  // (first point, parent branch or -1)
+  for (int c : alive_children(t, root)) todo.push({c, -1});
+  while (!todo.empty()) {
+    auto [start, parent_branch] = todo.front();
+    todo.pop();
+    Branch b;
+    b.fork = t.parent[start];
+    b.points = chain_from(t, start);
+    const int id = static_cast<int>(builder.branches.size());
+    builder.branches.push_back(b);
+    if (parent_branch < 0) top.push_back(id); else builder.branches[parent_branch].children.push_back(id);
+    for (int c : alive_children(t, builder.branches[id].points.back())) todo.push({c, id});
+  }
+  // The body's radius: the median of the loops round the skeleton next to its centre.
+  std::vector<double> near;
+  for (int c : alive_children(t, root)) {
+    const Eigen::Vector3d along = t.point[c] - t.point[root];
+    if (along.norm() < 1e-12) continue;
+    const Crossing loop = crossing_at(decomposition, component, t.point[c], along.normalized(), options.round);
+    if (loop.clean) near.push_back(loop.radius);
+  }
+  if (near.empty()) near.push_back(t.radius[root]);
+  const double body_radius = median(near);
+
+  builder.out.parts.push_back(body);
+  builder.out.skeleton_points = out.skeleton_points;
+  builder.out.notes = out.notes;
+  for (int b : top) builder.visit(b, body.name, body_radius);
+  out = std::move(builder.out);
+  const Decomposition& d = builder.d;
+
+  // The body's centroid, and each part's tip and length.
+  {
+    const ComponentStats stats = d.stats(d.require(body.name).id);
+    out.parts.front().centroid = stats.centroid;
+    out.parts.front().attach = stats.centroid;
+    out.parts.front().area = stats.area / total_area;
+    out.parts.front().radius = body_radius;
+  }
+  for (auto& part : out.parts) {
+    if (part.kind == PartKind::kBody) continue;
+    double best = -std::numeric_limits<double>::infinity();
+    for (auto f : d.faces_of(d.require(part.name).id))
+      for (auto v : mesh.fv_range(f)) {
+        const double s = (to_eigen(mesh.point(v)) - part.attach).dot(part.direction);
+        if (s > best) best = s, part.tip = v;
+      }
+    part.length = best;
+  }
+
+  // Step 4: kinds.
+  std::vector<int> first;  // parts cut from the body
+  for (size_t i = 1; i < out.parts.size(); ++i)
+    if (out.parts[i].parent == body.name) first.push_back(static_cast<int>(i));
+  const double cos_legs = std::cos(50.0 * M_PI / 180);
+  std::vector<int> legs;
+  for (int i : first) {
+    std::vector<int> with;
+    Eigen::Vector3d mean = out.parts[i].direction;
+    for (int round_ = 0; round_ < 2; ++round_) {
+      with.clear();
+      for (int j : first)
+        if (mean.dot(out.parts[j].direction) >= cos_legs) with.push_back(j);
+      mean = Eigen::Vector3d::Zero();
+      for (int j : with) mean += out.parts[j].direction;
+      mean.normalize();
+    }
+    auto total = [&](const std::vector<int>& s) {
+      double a = 0;
+      for (int k : s) a += out.parts[k].length;
+      return a;
+    };
+    if (with.size() > legs.size() || (with.size() == legs.size() && total(with) > total(legs))) legs = with;
+  }
+  if (legs.size() < 2) legs.clear();
+  double leg_area = 0;
+  for (int i : legs) {
+    out.parts[i].kind = PartKind::kLeg;
+    out.down += out.parts[i].direction;
+    leg_area += out.parts[i].area;
+  }
+  if (!legs.empty()) out.down.normalize(), leg_area /= static_cast<double>(legs.size());
+  int head = -1;
+  for (int i : first)
+    if (out.parts[i].kind == PartKind::kLimb && (head < 0 || out.parts[i].area > out.parts[head].area)) head = i;
+  if (head >= 0 && (legs.empty() || out.parts[head].area >= 0.5 * leg_area)) {
+    out.parts[head].kind = PartKind::kHead;
+    int tail = -1;
+    for (int i : first)
+      if (out.parts[i].kind == PartKind::kLimb &&
+          out.parts[i].direction.dot(out.parts[head].direction) < -0.3 &&
+          (tail < 0 || out.parts[i].direction.dot(out.parts[head].direction) <
+                           out.parts[tail].direction.dot(out.parts[head].direction)))
+        tail = i;
+    if (tail >= 0) out.parts[tail].kind = PartKind::kTail;
+    for (auto& part : out.parts)
+      if (part.parent == out.parts[head].name)
+        part.kind = part.length >= 2.5 * part.radius ? PartKind::kHorn : PartKind::kEar;
+    Eigen::Vector3d front = out.parts[head].attach - out.parts.front().centroid;
+    if (!legs.empty()) front -= front.dot(out.down) * out.down;
+    if (front.norm() > 1e-12) out.front = front.normalized();
+  } else {
+    head = -1;
+  }
+
+  // Names: the kind, then front/back and left/right where there are several.
+  std::map<std::string, std::string> rename;
+  std::map<std::string, int> used;
+  used[body.name] = 1;
+  const Eigen::Vector3d up = -out.down;
+  const Eigen::Vector3d left = up.cross(out.front);
+  for (auto& part : out.parts) {
+    if (part.kind == PartKind::kBody) continue;
+    std::string name = part_kind_name(part.kind);
+    const bool sided = part.kind == PartKind::kLeg || part.kind == PartKind::kHorn || part.kind == PartKind::kEar;
+    const Eigen::Vector3d from = part.attach - (part.kind == PartKind::kLeg || head < 0
+                                                    ? out.parts.front().centroid
+                                                    : out.parts[head].centroid);
+    if (sided && out.front.norm() > 0 && part.kind == PartKind::kLeg)
+      name += from.dot(out.front) >= 0 ? "-front" : "-back";
+    if (sided && out.front.norm() > 0 && out.down.norm() > 0) name += from.dot(left) >= 0 ? "-left" : "-right";
+    std::string unique = name;
+    for (int k = 2; used.count(unique); ++k) unique = name + "-" + std::to_string(k);
+    used[unique] = 1;
+    rename[part.name] = unique;
+    part.name = unique;
+  }
+  for (auto& part : out.parts)
+    if (rename.count(part.parent)) part.parent = rename[part.parent];
+  for (auto& cut : out.cuts)
+    for (std::string* s : {&cut.component, &cut.above, &cut.below})
+      if (rename.count(*s)) *s = rename[*s];
+  return out;
+}
+
+}  // namespace mm

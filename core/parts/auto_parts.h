@@ -1,0 +1,87 @@
+// Automatic parts (issue 18, item 2): one mesh cut into body, legs, head, tail, horns and ears by the
+// branches of its curve skeleton, for meshes as people find them (no OBJ groups). The thesis leaves
+// decomposition to the user (3.1.2, the Appendix's tools); this makes the same cuts by itself, as
+// plane cuts of Algorithm A.1 that the editor records as ordinary decomposition edits.
+//
+// The method:
+//  1. The mean-curvature-flow skeleton of the closed mesh (CGAL's Mean_curvature_flow_skeletonization,
+//     Tagliasacchi et al. 2012): a tree of curve points, each with the mesh vertices that contracted
+//     onto it. Each skeleton point gets the surface area of its vertices and a radius, the mean
+//     distance to them.
+//  2. The body's centre is the skeleton point that splits the tree into the most even areas (the
+//     tree's area centroid). Branches are the chains between points where the tree forks or ends;
+//     leaf branches smaller than `min_area` of the surface, or not reaching out of their parent by
+//     `min_reach` of its radius (bumps: a rump, a teat), are folded back into their parent first.
+//  3. Walking out from the centre, a branch whose radius stays at least `continuation` of its
+//     parent's is more of the parent (a thick chest between the forelegs); a thinner one is a part.
+//     It is cut where it leaves its parent: walking along the branch, the first skeleton point whose
+//     plane (normal along the branch) crosses the surface in one round loop around the branch alone
+//     (no point of the loop further than `round` times the loop's mean distance from the skeleton
+//     point), then the narrowest such loop within one radius further out. Parts of parts (horns on a
+//     head) are found the same way inside their part.
+//  4. Kinds, in the mesh's own frame: the largest set of body parts pointing the same way (within
+//     35 degrees; at least two) are the legs, and their mean direction is down; of the rest, the
+//     largest is the head (if it is at least half a leg's area), and the one pointing most away from
+//     the head is the tail. Parts of the head are horns (long: at least twice as long as they are
+//     wide) or ears. Everything else is a limb. Names follow: leg-front-left ... (front is the head's
+//     side, left as seen from behind), head, tail, horn-left ...
+// A cut that fails (a plane that would not separate two pieces, as on a handle) is skipped and named
+// in `notes`. Meshes that are not closed or are in several pieces get no parts (a note says why).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/decomposition/decomposition.h"
+
+namespace mm {
+
+enum class PartKind { kBody, kLeg, kHead, kNeck, kTail, kHorn, kEar, kLimb };
+const char* part_kind_name(PartKind kind);  // "body", "leg", ...
+
+struct AutoPartsOptions {
+  double min_area = 0.01;     // parts smaller than this share of the surface are not made
+  double min_reach = 1.0;     // a leaf branch must reach this many parent radii beyond its fork
+  double continuation = 0.5;  // a branch at least this thick, relative to its parent, is more parent
+  double neck = 0.8;          // a branch that forks again is a part if it narrows below this
+  double round = 2.2;         // a clean loop's farthest point, relative to its mean distance
+};
+
+// One plane cut of Algorithm A.1, in the mesh's coordinates: `component` is cut by `plane`, the
+// crossing strip through `seed` separating `above` (on the normal's side) from `below`.
+struct PartCut {
+  std::string component;
+  Plane plane;
+  Eigen::Vector3d seed = Eigen::Vector3d::Zero();
+  std::string above, below;
+};
+
+struct AutoPart {
+  std::string name;
+  PartKind kind = PartKind::kBody;
+  std::string parent;        // the part it was cut from (empty for the body)
+  Eigen::Vector3d attach = Eigen::Vector3d::Zero();     // the centre of its cut (the body: its centre)
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, from the attach point out (zero: body)
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();   // area-weighted
+  double area = 0;           // share of the mesh's surface
+  double length = 0;         // from the attach point to the tip, along `direction`
+  double radius = 0;         // at its cut
+  VertexHandle tip;          // the vertex furthest out along `direction` (invalid for the body)
+};
+
+struct AutoParts {
+  std::vector<PartCut> cuts;    // in order; applied to the mesh's single component they give `parts`
+  std::vector<AutoPart> parts;  // the body first
+  Eigen::Vector3d down = Eigen::Vector3d::Zero();   // the legs' mean direction (zero: no legs found)
+  Eigen::Vector3d front = Eigen::Vector3d::Zero();  // towards the head, across `down` (zero: no head)
+  int skeleton_points = 0;
+  std::vector<std::string> notes;  // what was skipped and why
+};
+
+// The parts of `decomposition`'s mesh, whose single component is `component`: the cuts are tried
+// on a copy of `decomposition` (which is left as it is), and only those that succeed are returned.
+// Throws mm::Error if `component` does not exist or is not the whole mesh.
+AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, const AutoPartsOptions& options = {});
+
+}  // namespace mm

@@ -1,0 +1,1 @@
+mm_add_test(test_auto_parts test_auto_parts.cpp)

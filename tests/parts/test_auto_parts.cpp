@@ -1,0 +1,186 @@
+// Automatic parts (issue 18, item 2; core/parts/auto_parts.h) and Auto-prepare (items 3-4;
+// core/project/auto_prepare.h): the demo animals' parts, as the demo's author cut them by hand, are
+// found again from the plain meshes, also with the triceratops turned; parts pair only with their own
+// kind; Auto-prepare is one undoable step; meshes the skeleton cannot take get a note, not a crash.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/base/error.h"
+#include "core/mesh/load.h"
+#include "core/mesh/shapes.h"
+#include "core/parts/auto_parts.h"
+#include "core/project/auto_prepare.h"
+#include "core/project/commands.h"
+#include "core/project/document.h"
+#include "tests/support.h"
+
+namespace mm {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The decomposition `parts` gives on `mesh` in one component called `whole`.
+Decomposition cut_into_parts(const std::shared_ptr<const TriMesh>& mesh, const AutoParts& parts, const std::string& whole) {
+  Decomposition d(mesh, std::vector<int>(mesh->n_faces(), 0), {whole});
+  for (const auto& c : parts.cuts) d.cut_by_plane(d.require(c.component).id, c.plane, c.seed, c.above, c.below);
+  return d;
+}
+
+// The kind a demo component's name starts with ("leg-front-left": "leg").
+std::string kind_of(const std::string& name) { return name.substr(0, name.find('-')); }
+
+struct Recovered {
+  int parts = 0, found = 0;
+};
+
+// Each true part of at least 1 % of the area is found if some automatic part overlaps it with an
+// IoU of 0.6 or more; that part must then be of the same kind.
+Recovered recovered(const Decomposition& truth, const Decomposition& found, const AutoParts& parts, const std::string& whole) {
+  const TriMesh& mesh = truth.mesh();
+  std::map<std::pair<int, int>, double> both;
+  std::map<int, double> ta, fa;
+  double total = 0;
+  for (auto f : mesh.faces()) {
+    const double a = face_area(mesh, f);
+    const int t = truth.component_of(f), g = found.component_of(f);
+    both[{t, g}] += a, ta[t] += a, fa[g] += a, total += a;
+  }
+  std::map<std::string, std::string> kind;
+  for (const auto& p : parts.parts) kind[p.name] = part_kind_name(p.kind);
+  kind[whole] = "body";
+  Recovered r;
+  for (const auto& c : truth.components()) {
+    if (ta[c.id] < 0.01 * total) continue;
+    ++r.parts;
+    double best = 0;
+    std::string name;
+    for (const auto& g : found.components()) {
+      const double inter = both[{c.id, g.id}];
+      const double iou = inter / (ta[c.id] + fa[g.id] - inter);
+      if (iou > best) best = iou, name = g.name;
+    }
+    if (best >= 0.6) {
+      ++r.found;
+      EXPECT_EQ(kind[name], kind_of(c.name)) << c.name << " was found as " << name;
+    }
+    ::testing::Test::RecordProperty(c.name, std::to_string(best));
+  }
+  return r;
+}
+
+TEST(AutoParts, FindTheDemoAnimalsPartsAsTheirAuthorCutThem) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  Recovered all;
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const auto& truth = doc.model(side).decomposition;
+    Decomposition whole(truth.mesh_ptr(), std::vector<int>(truth.mesh().n_faces(), 0), {"whole"});
+    const AutoParts parts = auto_parts(whole, whole.components().front().id);
+    const Recovered r = recovered(truth, cut_into_parts(truth.mesh_ptr(), parts, "whole"), parts, "whole");
+    all.parts += r.parts, all.found += r.found;
+    EXPECT_GE(r.found, r.parts - 2) << side_name(side);
+  }
+  // Issue 18: at least 85 % of the true parts.
+  EXPECT_GE(all.found, 0.85 * all.parts) << all.found << " of " << all.parts;
+}
+
+TEST(AutoParts, FindTheSamePartsOnATurnedMesh) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto& truth = doc.model(Side::kTarget).decomposition;
+  auto turned = std::make_shared<TriMesh>(truth.mesh());
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(75 * M_PI / 180, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  for (auto v : turned->vertices()) turned->set_point(v, to_om(turn * to_eigen(turned->point(v))));
+  std::vector<std::string> names;
+  std::map<ComponentId, int> index;
+  for (const auto& c : truth.components()) index[c.id] = static_cast<int>(names.size()), names.push_back(c.name);
+  std::vector<int> labels;
+  for (ComponentId id : truth.face_labels()) labels.push_back(index.at(id));
+  Decomposition truth_turned(turned, labels, names);
+  Decomposition whole(turned, std::vector<int>(turned->n_faces(), 0), {"whole"});
+  const AutoParts parts = auto_parts(whole, whole.components().front().id);
+  const Recovered r = recovered(truth_turned, cut_into_parts(turned, parts, "whole"), parts, "whole");
+  EXPECT_GE(r.found, 0.85 * r.parts) << r.found << " of " << r.parts;
+  // The legs point down the turned mesh's "down", whatever the turn.
+  EXPECT_GT(parts.down.dot(turn * Eigen::Vector3d(0, -1, 0)), 0.9);
+}
+
+TEST(AutoParts, AMeshWithAHoleOrInPiecesGetsANoteAndNoParts) {
+  LoadedMesh open = load_mesh_from_memory("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n", MeshFormat::kObj, "open.obj");
+  Decomposition d(open.mesh, std::vector<int>(open.mesh->n_faces(), 0), {"open"});
+  const AutoParts parts = auto_parts(d, d.components().front().id);
+  ASSERT_EQ(parts.parts.size(), 1u);
+  EXPECT_TRUE(parts.cuts.empty());
+  ASSERT_EQ(parts.notes.size(), 1u);
+  EXPECT_THAT(parts.notes.front(), HasSubstr("has 1 holes"));
+  EXPECT_THAT(parts.notes.front(), HasSubstr("cut it by hand"));
+}
+
+TEST(AutoParts, StartFromOneComponent) {
+  LoadedMesh two = load_mesh_from_memory(sphere_obj(8, 12), MeshFormat::kObj, "sphere.obj");
+  std::vector<int> labels(two.mesh->n_faces(), 0);
+  labels[0] = 1;
+  Decomposition d(two.mesh, labels, {"a", "b"});
+  EXPECT_THROW(
+      {
+        try {
+          auto_parts(d, 0);
+        } catch (const Error& e) {
+          EXPECT_THAT(e.what(), HasSubstr("start from a mesh in one component; this one has 2"));
+          throw;
+        }
+      },
+      Error);
+}
+
+TEST(AutoPrepare, PairsPartsOnlyWithTheirOwnKindAndUndoesInOneStep) {
+  MM_REQUIRE_DEMO_MESHES();
+  auto doc = Document::from_meshes(test::asset("cow.obj"), test::asset("triceratops.obj"));
+  const std::string before = doc.text();
+  doc.execute(std::make_unique<AutoPrepareCommand>());
+  EXPECT_EQ(doc.undo_name(), "Auto-prepare");
+  const Project& p = doc.project();
+  ASSERT_GE(p.constraints.size(), 6u);  // body, head and legs at least
+  EXPECT_EQ(p.constraints.front().source, std::vector<std::string>{"body"});
+  EXPECT_EQ(p.constraints.front().target, std::vector<std::string>{"body"});
+  for (const auto& c : p.constraints) EXPECT_EQ(kind_of(c.source.front()), kind_of(c.target.front())) << describe(c);
+  EXPECT_GE(p.features.size(), 3u);  // enough that the correspondence is not a guess (item 5)
+  const std::string after = doc.text();
+  doc.undo();
+  EXPECT_EQ(doc.text(), before);
+  EXPECT_EQ(doc.model(Side::kSource).decomposition.components().size(), 1u);
+  doc.redo();
+  EXPECT_EQ(doc.text(), after);
+  // The project reopens to the same components.
+  const auto dir = test::scratch_dir("auto-prepare");
+  doc.save_as(dir / "auto.mmproj");
+  const auto again = Document::open(dir / "auto.mmproj");
+  for (Side side : {Side::kSource, Side::kTarget})
+    EXPECT_EQ(again.model(side).decomposition.face_labels(), doc.model(side).decomposition.face_labels());
+}
+
+TEST(AutoCli, WritesAProjectThatOpensAndRefusesABadFileName) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto dir = test::scratch_dir("auto-cli");
+  const std::string cli = std::string(MM_BINARY_DIR) + "/app/metamorph-cli";
+  const auto r = test::run(cli + " auto " + test::asset("cow.obj").string() + " " + test::asset("triceratops.obj").string() +
+                           " --out " + (dir / "ct.mmproj").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["source"]["parts"][0]["name"], "body");
+  EXPECT_GE(j["pairs"].size(), 6u);
+  const auto doc = Document::open(dir / "ct.mmproj");
+  EXPECT_FALSE(doc.project().target.placement.is_identity());
+  EXPECT_EQ(doc.project().constraints.size(), j["pairs"].size());
+  const auto bad = test::run(cli + " auto " + test::asset("cow.obj").string() + " " + test::asset("triceratops.obj").string() +
+                             " --out " + (dir / "ct.json").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("a project file must end in .mmproj"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ct.json"));
+}
+
+}  // namespace
+}  // namespace mm
