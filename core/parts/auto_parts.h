@@ -10,21 +10,27 @@
 //     distance to them.
 //  2. The body's centre is the skeleton point that splits the tree into the most even areas (the
 //     tree's area centroid). Branches are the chains between points where the tree forks or ends;
-//     leaf branches smaller than `min_area` of the surface, or not reaching out of their parent by
-//     `min_reach` of its radius (bumps: a rump, a teat), are folded back into their parent first.
-//  3. Walking out from the centre, a branch whose radius stays at least `continuation` of its
-//     parent's is more of the parent (a thick chest between the forelegs); a thinner one is a part.
-//     It is cut where it leaves its parent: walking along the branch, the first skeleton point whose
-//     plane (normal along the branch) crosses the surface in one round loop around the branch alone
-//     (no point of the loop further than `round` times the loop's mean distance from the skeleton
-//     point), then the narrowest such loop within one radius further out. Parts of parts (horns on a
-//     head) are found the same way inside their part.
+//     leaf branches with less than a third of `min_area` of the surface, or whose end reaches less
+//     than `min_reach` of their own radius beyond their fork's radius (bumps: a rump, a teat), are
+//     folded back into their parent first, until none is left.
+//  3. Walking out from the centre, each branch's plane at each skeleton point (normal along the
+//     branch) crosses the surface; the crossing nearest the point is a clean loop if it goes round the
+//     point (no gap of more than a quarter turn) and no point of it is further than `round` times its
+//     mean distance (its radius). A leaf branch is cut off at its first clean loop thinner than
+//     `continuation` of its parent's radius (of the body: the loops next to its centre); a branch that
+//     forks again (a neck carrying a head) at its narrowest clean loop before it widens again by 10 %,
+//     if that is thinner than `neck` of its parent's. Other branches are more of their parent (a thick
+//     chest between the forelegs, the rump). Parts of parts (horns on a head) are found the same way
+//     inside their part, at 0.8 of `continuation`, except the part's largest branch, which is the rest
+//     of it (a head's snout); short branches that fork again at once are looked through.
 //  4. Kinds, in the mesh's own frame: the largest set of body parts pointing the same way (within
-//     35 degrees; at least two) are the legs, and their mean direction is down; of the rest, the
-//     largest is the head (if it is at least half a leg's area), and the one pointing most away from
-//     the head is the tail. Parts of the head are horns (long: at least twice as long as they are
-//     wide) or ears. Everything else is a limb. Names follow: leg-front-left ... (front is the head's
-//     side, left as seen from behind), head, tail, horn-left ...
+//     50 degrees of their mean; at least two) are the legs, and their mean direction is down; of the
+//     rest, the largest is the head (if it is at least half a leg's area), and the one pointing most
+//     away from the head is the tail. Parts of the head are horns (at least 2.5 times as long as their
+//     radius where cut) or ears. Everything else is a limb. Names follow: leg-front-left ... (front is
+//     the head's side, left as seen from behind), head, tail, horn-left ...
+// The skeleton is computed on a thread of its own: CGAL orders the flow's edges by their addresses,
+// and a fresh thread's heap makes that order, and so the parts, the same on every run of a program.
 // A cut that fails (a plane that would not separate two pieces, as on a handle) is skipped and named
 // in `notes`. Meshes that are not closed or are in several pieces get no parts (a note says why).
 #pragma once
@@ -41,8 +47,8 @@ enum class PartKind { kBody, kLeg, kHead, kNeck, kTail, kHorn, kEar, kLimb };
 const char* part_kind_name(PartKind kind);  // "body", "leg", ...
 
 struct AutoPartsOptions {
-  double min_area = 0.01;     // parts smaller than this share of the surface are not made
-  double min_reach = 1.0;     // a leaf branch must reach this many parent radii beyond its fork
+  double min_area = 0.01;     // parts smaller than this share of the surface are not made (step 3)
+  double min_reach = 1.0;     // a leaf branch must reach this many of its radii beyond its fork
   double continuation = 0.5;  // a branch at least this thick, relative to its parent, is more parent
   double neck = 0.8;          // a branch that forks again is a part if it narrows below this
   double round = 2.2;         // a clean loop's farthest point, relative to its mean distance
