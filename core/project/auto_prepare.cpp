@@ -138,10 +138,11 @@ AutoPrepared auto_prepare(const Document& doc) {
     out.features.push_back(f);
     out.feature_parts.push_back(cat(s[i].name, " <-> ", t[j].name));
   }
-  for (const auto& [side, list] : {std::pair{Side::kSource, &s}, std::pair{Side::kTarget, &t}}) {
+  for (Side side : {Side::kSource, Side::kTarget}) {
+    const auto& list = side == Side::kSource ? s : t;
     int unpaired = 0;
-    for (size_t i = 1; i < list->size(); ++i) {
-      const bool paired = std::any_of(pairs.begin(), pairs.end(), [&](const auto& pr) {
+    for (size_t i = 1; i < list.size(); ++i) {
+      const bool paired = std::any_of(pairs.begin(), pairs.end(), [&](const std::pair<int, int>& pr) {
         return static_cast<size_t>(side == Side::kSource ? pr.first : pr.second) == i;
       });
       if (!paired) ++unpaired;

@@ -1,7 +1,8 @@
 // Automatic parts (issue 18, item 2; core/parts/auto_parts.h) and Auto-prepare (items 3-4;
 // core/project/auto_prepare.h): the demo animals' parts, as the demo's author cut them by hand, are
 // found again from the plain meshes, also with the triceratops turned; parts pair only with their own
-// kind; Auto-prepare is one undoable step; meshes the skeleton cannot take get a note, not a crash.
+// kind; Auto-prepare is one undoable step; a mesh the skeleton cannot take gets a note, not a crash
+// (a mesh in several pieces never gets here: the loader refuses it).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -108,7 +109,7 @@ TEST(AutoParts, FindTheSamePartsOnATurnedMesh) {
   EXPECT_GT(parts.down.dot(turn * Eigen::Vector3d(0, -1, 0)), 0.9);
 }
 
-TEST(AutoParts, AMeshWithAHoleOrInPiecesGetsANoteAndNoParts) {
+TEST(AutoParts, AMeshWithAHoleGetsANoteAndNoParts) {
   LoadedMesh open = load_mesh_from_memory("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\n", MeshFormat::kObj, "open.obj");
   Decomposition d(open.mesh, std::vector<int>(open.mesh->n_faces(), 0), {"open"});
   const AutoParts parts = auto_parts(d, d.components().front().id);
