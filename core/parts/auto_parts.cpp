@@ -279,7 +279,6 @@ struct Builder {
   AutoParts out;
   int next_name = 1;
 
-  // Step 3 for one branch whose parent part is `parent`, `parent_radius` round.
   // The area of a branch and everything beyond it.
   double subtree_area(int b) const {
     double a = 0;
@@ -304,7 +303,8 @@ struct Builder {
     return out;
   }
 
-  // `rest_of_parent`: the branch is the rest of `parent` (not to be cut off).
+  // Step 3 for one branch whose parent part is `parent`, `parent_radius` round; `rest_of_parent`: the
+  // branch is the rest of `parent` (not to be cut off).
   void visit(int b, const std::string& parent, double parent_radius, bool rest_of_parent = false) {
     const Branch& branch = branches[b];
     const auto& pts = branch.points;
@@ -314,7 +314,7 @@ struct Builder {
       along[i] = (i ? along[i - 1] : 0.0) + (t.point[pts[i]] - t.point[i ? pts[i - 1] : branch.fork]).norm();
     auto position = [&](int i) { return i < 0 ? t.point[branch.fork] : t.point[pts[std::min(i, n - 1)]]; };
     const ComponentId parent_id = d.require(parent).id;
-    // The loop round the branch at each of its points (radius 0 where the plane is not clean there).
+    // The loop round the branch at each of its points (not `clean` where the plane meets more than it).
     std::vector<Crossing> loops(n);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d tangent = position(i + 2) - position(i - 2);
@@ -415,7 +415,8 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
   const TopologySummary topology = topology_summary(mesh);
   if (!topology.closed() || topology.pieces != 1) {
     out.notes.push_back(cat("no automatic parts: the mesh ",
-                            !topology.closed() ? cat("has ", topology.boundary_loops, " holes")
+                            !topology.closed() ? (topology.boundary_loops == 1 ? std::string("has a hole")
+                                                                                 : cat("has ", topology.boundary_loops, " holes"))
                                                : cat("is in ", topology.pieces, " pieces"),
                             ", and the skeleton they come from needs one closed surface; cut it by hand"));
     out.parts.push_back(body);

@@ -116,7 +116,7 @@ TEST(AutoParts, AMeshWithAHoleGetsANoteAndNoParts) {
   ASSERT_EQ(parts.parts.size(), 1u);
   EXPECT_TRUE(parts.cuts.empty());
   ASSERT_EQ(parts.notes.size(), 1u);
-  EXPECT_THAT(parts.notes.front(), HasSubstr("has 1 holes"));
+  EXPECT_THAT(parts.notes.front(), HasSubstr("the mesh has a hole"));
   EXPECT_THAT(parts.notes.front(), HasSubstr("cut it by hand"));
 }
 
