@@ -40,7 +40,7 @@ std::vector<DecompositionEdit> edits_of(const AutoParts& parts, const MeshModel&
 }
 
 // The best assignment between `a` and `b` (indices into the sides' parts) by `cost`: every pairing of
-// min(|a|, |b|) of them is tried (there are few parts of one kind).
+// min(|a|, |b|) of them is tried (the caller keeps both at seven or fewer).
 std::vector<std::pair<int, int>> best_assignment(const std::vector<int>& a, const std::vector<int>& b,
                                                  const std::function<double(int, int)>& cost) {
   const bool swap = a.size() > b.size();
@@ -66,7 +66,7 @@ std::vector<std::pair<int, int>> best_assignment(const std::vector<int>& a, cons
       used[j] = 0;
     }
   };
-  if (small.size() <= 7) search(0, 0);
+  search(0, 0);
   return best;
 }
 
@@ -120,7 +120,7 @@ AutoPrepared auto_prepare(const Document& doc) {
     for (size_t j = 1; j < t.size(); ++j)
       if (t[j].kind == kind) b.push_back(static_cast<int>(j));
     if (a.empty() || b.empty()) continue;
-    if (a.size() > 7 && b.size() > 7) {
+    if (a.size() > 7 || b.size() > 7) {
       out.notes.push_back(cat("the ", a.size(), " and ", b.size(), " parts of kind ", part_kind_name(kind),
                               " were not paired: too many to match"));
       continue;
