@@ -14,6 +14,7 @@
 
 #include "core/align/align.h"
 #include "core/base/error.h"
+#include "core/project/auto_prepare.h"
 #include "core/project/commands.h"
 #include "gui/component_view.h"
 #include "gui/file_dialog.h"
@@ -291,35 +292,95 @@ void App::start_recover(const Recovery& recovery) {
       [this, name](const std::string& what) { error(cat("Cannot recover ", name, ": ", what)); });
 }
 
-void App::new_from_meshes(const fs::path& source, const fs::path& target, bool align) {
-  after_saving_or_discarding([this, source, target, align] {
+namespace {
+
+// "Auto-prepared: 7 parts on the source and 6 on the target, 6 pairs, 5 tip feature pairs", for the
+// status line once the command ran (the document then holds what was kept).
+std::string auto_prepared_text(const Document& doc, const AutoPrepared& p) {
+  return cat("Auto-prepared: ", p.parts[0].parts.size(), " part(s) on the source and ", p.parts[1].parts.size(),
+             " on the target, ", doc.project().constraints.size(), " pair(s), ", doc.project().features.size(),
+             " tip feature pair(s)");
+}
+
+}  // namespace
+
+void App::new_from_meshes(const fs::path& source, const fs::path& target, bool align, bool prepare) {
+  after_saving_or_discarding([this, source, target, align, prepare] {
     message("Loading the meshes...");
+    const char* label = prepare ? "Loading the meshes, finding their parts" : align ? "Loading and aligning the meshes"
+                                                                                    : "Loading meshes";
     worker_->submit(
-        "document", align ? "Loading and aligning the meshes" : "Loading meshes",
-        [this, source, target, align](Worker::Progress&) -> Worker::Finish {
+        "document", label,
+        [this, source, target, align, prepare](Worker::Progress&) -> Worker::Finish {
           auto doc = std::make_shared<Document>(Document::from_meshes(source, target));
           std::optional<Alignment> alignment;
           if (align)
             alignment = align_meshes(*doc->model(Side::kSource).loaded.mesh, *doc->model(Side::kTarget).loaded.mesh);
-          return [this, doc, alignment] {
+          std::shared_ptr<AutoPrepared> prepared;
+          if (prepare) {
+            // Prepared for the target as aligned: the alignment is applied here and taken back, so
+            // that both become steps of the history at the apply point, in this order.
+            const bool moved = alignment && !alignment->placement.is_identity();
+            if (moved) doc->execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"));
+            prepared = std::make_shared<AutoPrepared>(mm::auto_prepare(*doc));
+            if (moved) doc->undo();
+          }
+          return [this, doc, alignment, prepared] {
             std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
                                    doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
             install(std::make_unique<Document>(std::move(*doc)), text);
-            if (!alignment) return;
-            if (alignment->placement.is_identity()) {
-              message(text + " The two meshes lie on each other as their files have them: the target was not moved.");
-              return;
+            std::string aligned = text;
+            if (alignment && alignment->placement.is_identity()) {
+              aligned += " The two meshes lie on each other as their files have them: the target was not moved.";
+              message(aligned);
+            } else if (alignment) {
+              // The first step of the history, so that Undo puts the target where its file has it.
+              aligned = cat(text, " The target was aligned onto the source (turned by ",
+                            format_fixed(alignment->rotation_degrees, 1), " degrees, scaled by ",
+                            format_fixed(alignment->placement.scale, 3), "); Undo puts it back.");
+              actions_.push_back(
+                  Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"),
+                                  [this, aligned](const Command&) { message(aligned); }));
             }
-            // The first step of the history, so that Undo puts the target where its file has it.
-            const std::string aligned =
-                cat(text, " The target was aligned onto the source (turned by ", format_fixed(alignment->rotation_degrees, 1),
-                    " degrees, scaled by ", format_fixed(alignment->placement.scale, 3), "); Undo puts it back.");
-            actions_.push_back(Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"),
-                                               [this, aligned](const Command&) { message(aligned); }));
+            if (prepared) {
+              auto command = std::make_unique<AutoPrepareCommand>(*prepared);
+              actions_.push_back(Action::execute(std::move(command), [this, aligned](const Command& c) {
+                const auto& p = static_cast<const AutoPrepareCommand&>(c).prepared();
+                message(cat(aligned, " ", auto_prepared_text(*doc_, p), "; Undo takes them back.",
+                            c.notes().empty() ? std::string() : cat(" ", c.notes().size(), " note(s) in the history.")));
+              }));
+            }
           };
         },
         [this](const std::string& what) { error(cat("Cannot start a project: ", what)); });
   });
+}
+
+void App::auto_prepare() {
+  if (!doc_) return;
+  const Project project = doc_->project();
+  const fs::path base = doc_->base_dir();
+  const std::string name = doc_->name();
+  const Document* doc = doc_.get();
+  const std::uint64_t revision = doc_->revision();
+  message("Auto-preparing: finding both meshes' parts...");
+  worker_->submit(
+      "auto-prepare", "Auto-preparing: finding parts, pairs and features",
+      [this, project, base, name, doc, revision](Worker::Progress&) -> Worker::Finish {
+        auto prepared = std::make_shared<AutoPrepared>(mm::auto_prepare(Document::from_project(project, base, name)));
+        return [this, prepared, doc, revision] {
+          if (doc_.get() != doc || doc_->revision() != revision) {
+            error("Auto-prepare was not applied: the project changed while it ran. Run Edit > Auto-prepare again.");
+            return;
+          }
+          actions_.push_back(Action::execute(std::make_unique<AutoPrepareCommand>(*prepared), [this](const Command& c) {
+            const auto& p = static_cast<const AutoPrepareCommand&>(c).prepared();
+            message(cat(auto_prepared_text(*doc_, p), "; Undo puts back what was there.",
+                        c.notes().empty() ? std::string() : cat(" ", c.notes().size(), " note(s) in the history.")));
+          }));
+        };
+      },
+      [this](const std::string& what) { error(cat("Auto-prepare failed, nothing was changed: ", what)); });
 }
 
 void App::install(std::unique_ptr<Document> doc, std::string text) {
@@ -743,6 +804,14 @@ void App::draw_menu_bar() {
     const std::string redo = can_redo ? cat("Redo: ", doc_->redo_name()) : std::string("Redo");
     if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, can_undo)) actions_.push_back(Action::undo());
     if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, can_redo)) actions_.push_back(Action::redo());
+    ImGui::Separator();
+    if (ImGui::MenuItem("Auto-prepare parts, pairs and features", nullptr, false, doc_ != nullptr)) auto_prepare();
+    probes_["menu/auto-prepare"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                        {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Cut both meshes into body, legs, head, tail, horns and ears by their skeletons, pair the parts by\n"
+                        "kind and place, and pair the tips of paired limbs. Replaces the components, pairs and feature\n"
+                        "pairs in one step; Undo puts them back.");
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
@@ -987,7 +1056,8 @@ void App::draw_dialogs() {
       }
       ImGui::PopID();
     };
-    ImGui::TextWrapped("The source mesh morphs into the target mesh. OBJ groups become the initial components.");
+    ImGui::TextWrapped("The source mesh morphs into the target mesh. OBJ groups become the initial components; a mesh without "
+                       "groups is cut into parts when \"Find parts, pairs and features\" is on.");
     row("source", new_source_, FileAction::kNewSource);
     row("target", new_target_, FileAction::kNewTarget);
     ImGui::Checkbox("Align the target onto the source", &new_align_);
@@ -995,11 +1065,17 @@ void App::draw_dialogs() {
                                 {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("Turn, scale and move the target onto the source (undoable; the object view's Target placement)");
+    ImGui::Checkbox("Find parts, pairs and features", &new_prepare_);
+    probes_["new/prepare"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                  {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Auto-prepare: cut meshes without OBJ groups into body, legs, head, tail, horns and ears,\n"
+                        "pair the parts and their tips (undoable; Edit > Auto-prepare does it again later)");
     ImGui::Spacing();
     ImGui::BeginDisabled(new_source_.empty() || new_target_.empty());
     if (ImGui::Button("Create")) {
       ImGui::CloseCurrentPopup();
-      new_from_meshes(new_source_, new_target_, new_align_);
+      new_from_meshes(new_source_, new_target_, new_align_, new_prepare_);
     }
     probes_["new/create"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                  {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};

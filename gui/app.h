@@ -72,7 +72,15 @@ class App {
   void open(const std::filesystem::path& project);
   // `align`: the target is then aligned onto the source (core/align/align.h) as the first, undoable
   // step of the history (the New dialog's "Align the target onto the source", on by default).
-  void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target, bool align = false);
+  // `prepare`: then both meshes are cut into parts, paired and given tip features
+  // (core/project/auto_prepare.h) as the next undoable step (the dialog's "Find parts, pairs and
+  // features", on by default).
+  void new_from_meshes(const std::filesystem::path& source, const std::filesystem::path& target, bool align = false,
+                       bool prepare = false);
+  // Edit > Auto-prepare: the open project's parts, pairs and tip features made automatically, computed
+  // on the worker and applied as one undoable step. Refused (nothing changes) if the project was
+  // edited while it ran.
+  void auto_prepare();
   // Saves to the project file (asks for one if there is none). Returns false if it did not save.
   bool save();
   bool save_as(const std::filesystem::path& path);
@@ -205,7 +213,7 @@ class App {
   FileAction file_action_ = FileAction::kNone;
   bool new_dialog_ = false;
   std::string new_source_, new_target_;
-  bool new_align_ = true;
+  bool new_align_ = true, new_prepare_ = true;
   bool about_ = false;
   bool help_ = false;  // the Help window (Help > User guide and shortcuts, F1)
   bool popup_open_ = false, tooltip_shown_ = false, system_font_ = false;

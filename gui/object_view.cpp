@@ -1475,7 +1475,7 @@ void ObjectView::draw_correspondence_panel(FrameContext& ctx, const Rect& rect) 
     ImGui::PopID();
   }
   if (ctx.notes && !ctx.notes->empty()) {
-    section("Removed by merges");
+    section("Notes on your edits");
     for (const auto& note : *ctx.notes) {
       ImGui::Bullet();
       ImGui::TextWrapped("%s", note.text.c_str());

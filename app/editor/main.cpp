@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-align", no_align,
                "With two meshes: leave the target where its file has it (by default it is aligned onto the source, "
                "an undoable first step)");
+  bool no_prepare = false;
+  cli.add_flag("--no-prepare", no_prepare,
+               "With two meshes: do not cut meshes without OBJ groups into parts, pair them and their tips (by default "
+               "Auto-prepare does, an undoable step)");
   CLI11_PARSE(cli, argc, argv);
 
   try {
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
     if (files.size() == 1)
       app.open(files[0]);
     else if (files.size() == 2)
-      app.new_from_meshes(files[0], files[1], !no_align);
+      app.new_from_meshes(files[0], files[1], !no_align, !no_prepare);
     else if (!shot)
       app.offer_unsaved_recovery();
 

@@ -2,6 +2,12 @@
 // in auto_parts.h.
 #include "core/parts/auto_parts.h"
 
+// CGAL orders the skeleton's edge collapses by address: its containers take their memory from an
+// arena that hands out increasing addresses (core/parts/cgal_arena.h), so the skeleton is the same on
+// every run. Defined before any CGAL header.
+#include "core/parts/cgal_arena.h"
+#define CGAL_ALLOCATOR(T) mm::parts::ArenaAllocator<T>
+
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
@@ -67,8 +73,10 @@ Tree skeleton_tree(const TriMesh& mesh) {
   }
   Skeletonization::Skeleton skeleton;
   std::string failure;
+  // On a thread of its own, which nothing else allocates on while the arena is active.
   std::thread([&] {
     try {
+      parts::ArenaScope arena;
       Skeletonization flow(surface);
       flow.contract_until_convergence();
       flow.convert_to_skeleton(skeleton);

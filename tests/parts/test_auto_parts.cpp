@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "core/base/error.h"
 #include "core/mesh/load.h"
@@ -107,6 +108,33 @@ TEST(AutoParts, FindTheSamePartsOnATurnedMesh) {
   EXPECT_GE(r.found, 0.85 * r.parts) << r.found << " of " << r.parts;
   // The legs point down the turned mesh's "down", whatever the turn.
   EXPECT_GT(parts.down.dot(turn * Eigen::Vector3d(0, -1, 0)), 0.9);
+}
+
+// The parts are the same on every run, whatever the process allocated and freed before: CGAL orders
+// the skeleton's collapses by address, and its memory comes from an arena (core/parts/cgal_arena.h).
+// Between the runs the heap is churned on threads as a long-lived editor does.
+TEST(AutoParts, TheSamePartsOnEveryRunInOneProcess) {
+  MM_REQUIRE_DEMO_MESHES();
+  const auto mesh = load_mesh(test::asset("cow.obj")).mesh;
+  Decomposition whole(mesh, std::vector<int>(mesh->n_faces(), 0), {"whole"});
+  auto summary = [&] {
+    const AutoParts parts = auto_parts(whole, whole.components().front().id);
+    std::string s = cat(parts.skeleton_points, " points;");
+    for (const auto& c : parts.cuts) s += cat(" ", c.component, ">", c.above, "|", c.below, "@", c.seed.transpose());
+    for (const auto& p : parts.parts) s += cat(" ", p.name, ":", p.area);
+    return s;
+  };
+  const std::string first = summary();
+  std::vector<std::unique_ptr<char[]>> kept;
+  for (int run = 0; run < 3; ++run) {
+    // Churn: blocks of many sizes allocated on a thread, every other one freed, the rest kept.
+    std::thread([&kept, run] {
+      std::vector<std::unique_ptr<char[]>> blocks;
+      for (int i = 0; i < 20000; ++i) blocks.push_back(std::make_unique<char[]>(16 + (i * 37 + run * 11) % 300));
+      for (size_t i = 0; i < blocks.size(); i += 2) kept.push_back(std::move(blocks[i]));
+    }).join();
+    EXPECT_EQ(summary(), first) << "run " << run + 2;
+  }
 }
 
 TEST(AutoParts, AMeshWithAHoleGetsANoteAndNoParts) {
