@@ -12,6 +12,8 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -207,8 +209,12 @@ std::vector<int> chain_from(const Tree& t, int start) {
 
 // Step 2's folding of small leaf branches into their parents, until none is left.
 void prune(Tree& t, const AutoPartsOptions& options, double total_area) {
-  for (bool changed = true; changed;) {
-    changed = false;
+  // One at a time, the smallest first: a spur inside a head goes before the head's own branch is
+  // judged, which is then measured from the body, not from the spur's fork.
+  for (;;) {
+    double smallest = std::numeric_limits<double>::infinity();
+    std::vector<int> folded;
+    int folded_into = -1;
     for (int leaf = 0; leaf < static_cast<int>(t.point.size()); ++leaf) {
       if (!t.alive[leaf] || leaf == t.root || !alive_children(t, leaf).empty()) continue;
       std::vector<int> chain{leaf};
@@ -217,17 +223,24 @@ void prune(Tree& t, const AutoPartsOptions& options, double total_area) {
         chain.push_back(fork);
         fork = t.parent[fork];
       }
+      if (fork == t.root && alive_children(t, fork).size() == 1) continue;  // the whole rest of the tree
+      // The branch's own radius: of its outer half, so that a thin end (a tail at the end of the
+      // rump's chain) is measured as thin.
       double area = 0;
       std::vector<double> radii;
-      for (int i : chain) area += t.area[i], radii.push_back(t.radius[i]);
+      for (size_t k = 0; k < chain.size(); ++k) {
+        area += t.area[chain[k]];
+        if (2 * k < chain.size()) radii.push_back(t.radius[chain[k]]);
+      }
       const double reach = (t.point[leaf] - t.point[fork]).norm() - t.radius[fork];
-      const bool whole_rest = fork == t.root && alive_children(t, fork).size() == 1;
-      if (whole_rest) continue;
-      if (area < options.min_area / 3 * total_area || reach < options.min_reach * median(radii)) {
-        for (int i : chain) t.alive[i] = 0, t.area[fork] += t.area[i];
-        changed = true;
+      if ((area < options.min_area / 3 * total_area || reach < options.min_reach * median(radii)) && area < smallest) {
+        smallest = area;
+        folded = chain;
+        folded_into = fork;
       }
     }
+    if (folded.empty()) return;
+    for (int i : folded) t.alive[i] = 0, t.area[folded_into] += t.area[i];
   }
 }
 
@@ -235,6 +248,7 @@ void prune(Tree& t, const AutoPartsOptions& options, double total_area) {
 struct Crossing {
   bool clean = false;
   double radius = 0;
+  double flatness = 1;  // the loop's long over its short extent (square root of its spread's eigenvalues)
   Eigen::Vector3d seed = Eigen::Vector3d::Zero();
   Plane plane;
 };
@@ -270,6 +284,14 @@ Crossing crossing_at(const Decomposition& d, ComponentId c, const Eigen::Vector3
     const Eigen::Vector3d q = face_centroid(mesh, f) - centre;
     angles.push_back(std::atan2(q.dot(w), q.dot(u)));
   }
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  for (auto f : strips[nearest_strip]) {
+    const Eigen::Vector3d q = face_centroid(mesh, f) - centre;
+    const Eigen::Vector2d r(q.dot(u), q.dot(w));
+    spread += r * r.transpose();
+  }
+  const Eigen::Vector2d extent = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread).eigenvalues();
+  out.flatness = extent(0) > 0 ? std::sqrt(extent(1) / extent(0)) : 1e9;
   std::sort(angles.begin(), angles.end());
   double gap = angles.front() + 2 * M_PI - angles.back();
   for (size_t k = 1; k < angles.size(); ++k) gap = std::max(gap, angles[k] - angles[k - 1]);
@@ -286,6 +308,7 @@ struct Builder {
   std::string body_name;
   AutoParts out;
   int next_name = 1;
+  std::map<std::string, std::string> necks;  // a neck part: the head cut off it
 
   // The area of a branch and everything beyond it.
   double subtree_area(int b) const {
@@ -309,6 +332,73 @@ struct Builder {
       }
     }
     return out;
+  }
+
+  // A part cut off the body at loop `i` of its branch that is a neck carrying a head: the loops stay
+  // thin for a while (at least `kNeckLength` of the cut's radius along the branch) and then widen by
+  // `kHeadWidening` of the thinnest. Returns the last loop of the neck (before it widens by 15 %),
+  // or -1.
+  static constexpr double kNeckLength = 1.2, kHeadWidening = 1.4;
+  int neck_end(const std::vector<Crossing>& loops, const std::vector<double>& along, int i) const {
+    const int n = static_cast<int>(loops.size());
+    double thinnest = loops[i].radius;
+    int last_thin = -1;
+    for (int j = i + 1; j < n; ++j) {
+      if (!loops[j].clean) continue;
+      if (loops[j].radius >= kHeadWidening * thinnest)
+        return along[j] - along[i] >= kNeckLength * loops[i].radius && last_thin >= 0 &&
+                       along[last_thin] - along[i] >= 0.8 * thinnest
+                   ? last_thin
+                   : -1;
+      thinnest = std::min(thinnest, loops[j].radius);
+      if (loops[j].radius <= 1.15 * thinnest) last_thin = j;
+    }
+    return -1;
+  }
+
+  // Cuts what lies beyond point `k` of `branch` off the part `from` (the head off a neck, an ear off
+  // the end of a head); returns the new part's name, or empty (nothing changed) when the cut fails or
+  // either part would be too small.
+  std::string split_off(const Branch& branch, const std::string& from, int k) {
+    const auto& pts = branch.points;
+    const int n = static_cast<int>(pts.size());
+    auto position = [&](int i) { return i < 0 ? t.point[branch.fork] : t.point[pts[std::min(i, n - 1)]]; };
+    const Eigen::Vector3d tangent = position(k + 2) - position(k - 2);
+    if (tangent.norm() < 1e-12) return {};
+    const ComponentId from_id = d.require(from).id;
+    const Crossing cut = crossing_at(d, from_id, t.point[pts[k]], tangent.normalized(), options.round);
+    if (!cut.clean) return {};
+    const std::string name = d.unique_name("part-" + std::to_string(next_name));
+    Decomposition trial = d;
+    try {
+      trial.cut_by_plane(from_id, cut.plane, cut.seed, name, from);
+    } catch (const Error&) {
+      return {};
+    }
+    const ComponentStats beyond = trial.stats(trial.require(name).id), rest = trial.stats(trial.require(from).id);
+    if (beyond.area < options.min_area * total_area || rest.area < options.min_area * total_area) return {};
+    ++next_name;
+    d = std::move(trial);
+    out.cuts.push_back({from, cut.plane, cut.seed, name, from});
+    for (AutoPart& p : out.parts)
+      if (p.name == from) {
+        p.centroid = rest.centroid;
+        p.area = rest.area / total_area;
+        if ((cut.plane.point - p.attach).norm() > 1e-12) p.direction = (cut.plane.point - p.attach).normalized();
+      }
+    AutoPart part;
+    part.name = name;
+    part.kind = PartKind::kLimb;
+    part.parent = from;
+    part.attach = cut.plane.point;
+    part.radius = cut.radius;
+    part.flatness = cut.flatness;
+    part.centroid = beyond.centroid;
+    part.area = beyond.area / total_area;
+    const Eigen::Vector3d out_to = branch.children.empty() ? t.point[pts.back()] : beyond.centroid;
+    part.direction = (out_to - part.attach).norm() > 1e-12 ? (out_to - part.attach).normalized() : cut.plane.normal.normalized();
+    out.parts.push_back(part);
+    return name;
   }
 
   // Step 3 for one branch whose parent part is `parent`, `parent_radius` round; `rest_of_parent`: the
@@ -335,18 +425,60 @@ struct Builder {
     // Where the branch leaves its parent: a leaf branch where its loop first falls below
     // `continuation` of the parent's radius; a branch that forks again (a neck with a head) at the
     // narrowest loop before it widens again (by 10 %).
-    int at = -1;
-    if (start >= 0 && branch.children.empty()) {
-      for (int i = start; i < n && at < 0; ++i)
-        if (loops[i].clean && loops[i].radius < (parent == body_name ? 1.0 : 0.8) * options.continuation * parent_radius) at = i;
-    } else if (start >= 0) {
+    // A leaf branch that never gets that thin but narrows and widens again (a head on the body
+    // without a neck) is taken as the branches that fork again are.
+    auto narrowest = [&] {
+      int best = -1;
+      bool widens = false;
       for (int i = start; i < n; ++i) {
         if (!loops[i].clean) continue;
         if (along.back() - along[i] < 0.5 * loops[i].radius) break;
-        if (at < 0 || loops[i].radius < loops[at].radius) at = i;
-        else if (loops[i].radius > 1.1 * loops[at].radius) break;
+        if (best < 0 || loops[i].radius < loops[best].radius) {
+          best = i;
+        } else if (loops[i].radius > 1.1 * loops[best].radius) {
+          widens = true;
+          break;
+        }
       }
-      if (at >= 0 && loops[at].radius >= options.neck * parent_radius) at = -1;
+      if (best >= 0 && loops[best].radius >= options.neck * parent_radius) best = -1;
+      return std::pair(best, widens);
+    };
+    // A thin loop, and soon after it (within its radius) one thinner by half again with an elongated
+    // part beyond it: the first was in a stump (the rump before the tail), and the part starts at the
+    // second.
+    auto thin_part = [&](int from, double limit) {
+      int found = -1;
+      for (int i = from; i < n && found < 0; ++i)
+        if (loops[i].clean && loops[i].radius < limit) found = i;
+      for (bool moved = found >= 0; moved;) {
+        moved = false;
+        for (int j = found + 1; j < n && along[j] - along[found] <= loops[found].radius; ++j)
+          if (loops[j].clean && loops[j].radius < 0.5 * loops[found].radius && along.back() - along[j] >= 3 * loops[j].radius) {
+            found = j;
+            moved = true;
+            break;
+          }
+      }
+      return found;
+    };
+    int at = -1;
+    bool bulb = false;  // cut where the branch narrows before it widens again (a head)
+    const double thin = (parent == body_name ? 1.0 : 0.8) * options.continuation * parent_radius;
+    if (start >= 0 && branch.children.empty()) {
+      at = thin_part(start, thin);
+      // Before it gets that thin, it narrows and widens again by 15 %: a head on the body.
+      if (parent == body_name)
+        if (const auto [best, widens] = narrowest(); best >= 0 && widens && (at < 0 || best < at)) {
+          double widest = 0;
+          for (int j = best; j < n; ++j)
+            if (loops[j].clean) widest = std::max(widest, loops[j].radius);
+          if (widest >= 1.15 * loops[best].radius) at = best, bulb = true;
+        }
+    } else if (start >= 0) {
+      // Off the body, a branch that forks again and is thin early (a neck, its head beyond) is cut
+      // there; the neck's head is cut off it below.
+      if (parent == body_name) at = thin_part(start, thin);
+      if (const int best = narrowest().first; at < 0 || (best >= 0 && best < at)) at = best;
     }
     // A part's largest branch is the rest of it (a head's snout), not a part of its own.
     if (rest_of_parent) at = -1;
@@ -376,6 +508,7 @@ struct Builder {
         part.parent = parent;
         part.attach = cut.plane.point;
         part.radius = cut.radius;
+        part.flatness = cut.flatness;
         part.centroid = stats.centroid;
         part.area = stats.area / total_area;
         const Eigen::Vector3d out_to = branch.children.empty() ? t.point[pts.back()] : stats.centroid;
@@ -388,6 +521,28 @@ struct Builder {
         for (int j = i; j < n; ++j)
           if (loops[j].clean) here_radius = std::max(here_radius, loops[j].radius);
         why.clear();
+        if (parent == body_name)
+          if (const int k = neck_end(loops, along, i); k >= 0)
+            if (auto head = split_off(branch, name, k); !head.empty()) {
+              necks[name] = head;
+              here = head;
+              here_radius = 0;
+              for (int j = k; j < n; ++j)
+                if (loops[j].clean) here_radius = std::max(here_radius, loops[j].radius);
+            }
+        // A head whose branch goes on into a thin end (an ear or a horn that is the skeleton's way
+        // out of the head): that end is a part of the head.
+        if (bulb && branch.children.empty()) {
+          int widest = i;
+          for (int j = i; j < n; ++j)
+            if (loops[j].clean && loops[j].radius > loops[widest].radius) widest = j;
+          for (int j = widest; j < n; ++j)
+            if (loops[j].clean && loops[j].radius < 0.8 * options.continuation * here_radius &&
+                along.back() - along[j] >= 2 * loops[j].radius) {
+              split_off(branch, here, j);
+              break;
+            }
+        }
         break;
       } catch (const Error& e) {
         why = e.what();
@@ -448,7 +603,7 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
   const double total_area = std::accumulate(t.area.begin(), t.area.end(), 0.0);
   prune(t, options, total_area);
 
-  Builder builder{options, decomposition, t, {}, total_area, body.name, {}, 1};
+  Builder builder{options, decomposition, t, {}, total_area, body.name, {}, 1, {}};
   // Branches, from the root outwards.
   std::vector<int> top;
   std::queue<std::pair<int, int>> todo;  // (first point, parent branch or -1)
@@ -502,28 +657,108 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
   }
 
   // Step 4: kinds.
+  auto index_of = [&](const std::string& name) {
+    for (size_t i = 0; i < out.parts.size(); ++i)
+      if (out.parts[i].name == name) return static_cast<int>(i);
+    return -1;
+  };
   std::vector<int> first;  // parts cut from the body
   for (size_t i = 1; i < out.parts.size(); ++i)
     if (out.parts[i].parent == body.name) first.push_back(static_cast<int>(i));
-  const double cos_legs = std::cos(50.0 * M_PI / 180);
+  // Legs: the largest set of body parts pointing about the same way (within 40 degrees of their
+  // mean; splayed legs are 40 degrees apart), which gives "down"; of them, and of the other parts
+  // within 50 degrees of down, those that stand as most of them do: they leave the body below its
+  // centroid at about the same height (a tail leaves it higher, at its end) and end near the same
+  // depth. Twice, the second time with down from the legs of the first.
+  std::vector<int> candidates;
+  for (int i : first)
+    if (!builder.necks.count(out.parts[i].name)) candidates.push_back(i);
+  auto length_of = [&](const std::vector<int>& set) {
+    double a = 0;
+    for (int k : set) a += out.parts[k].length;
+    return a;
+  };
+  auto mean_direction = [&](const std::vector<int>& set) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (int k : set) m += out.parts[k].direction;
+    return m.norm() > 1e-12 ? Eigen::Vector3d(m.normalized()) : Eigen::Vector3d::Zero();
+  };
+  auto within = [&](const Eigen::Vector3d& way, double degrees) {
+    std::vector<int> set;
+    for (int k : candidates)
+      if (out.parts[k].direction.dot(way) >= std::cos(degrees * M_PI / 180)) set.push_back(k);
+    return set;
+  };
   std::vector<int> legs;
-  for (int i : first) {
-    std::vector<int> with;
-    Eigen::Vector3d mean = out.parts[i].direction;
-    for (int round_ = 0; round_ < 2; ++round_) {
-      with.clear();
-      for (int j : first)
-        if (mean.dot(out.parts[j].direction) >= cos_legs) with.push_back(j);
-      mean = Eigen::Vector3d::Zero();
-      for (int j : with) mean += out.parts[j].direction;
-      mean.normalize();
+  for (int i : candidates) {
+    std::vector<int> set = within(out.parts[i].direction, 40);
+    for (int round_ = 0; round_ < 3; ++round_) set = within(mean_direction(set), 40);
+    if (set.size() > legs.size() || (set.size() == legs.size() && length_of(set) > length_of(legs))) legs = set;
+  }
+  // Down: the normal of the ground the tips stand on: of the planes through three tips, the one with
+  // the most tips within 15 % of a leg's length of it (then the least sum of distances), refitted to
+  // them; a drooping tail's tip is off it. With fewer than three tips, or tips in a line, their mean
+  // direction.
+  auto ground_of = [&](const std::vector<int>& set) {
+    const Eigen::Vector3d mean = mean_direction(set);
+    std::vector<double> lengths;
+    std::vector<Eigen::Vector3d> tips;
+    for (int k : set) lengths.push_back(out.parts[k].length), tips.push_back(to_eigen(mesh.point(out.parts[k].tip)));
+    const double off = 0.15 * median(lengths);
+    const size_t n = set.size();
+    std::vector<int> best;
+    double best_sum = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d best_normal = mean;
+    for (size_t a = 0; a < n; ++a)
+      for (size_t b = a + 1; b < n; ++b)
+        for (size_t c = b + 1; c < n; ++c) {
+          Eigen::Vector3d normal = (tips[b] - tips[a]).cross(tips[c] - tips[a]);
+          if (normal.norm() < 1e-9 * std::max(1.0, (tips[b] - tips[a]).squaredNorm())) continue;
+          normal.normalize();
+          if (normal.dot(mean) < 0) normal = -normal;
+          if (normal.dot(mean) < std::cos(45.0 * M_PI / 180)) continue;
+          std::vector<int> on;
+          double sum = 0;
+          for (size_t k = 0; k < n; ++k)
+            if (const double o = std::abs((tips[k] - tips[a]).dot(normal)); o <= off) on.push_back(set[k]), sum += o;
+          if (on.size() > best.size() || (on.size() == best.size() && sum < best_sum)) best = on, best_sum = sum, best_normal = normal;
+        }
+    if (best.size() < 3) return std::pair(mean, set);
+    // The plane through all of them (least squares).
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int k : best) centre += to_eigen(mesh.point(out.parts[k].tip));
+    centre /= static_cast<double>(best.size());
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    for (int k : best) {
+      const Eigen::Vector3d q = to_eigen(mesh.point(out.parts[k].tip)) - centre;
+      spread += q * q.transpose();
     }
-    auto total = [&](const std::vector<int>& s) {
-      double a = 0;
-      for (int k : s) a += out.parts[k].length;
-      return a;
-    };
-    if (with.size() > legs.size() || (with.size() == legs.size() && total(with) > total(legs))) legs = with;
+    Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread).eigenvectors().col(0);
+    if (normal.dot(best_normal) < 0) normal = -normal;
+    return std::pair(Eigen::Vector3d(normal), best);
+  };
+  auto standing = [&](const Eigen::Vector3d& down, const std::vector<int>& like, const std::vector<int>& of) {
+    std::vector<double> heights, depths, lengths;
+    for (int k : like) {
+      heights.push_back(out.parts[k].attach.dot(down));
+      depths.push_back(to_eigen(mesh.point(out.parts[k].tip)).dot(down));
+      lengths.push_back(out.parts[k].length);
+    }
+    const double height = median(heights), ground = median(depths), reach = 0.35 * median(lengths);
+    const double centre = out.parts.front().centroid.dot(down);
+    std::vector<int> kept;
+    for (int k : of) {
+      const AutoPart& p = out.parts[k];
+      if (p.direction.dot(down) >= std::cos(50.0 * M_PI / 180) && p.attach.dot(down) > centre &&
+          std::abs(p.attach.dot(down) - height) <= 0.4 * body_radius &&
+          std::abs(to_eigen(mesh.point(p.tip)).dot(down) - ground) <= reach)
+        kept.push_back(k);
+    }
+    return kept;
+  };
+  if (legs.size() >= 2) {
+    const auto [down, on_ground] = ground_of(legs);
+    legs = standing(down, on_ground, candidates);
   }
   if (legs.size() < 2) legs.clear();
   double leg_area = 0;
@@ -533,22 +768,40 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
     leg_area += out.parts[i].area;
   }
   if (!legs.empty()) out.down.normalize(), leg_area /= static_cast<double>(legs.size());
-  int head = -1;
+  // The head: the largest other part of the body (with the head a neck carries), a long thin one
+  // (a tail, longer than three times its radius where cut) counting for less in proportion.
+  auto with_head = [&](int i) {
+    const auto n = builder.necks.find(out.parts[i].name);
+    return out.parts[i].area + (n == builder.necks.end() ? 0.0 : out.parts[index_of(n->second)].area);
+  };
+  auto head_score = [&](int i) {
+    const auto n = builder.necks.find(out.parts[i].name);
+    const AutoPart& bulb = n == builder.necks.end() ? out.parts[i] : out.parts[index_of(n->second)];
+    const double elongation = bulb.length / std::max(bulb.radius, 1e-12);
+    return with_head(i) * std::min(1.0, 3.0 / elongation);
+  };
+  for (auto& part : out.parts)
+    if (part.kind != PartKind::kBody && part.kind != PartKind::kLeg) part.kind = PartKind::kLimb;
+  int head = -1, neck = -1;
   for (int i : first)
-    if (out.parts[i].kind == PartKind::kLimb && (head < 0 || out.parts[i].area > out.parts[head].area)) head = i;
-  if (head >= 0 && (legs.empty() || out.parts[head].area >= 0.5 * leg_area)) {
+    if (out.parts[i].kind == PartKind::kLimb && (head < 0 || head_score(i) > head_score(head))) head = i;
+  if (head >= 0 && (legs.empty() || with_head(head) >= 0.5 * leg_area)) {
+    if (const auto n = builder.necks.find(out.parts[head].name); n != builder.necks.end()) {
+      neck = head;
+      head = index_of(n->second);
+      out.parts[neck].kind = PartKind::kNeck;
+    }
     out.parts[head].kind = PartKind::kHead;
+    const Eigen::Vector3d head_way = out.parts[neck >= 0 ? neck : head].direction;
     int tail = -1;
     for (int i : first)
-      if (out.parts[i].kind == PartKind::kLimb &&
-          out.parts[i].direction.dot(out.parts[head].direction) < -0.3 &&
-          (tail < 0 || out.parts[i].direction.dot(out.parts[head].direction) <
-                           out.parts[tail].direction.dot(out.parts[head].direction)))
+      if (out.parts[i].kind == PartKind::kLimb && out.parts[i].direction.dot(head_way) < -0.3 &&
+          (tail < 0 || out.parts[i].direction.dot(head_way) < out.parts[tail].direction.dot(head_way)))
         tail = i;
     if (tail >= 0) out.parts[tail].kind = PartKind::kTail;
     for (auto& part : out.parts)
       if (part.parent == out.parts[head].name)
-        part.kind = part.length >= 2.5 * part.radius ? PartKind::kHorn : PartKind::kEar;
+        part.kind = part.flatness < 1.6 && part.length >= 2.5 * part.radius ? PartKind::kHorn : PartKind::kEar;
     Eigen::Vector3d front = out.parts[head].attach - out.parts.front().centroid;
     if (!legs.empty()) front -= front.dot(out.down) * out.down;
     if (front.norm() > 1e-12) out.front = front.normalized();

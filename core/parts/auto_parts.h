@@ -73,6 +73,7 @@ struct AutoPart {
   double area = 0;           // share of the mesh's surface
   double length = 0;         // from the attach point to the tip, along `direction`
   double radius = 0;         // at its cut
+  double flatness = 1;       // its cut's long over its short extent (1: round; an ear is flat)
   VertexHandle tip;          // the vertex furthest out along `direction` (invalid for the body)
 };
 

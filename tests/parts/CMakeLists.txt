@@ -1,1 +1,2 @@
 mm_add_test(test_auto_parts test_auto_parts.cpp)
+target_link_libraries(test_auto_parts PRIVATE metamorph_test_creatures)

@@ -17,6 +17,7 @@
 #include "core/project/auto_prepare.h"
 #include "core/project/commands.h"
 #include "core/project/document.h"
+#include "tests/creatures/creature.h"
 #include "tests/support.h"
 
 namespace mm {
@@ -35,11 +36,12 @@ Decomposition cut_into_parts(const std::shared_ptr<const TriMesh>& mesh, const A
 std::string kind_of(const std::string& name) { return name.substr(0, name.find('-')); }
 
 struct Recovered {
-  int parts = 0, found = 0;
+  int parts = 0, found = 0, head_parts_confused = 0;
 };
 
 // Each true part of at least 1 % of the area is found if some automatic part overlaps it with an
-// IoU of 0.6 or more; that part must then be of the same kind.
+// IoU of 0.6 or more. A body, leg, head, neck or tail found must then be of its own kind (issue 18
+// asks it of these); an ear found as a horn or the other way is counted in `head_parts_confused`.
 Recovered recovered(const Decomposition& truth, const Decomposition& found, const AutoParts& parts, const std::string& whole) {
   const TriMesh& mesh = truth.mesh();
   std::map<std::pair<int, int>, double> both;
@@ -66,8 +68,13 @@ Recovered recovered(const Decomposition& truth, const Decomposition& found, cons
     }
     if (best >= 0.6) {
       ++r.found;
-      EXPECT_EQ(kind[name], kind_of(c.name)) << c.name << " was found as " << name;
+      const std::string truth_kind = kind_of(c.name);
+      if (truth_kind == "ear" || truth_kind == "horn")
+        r.head_parts_confused += kind[name] != truth_kind;
+      else
+        EXPECT_EQ(kind[name], truth_kind) << c.name << " was found as " << name;
     }
+    if (std::getenv("MM_PARTS_VERBOSE")) std::printf("  %s: best IoU %.2f with %s\n", c.name.c_str(), best, name.c_str());
     ::testing::Test::RecordProperty(c.name, std::to_string(best));
   }
   return r;
@@ -135,6 +142,31 @@ TEST(AutoParts, TheSamePartsOnEveryRunInOneProcess) {
     }).join();
     EXPECT_EQ(summary(), first) << "run " << run + 2;
   }
+}
+
+// Issue 18's criterion on data the demo's author did not cut: procedural creatures
+// (tests/creatures/creature.h) with their groups removed, every other one turned by 75 degrees. At
+// least 85 % of the true parts of at least 1 % of the area are found with an IoU of 0.6 or more, each
+// body, leg, head, neck and tail as its own kind. (Measured on 2026-12-22 with these 20 and on
+// creatures 21-80: docs/performance.md; ears are the weak part.)
+TEST(AutoParts, FindTheTruePartsOfPlainCreatures) {
+  Recovered all;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    test::Creature c = test::make_creature(seed);
+    if (seed % 2 == 0) c = test::turned(c, Eigen::Vector3d(0.3, 1, 0.2), 75);
+    SCOPED_TRACE(c.description);
+    Decomposition truth(c.mesh, c.part_of_face, c.parts);
+    Decomposition whole(c.mesh, std::vector<int>(c.mesh->n_faces(), 0), {"whole"});
+    const AutoParts parts = auto_parts(whole, whole.components().front().id);
+    const Recovered r = recovered(truth, cut_into_parts(c.mesh, parts, "whole"), parts, "whole");
+    std::string found;
+    for (const auto& p : parts.parts) found += " " + p.name;
+    std::printf("%s: %d of %d;%s\n", c.description.c_str(), r.found, r.parts, found.c_str());
+    all.parts += r.parts, all.found += r.found, all.head_parts_confused += r.head_parts_confused;
+  }
+  std::printf("all: %d of %d parts found; %d ears or horns found as the other\n", all.found, all.parts,
+              all.head_parts_confused);
+  EXPECT_GE(all.found, 0.85 * all.parts) << all.found << " of " << all.parts;
 }
 
 TEST(AutoParts, AMeshWithAHoleGetsANoteAndNoParts) {
