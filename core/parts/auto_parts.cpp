@@ -469,16 +469,29 @@ struct Builder {
       // Before it gets that thin, it narrows and widens again by 15 %: a head on the body.
       if (parent == body_name)
         if (const auto [best, widens] = narrowest(); best >= 0 && widens && (at < 0 || best < at)) {
-          double widest = 0;
+          // ... over a length: out to its tip (the skeleton's end and its radius) it is at least
+          // twice as long as its narrowest loop's radius (a head; not the top of a leg that meets
+          // another leg's loops at the hip).
+          int widest = best;
           for (int j = best; j < n; ++j)
-            if (loops[j].clean) widest = std::max(widest, loops[j].radius);
-          if (widest >= 1.15 * loops[best].radius) at = best, bulb = true;
+            if (loops[j].clean && loops[j].radius > loops[widest].radius) widest = j;
+          if (loops[widest].radius >= 1.15 * loops[best].radius && along[widest] - along[best] >= loops[best].radius &&
+              along.back() + loops[n - 1].radius - along[best] >= 2.0 * loops[best].radius)
+            at = best, bulb = true;
         }
     } else if (start >= 0) {
       // Off the body, a branch that forks again and is thin early (a neck, its head beyond) is cut
       // there; the neck's head is cut off it below.
       if (parent == body_name) at = thin_part(start, thin);
       if (const int best = narrowest().first; at < 0 || (best >= 0 && best < at)) at = best;
+      // A branch of the body that is mostly two branches of a size (a pelvis carrying the hind
+      // legs; not a head carrying its ears) is more body: its branches are the parts.
+      if (parent == body_name && branch.children.size() >= 2) {
+        std::vector<double> sizes;
+        for (int c : branch.children) sizes.push_back(subtree_area(c));
+        std::sort(sizes.rbegin(), sizes.rend());
+        if (sizes[1] >= 0.5 * sizes[0] && sizes[1] >= 0.3 * subtree_area(b)) at = -1;
+      }
     }
     // A part's largest branch is the rest of it (a head's snout), not a part of its own.
     if (rest_of_parent) at = -1;
@@ -633,7 +646,9 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
   builder.out.parts.push_back(body);
   builder.out.skeleton_points = out.skeleton_points;
   builder.out.notes = out.notes;
-  for (int b : top) builder.visit(b, body.name, body_radius);
+  // Short branches that fork again at once (a pelvis between two hind legs) are looked through here
+  // too: their branches leave the body.
+  for (int b : builder.looked_through(top, body_radius)) builder.visit(b, body.name, body_radius);
   out = std::move(builder.out);
   const Decomposition& d = builder.d;
 

@@ -112,6 +112,22 @@ AutoPrepared auto_prepare(const Document& doc) {
   const Eigen::Vector3d sc = s.front().centroid, tc = t.front().centroid;
   auto cost = [&](int i, int j) { return ((s[i].attach - sc) - (t[j].attach - tc)).norm() / size; };
   std::vector<std::pair<int, int>> pairs{{0, 0}};
+  // A neck on one side only: it goes with its head, {neck, head} <-> {head}, so that the body's
+  // boundary with it meets the other body's boundary with the head.
+  auto only = [](const std::vector<AutoPart>& list, PartKind kind) {
+    int found = -1, count = 0;
+    for (size_t i = 1; i < list.size(); ++i)
+      if (list[i].kind == kind) found = static_cast<int>(i), ++count;
+    return count == 1 ? found : -1;
+  };
+  auto count = [](const std::vector<AutoPart>& list, PartKind kind) {
+    return std::count_if(list.begin(), list.end(), [&](const AutoPart& p) { return p.kind == kind; });
+  };
+  int source_neck = -1, target_neck = -1;  // paired with the head
+  if (only(s, PartKind::kHead) >= 0 && only(t, PartKind::kHead) >= 0) {
+    if (count(s, PartKind::kNeck) == 1 && count(t, PartKind::kNeck) == 0) source_neck = only(s, PartKind::kNeck);
+    if (count(t, PartKind::kNeck) == 1 && count(s, PartKind::kNeck) == 0) target_neck = only(t, PartKind::kNeck);
+  }
   for (PartKind kind : {PartKind::kHead, PartKind::kNeck, PartKind::kTail, PartKind::kLeg, PartKind::kHorn,
                         PartKind::kEar, PartKind::kLimb}) {
     std::vector<int> a, b;
@@ -128,7 +144,10 @@ AutoPrepared auto_prepare(const Document& doc) {
     for (const auto& pr : best_assignment(a, b, cost)) pairs.push_back(pr);
   }
   for (const auto& [i, j] : pairs) {
-    out.constraints.push_back({{s[i].name}, {t[j].name}});
+    std::vector<std::string> a{s[i].name}, b{t[j].name};
+    if (s[i].kind == PartKind::kHead && source_neck >= 0) a.push_back(s[source_neck].name);
+    if (t[j].kind == PartKind::kHead && target_neck >= 0) b.push_back(t[target_neck].name);
+    out.constraints.push_back({a, b});
     out.pair_kinds.push_back({s[i].kind, cat(s[i].name, " <-> ", t[j].name)});
     if (i == 0 || !s[i].tip.is_valid() || !t[j].tip.is_valid()) continue;
     FeaturePairSpec f;
@@ -138,18 +157,40 @@ AutoPrepared auto_prepare(const Document& doc) {
     out.features.push_back(f);
     out.feature_parts.push_back(cat(s[i].name, " <-> ", t[j].name));
   }
+  // A part without a counterpart of its kind joins the group of the part it was cut from (an ear
+  // with its head, a tail with the body): the global stage then grows it out of there (a null
+  // component, thesis 4.1) instead of pairing it with a leftover part of another kind.
   for (Side side : {Side::kSource, Side::kTarget}) {
     const auto& list = side == Side::kSource ? s : t;
-    int unpaired = 0;
+    const int neck = side == Side::kSource ? source_neck : target_neck;
+    std::vector<std::string> folded;
     for (size_t i = 1; i < list.size(); ++i) {
-      const bool paired = std::any_of(pairs.begin(), pairs.end(), [&](const std::pair<int, int>& pr) {
+      const bool paired = static_cast<int>(i) == neck || std::any_of(pairs.begin(), pairs.end(), [&](const std::pair<int, int>& pr) {
         return static_cast<size_t>(side == Side::kSource ? pr.first : pr.second) == i;
       });
-      if (!paired) ++unpaired;
+      if (paired) continue;
+      std::string up = list[i].parent;
+      for (int guard = 0; !up.empty() && guard < static_cast<int>(list.size()); ++guard) {
+        auto holds = [&](const Constraint& c) {
+          const auto& g = side == Side::kSource ? c.source : c.target;
+          return std::find(g.begin(), g.end(), up) != g.end();
+        };
+        if (auto c = std::find_if(out.constraints.begin(), out.constraints.end(), holds); c != out.constraints.end()) {
+          (side == Side::kSource ? c->source : c->target).push_back(list[i].name);
+          folded.push_back(cat(list[i].name, " with ", up));
+          break;
+        }
+        const auto parent = std::find_if(list.begin(), list.end(), [&](const AutoPart& p) { return p.name == up; });
+        up = parent == list.end() ? std::string() : parent->parent;
+      }
     }
-    if (unpaired)
-      out.notes.push_back(cat(unpaired, " part(s) of the ", side_name(side),
-                              " mesh have no counterpart of their kind; the global stage deduces where they go"));
+    if (!folded.empty()) {
+      std::string which;
+      for (const auto& f : folded) which += (which.empty() ? "" : ", ") + f;
+      out.notes.push_back(cat(folded.size(), " part(s) of the ", side_name(side),
+                              " mesh have no counterpart of their kind and go with the part they were cut from (", which,
+                              "), out of which they grow in the morph"));
+    }
   }
   return out;
 }

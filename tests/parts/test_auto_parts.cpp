@@ -17,6 +17,7 @@
 #include "core/project/auto_prepare.h"
 #include "core/project/commands.h"
 #include "core/project/document.h"
+#include "core/project/project.h"
 #include "tests/creatures/creature.h"
 #include "tests/support.h"
 
@@ -221,6 +222,52 @@ TEST(AutoPrepare, PairsPartsOnlyWithTheirOwnKindAndUndoesInOneStep) {
   const auto again = Document::open(dir / "auto.mmproj");
   for (Side side : {Side::kSource, Side::kTarget})
     EXPECT_EQ(again.model(side).decomposition.face_labels(), doc.model(side).decomposition.face_labels());
+}
+
+// The largest true part (by area) of a found component.
+std::string true_part_of(const test::Creature& c, const Decomposition& found, const std::string& component) {
+  std::map<int, double> area;
+  const ComponentId id = found.require(component).id;
+  for (auto f : found.faces_of(id)) area[c.part_of_face[f.idx()]] += face_area(found.mesh(), f);
+  int best = -1;
+  for (const auto& [part, a] : area)
+    if (best < 0 || a > area[best]) best = part;
+  return c.parts[best];
+}
+
+// Issue 18 end to end on pairs of plain creatures, the target turned by 75 degrees: `metamorph-cli
+// auto` writes a project whose pairs join parts of the same true kind (bodies, legs, heads, necks,
+// tails; a part without a counterpart goes with its parent), and its morph keeps at least 70 % of
+// the end-volume blend in every mid-frame.
+TEST(AutoCli, PlainCreaturePairsMorphPartByPart) {
+  const auto dir = test::scratch_dir("auto-creatures");
+  const std::string cli = std::string(MM_BINARY_DIR) + "/app/metamorph-cli";
+  for (const auto& [a, b] : {std::pair(1u, 2u), std::pair(3u, 4u), std::pair(5u, 6u)}) {
+    const test::Creature source = test::make_creature(a, 4000);
+    const test::Creature target = test::turned(test::make_creature(b, 4000), Eigen::Vector3d(0.3, 1, 0.2), 75);
+    SCOPED_TRACE(source.description + " -> " + target.description);
+    const auto s = dir / cat("creature-", a, ".obj"), t = dir / cat("creature-", b, ".obj");
+    write_file_atomically(s, test::creature_obj(source, false));
+    write_file_atomically(t, test::creature_obj(target, false));
+    const auto project = dir / cat("creatures-", a, "-", b, ".mmproj");
+    const auto r = test::run(cli + " auto " + test::quoted(s) + " " + test::quoted(t) + " --out " + test::quoted(project));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto doc = Document::open(project);
+    ASSERT_GE(doc.project().constraints.size(), 5u);
+    for (const auto& c : doc.project().constraints) {
+      // The first of each group is the part paired; the others went with it (a neck, an ear).
+      const std::string from = kind_of(true_part_of(source, doc.model(Side::kSource).decomposition, c.source.front()));
+      const std::string to = kind_of(true_part_of(target, doc.model(Side::kTarget).decomposition, c.target.front()));
+      if (from == "ear" || to == "ear") continue;
+      EXPECT_EQ(from, to) << describe(c);
+    }
+    const auto out = dir / cat("morph-", a, "-", b);
+    const auto m = test::run(cli + " morph " + test::quoted(project) + " --frames 5 --out " + test::quoted(out));
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+    for (const auto& frame : report["interpolation"]["frames"])
+      EXPECT_GE(frame["volume_kept"].get<double>(), 0.7) << "t = " << frame["t"];
+  }
 }
 
 TEST(AutoCli, WritesAProjectThatOpensAndRefusesABadFileName) {
