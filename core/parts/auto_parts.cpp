@@ -336,8 +336,8 @@ struct Builder {
 
   // A part cut off the body at loop `i` of its branch that is a neck carrying a head: the loops stay
   // thin for a while (at least `kNeckLength` of the cut's radius along the branch) and then widen by
-  // `kHeadWidening` of the thinnest. Returns the last loop of the neck (before it widens by 15 %),
-  // or -1.
+  // `kHeadWidening` of the thinnest, to a head at least as wide as the cut. Returns the last loop of
+  // the neck (before it widens by 15 %), or -1.
   static constexpr double kNeckLength = 1.2, kHeadWidening = 1.4;
   int neck_end(const std::vector<Crossing>& loops, const std::vector<double>& along, int i) const {
     const int n = static_cast<int>(loops.size());
@@ -345,11 +345,16 @@ struct Builder {
     int last_thin = -1;
     for (int j = i + 1; j < n; ++j) {
       if (!loops[j].clean) continue;
-      if (loops[j].radius >= kHeadWidening * thinnest)
+      if (loops[j].radius >= kHeadWidening * thinnest) {
+        // A head is at least as wide as its neck where the neck leaves the body (a hoof is not).
+        double widest = 0;
+        for (int m = j; m < n; ++m)
+          if (loops[m].clean) widest = std::max(widest, loops[m].radius);
         return along[j] - along[i] >= kNeckLength * loops[i].radius && last_thin >= 0 &&
-                       along[last_thin] - along[i] >= 0.8 * thinnest
+                       along[last_thin] - along[i] >= 0.8 * thinnest && widest >= loops[i].radius
                    ? last_thin
                    : -1;
+      }
       thinnest = std::min(thinnest, loops[j].radius);
       if (loops[j].radius <= 1.15 * thinnest) last_thin = j;
     }
@@ -765,7 +770,7 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
     for (int k : of) {
       const AutoPart& p = out.parts[k];
       if (p.direction.dot(down) >= std::cos(50.0 * M_PI / 180) && p.attach.dot(down) > centre &&
-          std::abs(p.attach.dot(down) - height) <= 0.4 * body_radius &&
+          std::abs(p.attach.dot(down) - height) <= body_radius &&
           std::abs(to_eigen(mesh.point(p.tip)).dot(down) - ground) <= reach)
         kept.push_back(k);
     }
@@ -807,17 +812,25 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
       out.parts[neck].kind = PartKind::kNeck;
     }
     out.parts[head].kind = PartKind::kHead;
+    Eigen::Vector3d front = out.parts[neck >= 0 ? neck : head].attach - out.parts.front().centroid;
+    if (!legs.empty()) front -= front.dot(out.down) * out.down;
+    // The tail: of the other parts of the body, the one that leaves it furthest behind (against the
+    // head's side), if it leaves it behind the centre by half the body's radius or points away from
+    // the head.
     const Eigen::Vector3d head_way = out.parts[neck >= 0 ? neck : head].direction;
+    const Eigen::Vector3d ahead = front.norm() > 1e-12 ? Eigen::Vector3d(front.normalized()) : head_way;
+    auto behind = [&](int i) { return -(out.parts[i].attach - out.parts.front().centroid).dot(ahead); };
     int tail = -1;
     for (int i : first)
-      if (out.parts[i].kind == PartKind::kLimb && out.parts[i].direction.dot(head_way) < -0.3 &&
-          (tail < 0 || out.parts[i].direction.dot(head_way) < out.parts[tail].direction.dot(head_way)))
+      if (out.parts[i].kind == PartKind::kLimb &&
+          (out.parts[i].direction.dot(head_way) < -0.3 || behind(i) > 0.5 * body_radius) &&
+          (tail < 0 || behind(i) > behind(tail)))
         tail = i;
     if (tail >= 0) out.parts[tail].kind = PartKind::kTail;
     for (auto& part : out.parts)
       if (part.parent == out.parts[head].name)
         part.kind = part.flatness < 1.6 && part.length >= 2.5 * part.radius ? PartKind::kHorn : PartKind::kEar;
-    Eigen::Vector3d front = out.parts[head].attach - out.parts.front().centroid;
+    front = out.parts[head].attach - out.parts.front().centroid;
     if (!legs.empty()) front -= front.dot(out.down) * out.down;
     if (front.norm() > 1e-12) out.front = front.normalized();
   } else {

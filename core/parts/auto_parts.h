@@ -1,4 +1,4 @@
-// Automatic parts (issue 18, item 2): one mesh cut into body, legs, head, tail, horns and ears by the
+// Automatic parts (issue 18, item 2): one mesh cut into body, legs, neck, head, tail, horns and ears by the
 // branches of its curve skeleton, for meshes as people find them (no OBJ groups). The thesis leaves
 // decomposition to the user (3.1.2, the Appendix's tools); this makes the same cuts by itself, as
 // plane cuts of Algorithm A.1 that the editor records as ordinary decomposition edits.
@@ -9,30 +9,48 @@
 //     onto it. Each skeleton point gets the surface area of its vertices and a radius, the mean
 //     distance to them.
 //  2. The body's centre is the skeleton point that splits the tree into the most even areas (the
-//     tree's area centroid). Branches are the chains between points where the tree forks or ends;
-//     leaf branches with less than a third of `min_area` of the surface, or whose end reaches less
-//     than `min_reach` of their own radius beyond their fork's radius (bumps: a rump, a teat), are
-//     folded back into their parent first, until none is left.
+//     tree's area centroid). Branches are the chains between points where the tree forks or ends.
+//     Leaf branches with less than a third of `min_area` of the surface, or whose end reaches less
+//     than `min_reach` of their own radius (of their outer half) beyond their fork's radius (bumps: a
+//     rump, a teat), are folded back into their parent first, the smallest first and one at a time
+//     (a spur inside a head goes before the head's branch is judged), until none is left.
 //  3. Walking out from the centre, each branch's plane at each skeleton point (normal along the
 //     branch) crosses the surface; the crossing nearest the point is a clean loop if it goes round the
 //     point (no gap of more than a quarter turn) and no point of it is further than `round` times its
-//     mean distance (its radius). A leaf branch is cut off at its first clean loop thinner than
-//     `continuation` of its parent's radius (of the body: the loops next to its centre); a branch that
-//     forks again (a neck carrying a head) at its narrowest clean loop before it widens again by 10 %,
-//     if that is thinner than `neck` of its parent's. Other branches are more of their parent (a thick
-//     chest between the forelegs, the rump). Parts of parts (horns on a head) are found the same way
-//     inside their part, at 0.8 of `continuation`, except the part's largest branch, which is the rest
-//     of it (a head's snout); short branches that fork again at once are looked through.
-//  4. Kinds, in the mesh's own frame: the largest set of body parts pointing the same way (within
-//     50 degrees of their mean; at least two) are the legs, and their mean direction is down; of the
-//     rest, the largest is the head (if it is at least half a leg's area), and the one pointing most
-//     away from the head is the tail. Parts of the head are horns (at least 2.5 times as long as their
-//     radius where cut) or ears. Everything else is a limb. Names follow: leg-front-left ... (front is
-//     the head's side, left as seen from behind), head, tail, horn-left ...
-// The skeleton is computed on a thread of its own: CGAL orders the flow's edges by their addresses,
-// and a fresh thread's heap makes that order, and so the parts, the same on every run of a program.
-// A cut that fails (a plane that would not separate two pieces, as on a handle) is skipped and named
-// in `notes`. Meshes that are not closed or are in several pieces get no parts (a note says why).
+//     mean distance (its radius). Where a branch leaves its parent:
+//     - a leaf branch at its first clean loop thinner than `continuation` of its parent's radius (of
+//       the body: the loops next to its centre), moved on to a loop thinner by half again that
+//       follows within its radius (the rump before a tail);
+//     - a leaf branch of the body that narrows before that and widens again by 15 % over a length of
+//       twice its narrowest radius (a head without a neck) at that narrowest loop; what of the branch
+//       then gets thin again beyond the head's widest loop is the head's own part (an ear);
+//     - a branch that forks again at its first thin loop as above, or where earlier at its narrowest
+//       clean loop before it widens again by 10 %, if that is thinner than `neck` of its parent's; a
+//       branch of the body that is mostly two branches of a size (a pelvis carrying the hind legs) is
+//       not cut, its branches are;
+//     - a part of the body whose loops stay thin for at least 1.2 of its cut's radius and then widen
+//       by 40 % is a neck: its head is cut off where the widening starts.
+//     Other branches are more of their parent (a thick chest between the forelegs, the rump). Parts
+//     of parts (horns on a head) are found the same way inside their part, at 0.8 of `continuation`,
+//     except the part's largest branch, which is the rest of it (a head's snout); short branches that
+//     fork again at once are looked through (also at the body).
+//  4. Kinds, in the mesh's own frame. Legs: the largest set of body parts pointing within 40 degrees
+//     of their mean; "down" is the normal of the plane through their tips (of the planes through three
+//     tips, the one most tips lie on, within 15 % of a leg's length: a drooping tail's tip is not on
+//     it); then every body part within 50 degrees of down that leaves the body below its centroid, at
+//     about the legs' height (within the body's radius) and ends near their tips (within 35 %
+//     of a leg's length) is a leg. Of the rest, the head is the largest (with the head a neck
+//     carries), a long thin part (longer than three times its radius) counting for less in
+//     proportion, if it is at least half a leg's area; the one pointing most away from the head is the
+//     tail. Parts of the head are horns (round where cut, and at least 2.5 times as long as their
+//     radius) or ears (flat where cut: long over short extent at least 1.6, or short). Everything else
+//     is a limb. Names follow: leg-front-left ... (front is the head's side, left as seen from
+//     behind), neck, head, tail, horn-left ...
+// CGAL orders the flow's edge collapses by the addresses of its halfedges; its memory comes from an
+// arena that hands out increasing addresses (core/parts/cgal_arena.h), so the skeleton, and the
+// parts, are the same on every run, also in a long-lived editor. A cut that fails (a plane that would
+// not separate two pieces, as on a handle) is skipped and named in `notes`. Meshes that are not
+// closed or are in several pieces get no parts (a note says why).
 #pragma once
 
 #include <Eigen/Core>

@@ -18,17 +18,38 @@ Decomposition initial_decomposition(const MeshModel& model) {
   return Decomposition(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
 }
 
-// The cuts in the file's coordinates (a project's cut edits are; apply_edit places them), then the
-// body renamed "body".
-std::vector<DecompositionEdit> edits_of(const AutoParts& parts, const MeshModel& model) {
+// The side's mesh as its file has it (unplaced), in its initial single component: the parts are
+// found there, so that they do not depend on where the target is placed (the skeleton is not exactly
+// invariant under a turn, numerically).
+Decomposition unplaced_decomposition(const MeshModel& model) {
+  auto mesh = std::make_shared<TriMesh>(*model.loaded.mesh);
+  for (auto v : mesh->vertices()) mesh->set_point(v, to_om(model.placement.unapply(to_eigen(mesh->point(v)))));
+  return Decomposition(mesh, model.loaded.face_group, model.loaded.group_names);
+}
+
+// The parts' points and directions where the placement puts them (for pairing in the morph's space).
+void place(AutoParts& parts, const Placement& p) {
+  for (auto& part : parts.parts) {
+    part.attach = p.apply(part.attach);
+    part.centroid = p.apply(part.centroid);
+    part.direction = p.apply_direction(part.direction);
+    part.length *= p.scale;
+    part.radius *= p.scale;
+  }
+  parts.down = p.apply_direction(parts.down);
+  parts.front = p.apply_direction(parts.front);
+}
+
+// The cuts (found in the file's coordinates, which a project's cut edits are in; apply_edit places
+// them), then the body renamed "body".
+std::vector<DecompositionEdit> edits_of(const AutoParts& parts) {
   std::vector<DecompositionEdit> out;
-  const Placement& p = model.placement;
   for (const auto& cut : parts.cuts) {
     CutEdit e;
     e.component = cut.component;
-    e.point = p.unapply(cut.plane.point);
-    e.normal = p.unapply_direction(cut.plane.normal);
-    e.seed = p.unapply(cut.seed);
+    e.point = cut.plane.point;
+    e.normal = cut.plane.normal;
+    e.seed = cut.seed;
     e.above = cut.above;
     e.below = cut.below;
     out.push_back(e);
@@ -87,9 +108,11 @@ AutoPrepared auto_prepare(const Document& doc) {
       out.edits[side_index(side)] = std::move(keep);
       continue;
     }
-    parts = auto_parts(initial, initial.components().front().id);
+    const Decomposition unplaced = unplaced_decomposition(model);
+    parts = auto_parts(unplaced, unplaced.components().front().id);
     for (const auto& n : parts.notes) out.notes.push_back(cat("the ", side_name(side), " mesh: ", n));
-    out.edits[side_index(side)] = edits_of(parts, model);
+    out.edits[side_index(side)] = edits_of(parts);
+    place(parts, model.placement);
     // Names after the rename the edits end with.
     if (!out.edits[side_index(side)].empty() &&
         std::holds_alternative<RenameEdit>(out.edits[side_index(side)].back())) {

@@ -4,12 +4,15 @@
 // limbs become feature-vertex pairs. Everything is written as what a user could have made by hand:
 // decomposition edits (cuts, one rename), constraints and feature pairs, each visible and undoable.
 //
-// Pairing: the bodies with each other; heads, necks and tails with their own kind; legs (and horns,
-// ears, other limbs) of one kind by the assignment that lays their attach points nearest each other,
-// measured from each body's centroid in units of the body's size, so the front left leg meets the
-// front left leg. A part never pairs across kinds; parts left over stay unpaired, for the global stage
-// (thesis 4.1) to deduce. A side whose mesh has several OBJ groups keeps them (no automatic parts),
-// and then nothing is paired automatically.
+// Pairing: the bodies with each other; heads, necks and tails with their own kind (a neck on one side
+// only goes with its head: {neck, head} <-> {head}); legs (and horns, ears, other limbs) of one kind
+// by the assignment that lays their attach points nearest each other, measured from each body's
+// centroid in units of the body's size, so the front left leg meets the front left leg. A part never
+// pairs across kinds: a part left without a counterpart of its kind joins the group of the part it
+// was cut from (a tail with the body, an ear with its head), so that the global stage (thesis 4.1)
+// grows it out of there as a null component rather than pairing it with a leftover of another kind.
+// A side whose mesh has several OBJ groups keeps them (no automatic parts), and then nothing is
+// paired automatically.
 #pragma once
 
 #include <array>
