@@ -107,6 +107,21 @@ TEST(Docs, ObjectViewScreenshots) {
   publish(e, "merge-note.png");
 }
 
+// Automatic parts, pairs and features (docs/user-guide.md): the plain cow and triceratops from File >
+// New with its defaults, cut into parts, paired by kind, their names shown.
+TEST(Docs, AutoPrepareScreenshot) {
+  MM_REQUIRE_DEMO_MESHES();
+  Driver d("docs-auto-prepare");
+  d.app().new_from_meshes(asset("cow.obj"), asset("triceratops.obj"), true, true);
+  d.idle();
+  ASSERT_NE(d.app().document(), nullptr) << d.app().status();
+  ASSERT_EQ(d.doc().undo_name(), "Auto-prepare") << d.app().status();
+  d.view().display().names = true;
+  rest(d);
+  d.frames(3);
+  publish(d, "auto-prepare.png");
+}
+
 // Placing the target (docs/user-guide.md, "Placing the target onto the source"): the triceratops
 // aligned onto the cow, with the cow's edges over it.
 TEST(Docs, PlacementScreenshot) {
