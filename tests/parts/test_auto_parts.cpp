@@ -270,6 +270,27 @@ TEST(AutoCli, PlainCreaturePairsMorphPartByPart) {
   }
 }
 
+// Very different scales (issue 18's bad input): the target is the source a thousand times larger and
+// far away. The alignment scales it back, and the parts, whose thresholds are all relative, are the
+// same on both: every part pairs.
+TEST(AutoCli, AThousandTimesLargerTargetPairsAllItsParts) {
+  const auto dir = test::scratch_dir("auto-scale");
+  const std::string cli = std::string(MM_BINARY_DIR) + "/app/metamorph-cli";
+  const test::Creature c = test::make_creature(7, 3000);
+  test::Creature large = c;
+  large.mesh = std::make_shared<TriMesh>(*c.mesh);
+  for (auto v : large.mesh->vertices()) large.mesh->set_point(v, large.mesh->point(v) * 1000.0 + TriMesh::Point(5e4, 0, 0));
+  write_file_atomically(dir / "small.obj", test::creature_obj(c, false));
+  write_file_atomically(dir / "large.obj", test::creature_obj(large, false));
+  const auto r = test::run(cli + " auto " + test::quoted(dir / "small.obj") + " " + test::quoted(dir / "large.obj") +
+                           " --out " + test::quoted(dir / "scale.mmproj"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["placement"]["scale"].get<double>(), 1e-3, 1e-5);
+  EXPECT_EQ(j["source"]["parts"].size(), j["target"]["parts"].size());
+  EXPECT_EQ(j["pairs"].size(), j["source"]["parts"].size());
+}
+
 TEST(AutoCli, WritesAProjectThatOpensAndRefusesABadFileName) {
   MM_REQUIRE_DEMO_MESHES();
   const auto dir = test::scratch_dir("auto-cli");
