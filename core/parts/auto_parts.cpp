@@ -361,6 +361,24 @@ struct Builder {
     return -1;
   }
 
+  // The part `name` that `cut` made of what lay beyond it on `branch` (of `parent`); its kind comes
+  // later (step 4). It points from the cut out to the branch's end (a leaf) or its centroid.
+  AutoPart part_beyond(const Branch& branch, const std::string& name, const std::string& parent, const Crossing& cut,
+                       const ComponentStats& stats) const {
+    AutoPart part;
+    part.name = name;
+    part.kind = PartKind::kLimb;
+    part.parent = parent;
+    part.attach = cut.plane.point;
+    part.radius = cut.radius;
+    part.flatness = cut.flatness;
+    part.centroid = stats.centroid;
+    part.area = stats.area / total_area;
+    const Eigen::Vector3d out_to = branch.children.empty() ? t.point[branch.points.back()] : stats.centroid;
+    part.direction = (out_to - part.attach).norm() > 1e-12 ? (out_to - part.attach).normalized() : cut.plane.normal.normalized();
+    return part;
+  }
+
   // Cuts what lies beyond point `k` of `branch` off the part `from` (the head off a neck, an ear off
   // the end of a head); returns the new part's name, or empty (nothing changed) when the cut fails or
   // either part would be too small.
@@ -391,18 +409,7 @@ struct Builder {
         p.area = rest.area / total_area;
         if ((cut.plane.point - p.attach).norm() > 1e-12) p.direction = (cut.plane.point - p.attach).normalized();
       }
-    AutoPart part;
-    part.name = name;
-    part.kind = PartKind::kLimb;
-    part.parent = from;
-    part.attach = cut.plane.point;
-    part.radius = cut.radius;
-    part.flatness = cut.flatness;
-    part.centroid = beyond.centroid;
-    part.area = beyond.area / total_area;
-    const Eigen::Vector3d out_to = branch.children.empty() ? t.point[pts.back()] : beyond.centroid;
-    part.direction = (out_to - part.attach).norm() > 1e-12 ? (out_to - part.attach).normalized() : cut.plane.normal.normalized();
-    out.parts.push_back(part);
+    out.parts.push_back(part_beyond(branch, name, from, cut, beyond));
     return name;
   }
 
@@ -520,19 +527,7 @@ struct Builder {
         ++next_name;
         d = std::move(trial);
         out.cuts.push_back({parent, cut.plane, cut.seed, name, parent});
-        AutoPart part;
-        part.name = name;
-        part.kind = PartKind::kLimb;
-        part.parent = parent;
-        part.attach = cut.plane.point;
-        part.radius = cut.radius;
-        part.flatness = cut.flatness;
-        part.centroid = stats.centroid;
-        part.area = stats.area / total_area;
-        const Eigen::Vector3d out_to = branch.children.empty() ? t.point[pts.back()] : stats.centroid;
-        part.direction = (out_to - part.attach).norm() > 1e-12 ? (out_to - part.attach).normalized()
-                                                                : cut.plane.normal.normalized();
-        out.parts.push_back(part);
+        out.parts.push_back(part_beyond(branch, name, parent, cut, stats));
         here = name;
         // The part's own radius, for its parts: its widest clean loop beyond the cut.
         here_radius = cut.radius;

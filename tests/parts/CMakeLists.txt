@@ -1,2 +1,6 @@
 mm_add_test(test_auto_parts test_auto_parts.cpp)
 target_link_libraries(test_auto_parts PRIVATE metamorph_test_creatures)
+mm_add_benchmark(bench_auto bench_auto.cpp)
+if(TARGET bench_auto)
+  target_link_libraries(bench_auto PRIVATE metamorph_test_creatures)
+endif()
