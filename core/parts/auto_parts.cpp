@@ -434,11 +434,8 @@ struct Builder {
     int start = -1;
     for (int i = 0; i < n && start < 0; ++i)
       if (loops[i].clean) start = i;
-    // Where the branch leaves its parent: a leaf branch where its loop first falls below
-    // `continuation` of the parent's radius; a branch that forks again (a neck with a head) at the
-    // narrowest loop before it widens again (by 10 %).
-    // A leaf branch that never gets that thin but narrows and widens again (a head on the body
-    // without a neck) is taken as the branches that fork again are.
+    // Where the branch leaves its parent (auto_parts.h, step 3). The narrowest clean loop before the
+    // branch widens again by 10 % (if thinner than `neck` of the parent's), and whether it widens:
     auto narrowest = [&] {
       int best = -1;
       bool widens = false;
@@ -681,10 +678,9 @@ AutoParts auto_parts(const Decomposition& decomposition, ComponentId component, 
   for (size_t i = 1; i < out.parts.size(); ++i)
     if (out.parts[i].parent == body.name) first.push_back(static_cast<int>(i));
   // Legs: the largest set of body parts pointing about the same way (within 40 degrees of their
-  // mean; splayed legs are 40 degrees apart), which gives "down"; of them, and of the other parts
-  // within 50 degrees of down, those that stand as most of them do: they leave the body below its
-  // centroid at about the same height (a tail leaves it higher, at its end) and end near the same
-  // depth. Twice, the second time with down from the legs of the first.
+  // mean; splayed legs are 40 degrees apart); "down" is the normal of the ground their tips stand on;
+  // then every body part within 50 degrees of down that stands as those on the ground do: it leaves
+  // the body below its centroid at about their height and ends near their depth.
   std::vector<int> candidates;
   for (int i : first)
     if (!builder.necks.count(out.parts[i].name)) candidates.push_back(i);
