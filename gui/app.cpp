@@ -317,15 +317,20 @@ void App::new_from_meshes(const fs::path& source, const fs::path& target, bool a
           if (align)
             alignment = align_meshes(*doc->model(Side::kSource).loaded.mesh, *doc->model(Side::kTarget).loaded.mesh);
           std::shared_ptr<AutoPrepared> prepared;
+          std::string skipped;  // why Auto-prepare did not run: the project still opens
           if (prepare) {
             // Prepared for the target as aligned: the alignment is applied here and taken back, so
             // that both become steps of the history at the apply point, in this order.
             const bool moved = alignment && !alignment->placement.is_identity();
             if (moved) doc->execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"));
-            prepared = std::make_shared<AutoPrepared>(mm::auto_prepare(*doc));
+            try {
+              prepared = std::make_shared<AutoPrepared>(mm::auto_prepare(*doc));
+            } catch (const Error& e) {
+              skipped = e.what();
+            }
             if (moved) doc->undo();
           }
-          return [this, doc, alignment, prepared] {
+          return [this, doc, alignment, prepared, skipped] {
             std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
                                    doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
             install(std::make_unique<Document>(std::move(*doc)), text);
@@ -342,6 +347,7 @@ void App::new_from_meshes(const fs::path& source, const fs::path& target, bool a
                   Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"),
                                   [this, aligned](const Command&) { message(aligned); }));
             }
+            if (!skipped.empty()) error(cat(aligned, " No parts were found (", skipped, "); cut and pair the meshes by hand."));
             if (prepared) {
               auto command = std::make_unique<AutoPrepareCommand>(*prepared);
               actions_.push_back(Action::execute(std::move(command), [this, aligned](const Command& c) {
@@ -809,7 +815,7 @@ void App::draw_menu_bar() {
     probes_["menu/auto-prepare"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                         {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("Cut both meshes into body, legs, head, tail, horns and ears by their skeletons, pair the parts by\n"
+      ImGui::SetTooltip("Cut both meshes into body, legs, neck, head, tail, horns and ears by their skeletons, pair the parts by\n"
                         "kind and place, and pair the tips of paired limbs. Replaces the components, pairs and feature\n"
                         "pairs in one step; Undo puts them back.");
     ImGui::EndMenu();
@@ -1069,7 +1075,7 @@ void App::draw_dialogs() {
     probes_["new/prepare"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
                                   {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
     if (ImGui::IsItemHovered())
-      ImGui::SetTooltip("Auto-prepare: cut meshes without OBJ groups into body, legs, head, tail, horns and ears,\n"
+      ImGui::SetTooltip("Auto-prepare: cut meshes without OBJ groups into body, legs, neck, head, tail, horns and ears,\n"
                         "pair the parts and their tips (undoable; Edit > Auto-prepare does it again later)");
     ImGui::Spacing();
     ImGui::BeginDisabled(new_source_.empty() || new_target_.empty());
