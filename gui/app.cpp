@@ -331,29 +331,33 @@ void App::new_from_meshes(const fs::path& source, const fs::path& target, bool a
             if (moved) doc->undo();
           }
           return [this, doc, alignment, prepared, skipped] {
-            std::string text = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
-                                   doc->model(Side::kTarget).loaded.display_name, ".", load_report(*doc));
-            install(std::make_unique<Document>(std::move(*doc)), text);
-            std::string aligned = text;
+            // The status line: what was made first (the line is cut at the window's width), then the
+            // placement, then the loader's repairs.
+            const std::string head = cat("New project from ", doc->model(Side::kSource).loaded.display_name, " and ",
+                                         doc->model(Side::kTarget).loaded.display_name, ".");
+            const std::string report = load_report(*doc);
+            install(std::make_unique<Document>(std::move(*doc)), head + report);
+            std::string placed;
             if (alignment && alignment->placement.is_identity()) {
-              aligned += " The two meshes lie on each other as their files have them: the target was not moved.";
-              message(aligned);
+              placed = " The two meshes lie on each other as their files have them: the target was not moved.";
+              message(head + placed + report);
             } else if (alignment) {
               // The first step of the history, so that Undo puts the target where its file has it.
-              aligned = cat(text, " The target was aligned onto the source (turned by ",
-                            format_fixed(alignment->rotation_degrees, 1), " degrees, scaled by ",
-                            format_fixed(alignment->placement.scale, 3), "); Undo puts it back.");
+              placed = cat(" The target was aligned onto the source (turned by ", format_fixed(alignment->rotation_degrees, 1),
+                           " degrees, scaled by ", format_fixed(alignment->placement.scale, 3), "); Undo puts it back.");
               actions_.push_back(
                   Action::execute(std::make_unique<SetPlacementCommand>(Side::kTarget, alignment->placement, "Align"),
-                                  [this, aligned](const Command&) { message(aligned); }));
+                                  [this, head, placed, report](const Command&) { message(head + placed + report); }));
             }
-            if (!skipped.empty()) error(cat(aligned, " No parts were found (", skipped, "); cut and pair the meshes by hand."));
+            if (!skipped.empty())
+              error(cat(head, " No parts were found (", skipped, "); cut and pair the meshes by hand.", placed, report));
             if (prepared) {
               auto command = std::make_unique<AutoPrepareCommand>(*prepared);
-              actions_.push_back(Action::execute(std::move(command), [this, aligned](const Command& c) {
+              actions_.push_back(Action::execute(std::move(command), [this, head, placed, report](const Command& c) {
                 const auto& p = static_cast<const AutoPrepareCommand&>(c).prepared();
-                message(cat(aligned, " ", auto_prepared_text(*doc_, p), "; Undo takes them back.",
-                            c.notes().empty() ? std::string() : cat(" ", c.notes().size(), " note(s) in the history.")));
+                message(cat(head, " ", auto_prepared_text(*doc_, p), "; Undo takes them back.",
+                            c.notes().empty() ? std::string() : cat(" ", c.notes().size(), " note(s) in the history."), placed,
+                            report));
               }));
             }
           };
@@ -804,7 +808,10 @@ void App::draw_menu_bar() {
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit")) {
+  const bool edit_menu = ImGui::BeginMenu("Edit");
+  probes_["menu/edit-menu"] = Rect{{ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y},
+                                   {ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y}};
+  if (edit_menu) {
     const bool can_undo = doc_ && doc_->can_undo(), can_redo = doc_ && doc_->can_redo();
     const std::string undo = can_undo ? cat("Undo: ", doc_->undo_name()) : std::string("Undo");
     const std::string redo = can_redo ? cat("Redo: ", doc_->redo_name()) : std::string("Redo");

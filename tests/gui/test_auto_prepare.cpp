@@ -64,7 +64,11 @@ TEST(AutoPrepareGui, TheEditMenuPreparesAnOpenProjectInOneUndoableStep) {
   d.idle();
   ASSERT_NE(d.app().document(), nullptr) << d.app().status();
   const std::string before = d.doc().text();
-  d.app().auto_prepare();
+  d.click_widget("menu/edit-menu");
+  d.frames(2);
+  ASSERT_TRUE(d.has_widget("menu/auto-prepare"));
+  d.screenshot("edit-menu.png");
+  d.click_widget("menu/auto-prepare");
   d.idle();
   EXPECT_FALSE(d.app().status_is_error()) << d.app().status();
   EXPECT_EQ(d.doc().undo_name(), "Auto-prepare");
