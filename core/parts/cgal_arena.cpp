@@ -50,12 +50,12 @@ void* ArenaScope::allocate(std::size_t bytes, std::size_t alignment) {
   return ::operator new(bytes, std::align_val_t{alignment});
 }
 
-void ArenaScope::deallocate(void* p, std::size_t bytes, std::size_t alignment) {
+void ArenaScope::deallocate(void* p, std::size_t alignment) {
   // Memory of the range is given back when the scope ends. A scope's memory must not outlive it:
   // everything CGAL allocated inside it is freed inside it (auto_parts.cpp).
   for (ArenaScope* a = active; a; a = a->outer_)
     if (inside(p, a->begin_, a->end_)) return;
-  ::operator delete(p, bytes, std::align_val_t{alignment});
+  ::operator delete(p, std::align_val_t{alignment});
 }
 
 }  // namespace mm::parts

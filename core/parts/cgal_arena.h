@@ -33,7 +33,7 @@ class ArenaScope {
   std::size_t overflows() const { return overflows_; }
 
   static void* allocate(std::size_t bytes, std::size_t alignment);
-  static void deallocate(void* p, std::size_t bytes, std::size_t alignment);
+  static void deallocate(void* p, std::size_t alignment);
 
  private:
   char *begin_ = nullptr, *next_ = nullptr, *end_ = nullptr;
@@ -48,7 +48,7 @@ struct ArenaAllocator {
   template <class U>
   ArenaAllocator(const ArenaAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) { return static_cast<T*>(ArenaScope::allocate(n * sizeof(T), alignof(T))); }
-  void deallocate(T* p, std::size_t n) noexcept { ArenaScope::deallocate(p, n * sizeof(T), alignof(T)); }
+  void deallocate(T* p, std::size_t) noexcept { ArenaScope::deallocate(p, alignof(T)); }
   template <class U>
   struct rebind {
     using other = ArenaAllocator<U>;
