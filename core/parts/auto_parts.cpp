@@ -560,14 +560,24 @@ struct Builder {
     }
     if (!why.empty())
       out.notes.push_back(cat("the branch of the skeleton at (", loops[at].plane.point.transpose(), ") was not cut off: ", why));
-    // Of a part's branches, the largest is the rest of it (a head's snout); short branches that fork
+    // Of a part's branches, the largest is the rest of it (a head's snout) if it is at least twice
+    // the next (else they are all parts: two ears of a size); short branches that fork
     // again at once (shorter than the part's radius) are looked through.
     std::vector<int> next = branch.children;
     if (here != body_name) next = looked_through(branch.children, here_radius);
     int rest = -1;
-    if (here != body_name && (here != parent || rest_of_parent))
+    if (here != body_name && (here != parent || rest_of_parent)) {
+      double second = 0;
       for (int c : next)
-        if (rest < 0 || subtree_area(c) > subtree_area(rest)) rest = c;
+        if (rest < 0 || subtree_area(c) > subtree_area(rest)) {
+          if (rest >= 0) second = subtree_area(rest);
+          rest = c;
+        } else {
+          second = std::max(second, subtree_area(c));
+        }
+      // Two of a size (a head's two ears, its snout pruned away) are both parts of it.
+      if (rest >= 0 && subtree_area(rest) < 2 * second) rest = -1;
+    }
     for (int c : next) visit(c, here, here_radius, c == rest);
   }
 };

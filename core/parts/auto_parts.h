@@ -32,8 +32,9 @@
 //       by 40 % is a neck: its head is cut off where the widening starts.
 //     Other branches are more of their parent (a thick chest between the forelegs, the rump). Parts
 //     of parts (horns on a head) are found the same way inside their part, at 0.8 of `continuation`,
-//     except the part's largest branch, which is the rest of it (a head's snout); short branches that
-//     fork again at once are looked through (also at the body).
+//     except the part's largest branch if it is at least twice the next, which is the rest of it (a
+//     head's snout; two ears of a size are both parts); short branches that fork again at once are
+//     looked through (also at the body).
 //  4. Kinds, in the mesh's own frame. Legs: the largest set of body parts pointing within 40 degrees
 //     of their mean; "down" is the normal of the plane through their tips (of the planes through three
 //     tips, the one most tips lie on, within 15 % of a leg's length: a drooping tail's tip is not on
