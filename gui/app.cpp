@@ -1159,6 +1159,10 @@ void App::draw_help() {
               {"Target placement (end of the Tools panel): Align to the source turns, scales and moves the target "
                "onto the source (undoable); turn, scale and move edit it by hand; Overlay the source draws the "
                "source's edges over the target. The New dialog aligns by default."});
+      section("Automatic parts",
+              {"Edit > Auto-prepare (and the New dialog, by default) cuts meshes without OBJ groups into body, "
+               "legs, neck, head, tail, horns and ears, pairs them by kind and place and pairs the tips of paired "
+               "parts: ordinary edits, one undo step. What it left out is under Notes on your edits."});
       section("Pairing components",
               {"Click a component to select it, Shift-click to add more; its candidates on the other mesh blink.",
                "Enter (or Pair) makes the constraint 'the selected source group corresponds to the selected target "
