@@ -148,8 +148,8 @@ TEST(AutoParts, TheSamePartsOnEveryRunInOneProcess) {
 // Issue 18's criterion on data the demo's author did not cut: procedural creatures
 // (tests/creatures/creature.h) with their groups removed, every other one turned by 75 degrees. At
 // least 85 % of the true parts of at least 1 % of the area are found with an IoU of 0.6 or more, each
-// body, leg, head, neck and tail as its own kind. (Measured on 2026-12-22 with these 20 and on
-// creatures 21-80: docs/performance.md; ears are the weak part.)
+// body, leg, head, neck and tail as its own kind. (Creatures 1-80 were measured on 2026-12-22:
+// docs/performance.md; ears are the weak part. MM_PARTS_VERBOSE=1 prints each true part's best IoU.)
 TEST(AutoParts, FindTheTruePartsOfPlainCreatures) {
   Recovered all;
   for (unsigned seed = 1; seed <= 20; ++seed) {
