@@ -452,7 +452,7 @@ TEST(FrameView, AGuessedCorrespondenceIsSaid) {
 // so that the cancel comes while the meta-mesh's job waits (deterministic; a running job stops after
 // its current component pair the same way).
 TEST(FrameView, TheMetaMeshCanBeCancelledAndComputedAgain) {
-  Driver d("frame-view-cancel");
+  Driver d("frame-view-meta-cancel");
   d.open(asset("T-U.mmproj"));
   WorkerHold hold(d.app().worker());
   d.app().set_view(ViewKind::kFrame);
