@@ -299,6 +299,14 @@ Crossing crossing_at(const Decomposition& d, ComponentId c, const Eigen::Vector3
   return out;
 }
 
+// The widest clean loop at or after `from` (which is clean).
+int widest_loop(const std::vector<Crossing>& loops, int from) {
+  int widest = from;
+  for (int j = from; j < static_cast<int>(loops.size()); ++j)
+    if (loops[j].clean && loops[j].radius > loops[widest].radius) widest = j;
+  return widest;
+}
+
 struct Builder {
   const AutoPartsOptions& options;
   Decomposition d;
@@ -347,13 +355,9 @@ struct Builder {
       if (!loops[j].clean) continue;
       if (loops[j].radius >= kHeadWidening * thinnest) {
         // A head is at least as wide as its neck where the neck leaves the body (a hoof is not).
-        double widest = 0;
-        for (int m = j; m < n; ++m)
-          if (loops[m].clean) widest = std::max(widest, loops[m].radius);
-        return along[j] - along[i] >= kNeckLength * loops[i].radius && last_thin >= 0 &&
-                       along[last_thin] - along[i] >= 0.8 * thinnest && widest >= loops[i].radius
-                   ? last_thin
-                   : -1;
+        const bool long_neck = along[j] - along[i] >= kNeckLength * loops[i].radius && last_thin >= 0 &&
+                               along[last_thin] - along[i] >= 0.8 * thinnest;
+        return long_neck && loops[widest_loop(loops, j)].radius >= loops[i].radius ? last_thin : -1;
       }
       thinnest = std::min(thinnest, loops[j].radius);
       if (loops[j].radius <= 1.15 * thinnest) last_thin = j;
@@ -481,9 +485,7 @@ struct Builder {
           // ... over a length: out to its tip (the skeleton's end and its radius) it is at least
           // twice as long as its narrowest loop's radius (a head; not the top of a leg that meets
           // another leg's loops at the hip).
-          int widest = best;
-          for (int j = best; j < n; ++j)
-            if (loops[j].clean && loops[j].radius > loops[widest].radius) widest = j;
+          const int widest = widest_loop(loops, best);
           if (loops[widest].radius >= 1.15 * loops[best].radius && along[widest] - along[best] >= loops[best].radius &&
               along.back() + loops[n - 1].radius - along[best] >= 2.0 * loops[best].radius)
             at = best, bulb = true;
@@ -527,26 +529,19 @@ struct Builder {
         out.parts.push_back(part_beyond(branch, name, parent, cut, stats));
         here = name;
         // The part's own radius, for its parts: its widest clean loop beyond the cut.
-        here_radius = cut.radius;
-        for (int j = i; j < n; ++j)
-          if (loops[j].clean) here_radius = std::max(here_radius, loops[j].radius);
+        here_radius = loops[widest_loop(loops, i)].radius;
         why.clear();
         if (parent == body_name)
           if (const int k = neck_end(loops, along, i); k >= 0)
             if (auto head = split_off(branch, name, k); !head.empty()) {
               necks[name] = head;
               here = head;
-              here_radius = 0;
-              for (int j = k; j < n; ++j)
-                if (loops[j].clean) here_radius = std::max(here_radius, loops[j].radius);
+              here_radius = loops[widest_loop(loops, k)].radius;
             }
         // A head whose branch goes on into a thin end (an ear or a horn that is the skeleton's way
         // out of the head): that end is a part of the head.
         if (bulb && branch.children.empty()) {
-          int widest = i;
-          for (int j = i; j < n; ++j)
-            if (loops[j].clean && loops[j].radius > loops[widest].radius) widest = j;
-          for (int j = widest; j < n; ++j)
+          for (int j = widest_loop(loops, i); j < n; ++j)
             if (loops[j].clean && loops[j].radius < 0.8 * options.continuation * here_radius &&
                 along.back() - along[j] >= 2 * loops[j].radius) {
               split_off(branch, here, j);
