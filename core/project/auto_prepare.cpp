@@ -18,12 +18,13 @@ Decomposition initial_decomposition(const MeshModel& model) {
   return Decomposition(model.loaded.mesh, model.loaded.face_group, model.loaded.group_names);
 }
 
-// The side's mesh as its file has it (unplaced), in its initial single component: the parts are
-// found there, so that they do not depend on where the target is placed (the skeleton is not exactly
-// invariant under a turn, numerically).
+// The side's mesh as its file has it (the points MeshModel::file_points keeps, exactly), in its initial
+// single component: the parts are found there, so that they do not depend on where the target is
+// placed (the skeleton is not exactly invariant under a turn, numerically).
 Decomposition unplaced_decomposition(const MeshModel& model) {
+  if (model.file_points.empty()) return initial_decomposition(model);  // the mesh is where its file has it
   auto mesh = std::make_shared<TriMesh>(*model.loaded.mesh);
-  for (auto v : mesh->vertices()) mesh->set_point(v, to_om(model.placement.unapply(to_eigen(mesh->point(v)))));
+  for (auto v : mesh->vertices()) mesh->set_point(v, to_om(model.file_points[v.idx()]));
   return Decomposition(mesh, model.loaded.face_group, model.loaded.group_names);
 }
 
@@ -98,17 +99,16 @@ AutoPrepared auto_prepare(const Document& doc) {
   bool both = true;
   for (Side side : {Side::kSource, Side::kTarget}) {
     const MeshModel& model = doc.model(side);
-    const Decomposition initial = initial_decomposition(model);
+    const Decomposition unplaced = unplaced_decomposition(model);
     auto& parts = out.parts[side_index(side)];
-    if (initial.components().size() != 1) {
-      out.notes.push_back(cat("the ", side_name(side), " mesh has ", initial.components().size(),
+    if (unplaced.components().size() != 1) {
+      out.notes.push_back(cat("the ", side_name(side), " mesh has ", unplaced.components().size(),
                               " OBJ groups, which are kept as its parts (automatic parts start from one piece)"));
       both = false;
       std::vector<DecompositionEdit> keep = doc.project().mesh(side).decomposition;
       out.edits[side_index(side)] = std::move(keep);
       continue;
     }
-    const Decomposition unplaced = unplaced_decomposition(model);
     parts = auto_parts(unplaced, unplaced.components().front().id);
     for (const auto& n : parts.notes) out.notes.push_back(cat("the ", side_name(side), " mesh: ", n));
     out.edits[side_index(side)] = edits_of(parts);
