@@ -213,13 +213,7 @@ Creature make_creature(unsigned seed, int triangles) {
     if (!mesh->add_face(corners).is_valid()) throw InternalError(cat(c.description, ": the surface mesher gave a non-manifold face"));
   }
   // Outward normals: a positive enclosed volume.
-  double volume = 0;
-  for (auto f : mesh->faces()) {
-    std::vector<Eigen::Vector3d> p;
-    for (auto v : mesh->fv_range(f)) p.push_back(to_eigen(mesh->point(v)));
-    volume += p[0].dot(p[1].cross(p[2])) / 6;
-  }
-  if (volume < 0) {
+  if (signed_volume(*mesh) < 0) {
     auto flipped = std::make_shared<TriMesh>();
     for (auto v : mesh->vertices()) flipped->add_vertex(mesh->point(v));
     for (auto f : mesh->faces()) {

@@ -6,8 +6,6 @@
 
 #include <map>
 
-#include <Eigen/Geometry>
-
 #include "core/mesh/load.h"
 #include "tests/creatures/creature.h"
 
@@ -24,16 +22,13 @@ TEST(Creatures, AreOneClosedSurfaceWithEveryPart) {
     EXPECT_EQ(t.genus, 0);
     EXPECT_GT(c.mesh->n_faces(), 2500u);
     EXPECT_LT(c.mesh->n_faces(), 6500u);
-    double volume = 0, total = 0;
+    double total = 0;
     std::map<int, double> area;
     for (auto f : c.mesh->faces()) {
-      std::vector<Eigen::Vector3d> p;
-      for (auto v : c.mesh->fv_range(f)) p.push_back(to_eigen(c.mesh->point(v)));
-      volume += p[0].dot(p[1].cross(p[2])) / 6;
       area[c.part_of_face[f.idx()]] += face_area(*c.mesh, f);
       total += face_area(*c.mesh, f);
     }
-    EXPECT_GT(volume, 0);
+    EXPECT_GT(signed_volume(*c.mesh), 0);
     ASSERT_EQ(area.size(), c.parts.size());
     EXPECT_GT(area[0], 0.25 * total) << "the body";
     for (const auto& [part, a] : area) EXPECT_GT(a, 0.002 * total) << c.parts[part];
