@@ -23,15 +23,15 @@ nlohmann::ordered_json parts_json(const mm::AutoParts& parts) {
 
 void add_auto_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("auto", "Make a project from two plain meshes: align the target onto the source,\n"
-                                         "cut both into parts by their skeletons (body, legs, head, tail, horns, ears),\n"
+                                         "cut both into parts by their skeletons (body, legs, neck, head, tail, horns, ears),\n"
                                          "pair the parts by kind and place and pair the tips of paired limbs.\n"
                                          "Writes the project and prints a JSON summary.");
   auto source = std::make_shared<std::string>();
   auto target = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto no_align = std::make_shared<bool>(false);
-  cmd->add_option("source", *source, "The source mesh (OBJ)")->required();
-  cmd->add_option("target", *target, "The target mesh (OBJ)")->required();
+  cmd->add_option("source", *source, "The source mesh (OBJ, OFF, PLY or STL)")->required();
+  cmd->add_option("target", *target, "The target mesh (OBJ, OFF, PLY or STL)")->required();
   cmd->add_option("--out", *out, "The project to write (.mmproj); meshes are referenced relative to it")->required();
   cmd->add_flag("--no-align", *no_align, "Keep the target where its file has it");
   cmd->callback([source, target, out, no_align] {
