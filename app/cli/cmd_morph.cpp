@@ -80,7 +80,7 @@ void run(const Options& o) {
     throw mm::Error(mm::cat("--tolerance ", o.tolerance, ": give a fraction of the bounding-box diagonal between 0 and 0.1, e.g. 0.002"));
   if (o.mesh == "remeshed" && o.mode != "overlay") throw mm::Error("--mesh remeshed needs --mode overlay (it coarsens the exact overlay)");
   if (!o.maps.empty() && o.maps != "low-distortion" && o.maps != "harmonic")
-    throw mm::Error(mm::cat("unknown --maps `", o.maps, "`; use harmonic (the default) or low-distortion"));
+    throw mm::Error(mm::cat("unknown --maps `", o.maps, "`; use low-distortion (the default) or harmonic"));
   (void)mm::settings_with_overrides({}, o.method, o.binding, o.blend);
   const auto t0 = std::chrono::steady_clock::now();
   auto doc = mm::Document::open(o.project);
@@ -192,9 +192,10 @@ void add_morph_command(CLI::App& app) {
                   "target, smaller and faster, frame 1 approximating the target (report.json gives the error)")
       ->capture_default_str();
   cmd->add_option("--maps", o->maps,
-                  "harmonic: the convex-combination maps of thesis 4.2.5; low-distortion: each component pair's target\n"
-                  "maps also optimised for the distortion of the map between the two surfaces (lower distortion, more\n"
-                  "slivers in the exact overlay). Default: the project's \"maps\" (harmonic unless it says otherwise)");
+                  "low-distortion: each component pair's target maps, then its source maps, optimised for the distortion\n"
+                  "of the map between the two surfaces (report.json param.distortion; more slivers in the exact overlay);\n"
+                  "harmonic: the convex-combination maps of thesis 4.2.5. Default: the project's \"maps\"\n"
+                  "(low-distortion unless it says otherwise)");
   cmd->add_option("--mesh", o->mesh,
                   "remeshed: a compatible remesh of the overlay at about the inputs' resolution, one connectivity on both\n"
                   "surfaces (issue 16; report.json \"remesh\"); exact: the overlay of both meshes itself (every edge crossing a\n"

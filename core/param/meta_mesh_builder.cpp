@@ -277,6 +277,13 @@ void MetaMeshBuilder::add_pair(int node, const CompatibleLayouts& l, const std::
     w.boundary = patch_boundary(l.source.patches[p], merged);
     w.smap = map_patch(l.source, p, w.boundary, merged, 0);
     w.tmap = map_patch(l.target, p, w.boundary, merged, 1, &w.smap, low_distortion);
+    // Low-distortion maps: the target map was optimised against the source map; now the source map
+    // against the optimised target map. A protrusion of the source without a counterpart (the
+    // cow's horns and udder on the shared four-legged pairs) is squeezed by the source map into a
+    // spot of the disk smaller than any target triangle, which the target's optimisation cannot
+    // see; optimising the source side spreads it. 381/382 went from 4.34 to 2.01, 381/383 from
+    // 5.16 to 2.28 (a third pass, the target again, made 381/383 worse: 3.32).
+    if (low_distortion) w.smap = map_patch(l.source, p, w.boundary, merged, 0, &w.tmap, true);
     if (mode == MetaMeshMode::kOverlay && !w.smap.flipped && !w.tmap.flipped) w.overlay = overlay_maps(w.smap.map, w.tmap.map);
     return w;
   });

@@ -36,7 +36,8 @@ enum class MetaMeshMode { kOverlay, kResample };
 
 class MetaMeshBuilder {
  public:
-  // `low_distortion`: each target patch map is optimised against its source map (map_patch).
+  // `low_distortion`: each target patch map is optimised against its source map, then the source
+  // map against the optimised target map (map_patch).
   MetaMeshBuilder(const TriMesh& source, const TriMesh& target, MetaMeshMode mode = MetaMeshMode::kOverlay,
                   bool low_distortion = false)
       : source_(source), target_(target), mode_(mode), low_distortion_(low_distortion) {}

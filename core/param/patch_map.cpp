@@ -314,8 +314,8 @@ PatchMap map_patch(const SideLayout& L, int p, const PatchBoundary& boundary, co
         break;
       }
     }
-    // Then, on the second map of the pair, the distortion of the composed map (SLIM with the first
-    // map as reference), which is what the morph and the overlay see.
+    // Then, with the other side's map as reference, the distortion of the composed map (SLIM),
+    // which is what the morph and the overlay see.
     if (low_distortion && reference) {
       Eigen::MatrixX2d ref_uv(reference->map.points.size(), 2);
       for (size_t i = 0; i < reference->map.points.size(); ++i)

@@ -60,7 +60,7 @@ PatchBoundary patch_boundary(const Patch& patch, const std::vector<MergedSide>& 
 
 // Maps patch `p` of `layout` (which = 0: source, 1: target of the merged sides).
 // A map crowded beyond the exact grid is first spread (stretch reweighting). With a `reference`
-// (the pair's first map of the same patch) and `low_distortion`, the map is then optimised so that
+// (the other side's map of the same patch) and `low_distortion`, the map is then optimised so that
 // the composed map between the two surfaces has low distortion (distortion.h; issue 15).
 PatchMap map_patch(const SideLayout& layout, int p, const PatchBoundary& boundary, const std::vector<MergedSide>& merged,
                    int which, const PatchMap* reference = nullptr, bool low_distortion = false);

@@ -237,7 +237,7 @@ nlohmann::json project_to_json(const Project& p) {
 
 std::optional<std::string> maps_problem(const std::string& maps) {
   if (maps == "harmonic" || maps == "low-distortion") return std::nullopt;
-  return cat("unknown patch maps \"", maps, "\"; use \"harmonic\" (the default) or \"low-distortion\"");
+  return cat("unknown patch maps \"", maps, "\"; use \"low-distortion\" (the default) or \"harmonic\"");
 }
 
 namespace {

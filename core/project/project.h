@@ -136,11 +136,12 @@ struct Project {
   std::vector<Constraint> constraints;
   std::vector<FeaturePairSpec> features;
   std::vector<LayoutLinkSpec> layout_links;
-  // Patch maps (issue 15): "harmonic" (default) keeps the convex-combination maps of 4.2.5 (spread
-  // where they crowd beyond the exact grid); "low-distortion" also optimises each pair's target maps
-  // for the distortion of the map between the two surfaces. Not the default yet: on the demos its
-  // overlay has more slivers and the mid-frames more folds (docs/performance.md).
-  std::string maps = "harmonic";
+  // Patch maps (issue 15): "low-distortion" (default) optimises each pair's target maps and then its
+  // source maps for the distortion of the map between the two surfaces; "harmonic" keeps the
+  // convex-combination maps of 4.2.5 (spread where they crowd beyond the exact grid). The default
+  // since 2026-12-22: the peer pairs' median distortion fell from 6.0 to 2.3 on the remesh, and the
+  // demos' mid-frames fold no more than with harmonic maps (docs/performance.md).
+  std::string maps = "low-distortion";
   // The mesh the morph uses (issue 16): "remeshed" (default), the compatible remesh of the overlay
   // of 4.2.5 at about `vertices` (0: the larger input's vertex count) within `tolerance` of each
   // end's bounding-box diagonal (core/param/remesh.h), or "exact", the overlay itself, exact at both

@@ -203,12 +203,13 @@ TEST(CliMorph, FailureWritesNothing) {
 }
 
 // --binding double and smooth are taken and reported; T-U's frames flip fewer triangles with smooth
-// binding (the default) than with double binding.
+// binding (the default) than with double binding, on the thesis's harmonic maps (with the default
+// low-distortion maps both flip once over the 11 frames).
 TEST(CliMorph, SmoothBinding) {
   std::map<std::string, int> flips;
   for (const char* binding : {"double", "smooth"}) {
     const auto dir = test::scratch_dir(std::string("cli-morph-binding-") + binding);
-    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 11 --binding " +
+    const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --frames 11 --maps harmonic --binding " +
                              binding + " --out " + test::quoted(dir));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto report = json::parse(test::read_text(dir / "report.json"));

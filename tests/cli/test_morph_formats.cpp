@@ -65,13 +65,13 @@ TEST(CliMorphFormats, MapsOptionIsCheckedAndReported) {
   const auto dir = test::scratch_dir("cli-morph-maps");
   const auto r = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) + " --maps conformal --out " + test::quoted(dir));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_THAT(r.err, HasSubstr("unknown --maps `conformal`; use harmonic (the default) or low-distortion"));
+  EXPECT_THAT(r.err, HasSubstr("unknown --maps `conformal`; use low-distortion (the default) or harmonic"));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   const auto s = test::run(test::cli() + " morph " + test::quoted(test::asset("T-U.mmproj")) +
-                           " --maps low-distortion --frames 2 --out " + test::quoted(dir));
+                           " --maps harmonic --frames 2 --out " + test::quoted(dir));
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const auto report = nlohmann::json::parse(std::ifstream(dir / "report.json"));
-  EXPECT_EQ(report["param"]["maps"], "low-distortion");
+  EXPECT_EQ(report["param"]["maps"], "harmonic");
   EXPECT_GE(report["param"]["distortion"].get<double>(), 1.0);
   EXPECT_EQ(report["param"]["flipped_triangles"], 0);
 }

@@ -204,7 +204,7 @@ TEST(FrameView, MethodSwitchIsAnUndoableCommand) {
 }
 
 // The meta-mesh settings (issues 15 and 16) are commands: the remesh replaces the overlay in the view,
-// low-distortion maps change the maps, and undo brings the overlay back.
+// the maps can be switched back to harmonic, and undo brings the overlay and the maps back.
 TEST(FrameView, RemeshAndMapsAreUndoableMetaMeshSettings) {
   Driver d("frame-view-remesh");
   d.open(asset("T-U.mmproj"));
@@ -228,14 +228,16 @@ TEST(FrameView, RemeshAndMapsAreUndoableMetaMeshSettings) {
   EXPECT_LT(remeshed, exact / 4);
   EXPECT_EQ(v.shown_positions().size(), exact);
 
-  d.click_widget("frame/maps/low-distortion");
+  // Low-distortion maps are the default; the check box turns them off.
   EXPECT_EQ(d.doc().project().maps, "low-distortion");
+  d.click_widget("frame/maps/low-distortion");
+  EXPECT_EQ(d.doc().project().maps, "harmonic");
   wait_for_frame(d);
   ASSERT_TRUE(v.meta_ready());
 
   for (int i = 0; i < 2; ++i) d.key('Z', Modifiers{.ctrl = true});
   d.frames(2);
-  EXPECT_EQ(d.doc().project().maps, "harmonic");
+  EXPECT_EQ(d.doc().project().maps, "low-distortion");
   EXPECT_EQ(d.doc().project().meta_mesh.mesh, "remeshed");
   wait_for_frame(d);
   ASSERT_TRUE(v.meta_ready());
@@ -406,15 +408,19 @@ TEST(FrameView, QualityPlotsHaveUnitsAndExplanations) {
 }
 
 // Degraded results are never silent (issues 17, 18, 21): the Warnings list at the top of the Morph
-// tab names frames that fold (T-U with the skeleton method folds inside the arms, docs/interpolation.md)
-// with the time of the worst sample.
+// tab names frames that fold (T-U with the skeleton method on the thesis's harmonic maps folds
+// inside the arms, docs/interpolation.md; on the default low-distortion maps it does not) with the
+// time of the worst sample.
 TEST(FrameView, FoldingFramesAreNamedUnderWarnings) {
   Driver d("frame-view-warnings");
   d.open(asset("T-U.mmproj"));
   d.app().set_view(ViewKind::kFrame);
   FrameView& v = d.app().frame_view();
   wait_for_frame(d);
-  d.click_widget("frame/method/smooth");  // the skeleton-guided method folds T-U's arms
+  d.click_widget("frame/maps/low-distortion");  // off: the harmonic maps
+  ASSERT_EQ(d.doc().project().maps, "harmonic");
+  wait_for_frame(d);
+  d.click_widget("frame/method/smooth");  // the skeleton-guided method folds T-U's arms there
   wait_for_frame(d, InterpolationMethod::kSkeleton);
   while (v.quality().empty()) d.frames(1);
   d.frames(2);

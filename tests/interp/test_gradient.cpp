@@ -11,6 +11,7 @@
 #include "core/interp/stage.h"
 #include "core/project/morph.h"
 #include "tests/interp/morphs.h"
+#include "tests/exact_overlay.h"
 #include "tests/support.h"
 
 namespace mm {
@@ -146,10 +147,12 @@ std::vector<Figures> mid_frames(const Document& doc, InterpolationMethod m) {
   return figures;
 }
 
-// T-U (the headline demo): the skeleton-guided method crumples the arms (folds, 73 % of the volume
-// at t = 0.5 on 2026-12-18); the gradient method keeps over 90 % and folds nowhere.
+// T-U (the headline demo) on the thesis's harmonic maps: the skeleton-guided method crumples the arms
+// (folds, 73 % of the volume at t = 0.5 on 2026-12-18); the gradient method keeps over 90 % and folds
+// nowhere. (With the default low-distortion maps neither method folds; the gradient method keeps
+// 91 / 88 / 93 %: TUOnTheDefaultMapsDoesNotFold.)
 TEST(GradientMorph, TUKeepsItsVolumeAndDoesNotFold) {
-  const Document doc = Document::open(test::asset("T-U.mmproj"));
+  const Document doc = test::open_harmonic(test::asset("T-U.mmproj"));
   const auto gradient = mid_frames(doc, InterpolationMethod::kGradient);
   const auto skeleton = mid_frames(doc, InterpolationMethod::kSkeleton);
   for (size_t i = 0; i < gradient.size(); ++i) {
@@ -158,6 +161,21 @@ TEST(GradientMorph, TUKeepsItsVolumeAndDoesNotFold) {
     EXPECT_LE(gradient[i].flipped, 8) << "frame " << i;
   }
   EXPECT_GT(skeleton[1].folds, 0) << "the comparison no longer shows what the gradient method mends";
+}
+
+// T-U on the default maps (low-distortion, issue 15) and meta-mesh: neither method folds, and the
+// gradient method keeps at least 85 % of the end-volume blend (91 / 88 / 93 % on 2026-12-22).
+TEST(GradientMorph, TUOnTheDefaultMapsDoesNotFold) {
+  const Document doc = Document::open(test::asset("T-U.mmproj"));
+  ASSERT_EQ(doc.project().maps, "low-distortion");
+  const auto gradient = mid_frames(doc, InterpolationMethod::kGradient);
+  const auto skeleton = mid_frames(doc, InterpolationMethod::kSkeleton);
+  for (size_t i = 0; i < gradient.size(); ++i) {
+    EXPECT_GE(gradient[i].volume_kept, 0.85) << "frame " << i;
+    EXPECT_EQ(gradient[i].folds, 0) << "frame " << i;
+    EXPECT_EQ(skeleton[i].folds, 0) << "frame " << i;
+    EXPECT_LE(gradient[i].flipped, 8) << "frame " << i;
+  }
 }
 
 // cow-triceratops: at least 90 % of the end-volume blend in every mid-frame, and fewer folds than

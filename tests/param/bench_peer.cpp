@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     else
       settings.emplace_back(argv[i]);
   }
-  if (settings.empty()) settings = frames ? std::vector<std::string>{"harmonic"} : std::vector<std::string>{"harmonic", "low-distortion"};
+  if (settings.empty()) settings = frames ? std::vector<std::string>{"low-distortion"} : std::vector<std::string>{"harmonic", "low-distortion"};
   const auto pairs = mm::test_peer::peer_pairs();
   if (pairs.empty()) {
     std::printf("skipped: %s/PAIRS.tsv does not exist\n", mm::test_peer::peer_folder().string().c_str());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "core/mesh/load.h"
@@ -146,8 +147,9 @@ TEST(Project, MapsSettingRoundTripsAndABadValueIsRefused) {
   p.source.mesh = "a.obj";
   p.target.mesh = "b.obj";
   EXPECT_FALSE(project_to_json(p).contains("maps"));  // the default is not written
-  p.maps = "low-distortion";
-  EXPECT_EQ(project_from_json(project_to_json(p), "x.mmproj").maps, "low-distortion");
+  EXPECT_EQ(p.maps, "low-distortion");  // the default since issue 15's second round
+  p.maps = "harmonic";
+  EXPECT_EQ(project_from_json(project_to_json(p), "x.mmproj").maps, "harmonic");
   auto j = project_to_json(p);
   j["maps"] = "conformal";
   try {
@@ -185,4 +187,30 @@ TEST(PeerPairs, FourlegPairsWhoseMapsFoldedNowMorph) {
     if (pair.name == "fourleg_star_381_383") EXPECT_LT(figure[1], 0.6 * figure[0]);  // 2026-12-19: 8.9 -> 3.8
   }
   EXPECT_EQ(checked, 2);
+}
+
+// The default maps (low-distortion: the target maps optimised against the source maps, then the
+// source maps against the target maps) on the default remesh, judged by the peer's figure (issue
+// 15): the median over the peer pairs is at most 2.5. On 381/382 and 381/383 the cow's horns and
+// udder, which the source maps squeezed into spots of the disk smaller than any target triangle,
+// gave faces of distortion 7000 to 190000 (means 6.0 and 32.8 with harmonic maps, 4.3 and 5.2 with
+// the target maps alone optimised); they are spread now.
+TEST(PeerPairs, DefaultMapsKeepTheMedianDistortionAtMostTwoAndAHalf) {
+  const auto pairs = test_peer::peer_pairs();
+  if (pairs.empty()) GTEST_SKIP() << "skipped: needs " << test_peer::peer_folder() << "/PAIRS.tsv (the peer benchmark)";
+  std::vector<double> figures;
+  for (const auto& pair : pairs) {
+    SCOPED_TRACE(pair.name);
+    ASSERT_EQ(pair.project.maps, "low-distortion");
+    const auto doc = Document::from_project(pair.project, test_peer::peer_folder(), pair.name);
+    const auto stage = compute_morph(doc);
+    EXPECT_EQ(stage.result.stats.flipped_triangles, 0);
+    std::vector<char> judged;
+    for (const auto& n : stage.global.common.nodes) judged.push_back(!n.null());
+    const double figure = map_distortion(stage.result.meta, judged).mean;
+    if (pair.name == "fourleg_star_381_382" || pair.name == "fourleg_star_381_383") EXPECT_LT(figure, 3.0);
+    figures.push_back(figure);
+  }
+  std::sort(figures.begin(), figures.end());
+  EXPECT_LE(figures[figures.size() / 2], 2.5);
 }

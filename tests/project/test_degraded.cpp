@@ -18,6 +18,7 @@
 #include "core/param/fidelity.h"
 #include "core/project/morph.h"
 #include "tests/demo_projects.h"
+#include "tests/exact_overlay.h"
 #include "tests/support.h"
 
 using namespace mm;
@@ -168,9 +169,11 @@ TEST(DegradedMorph, TheDemosMorphWithoutWarningsOfTheCorrespondence) {
 // every face left out lies on one of them at the source, and T-U, whose null component is a node of
 // its own, leaves out nothing more.
 // 2026-12-22, remeshed: 26.8 -> 11.8, 384 faces left out; exact overlay: 7.2, 1218 faces.
+// On the thesis's harmonic maps: the default low-distortion maps spread the shrinking nulls, whose
+// faces then no longer dominate the figure (7.86 with them, 7.79 without).
 TEST(DegradedMorph, TheDistortionFigureLeavesOutMergedNullComponents) {
   MM_REQUIRE_DEMO_MESHES();
-  const auto doc = Document::open(test::asset("cow-triceratops.mmproj"));
+  const auto doc = test::open_harmonic(test::asset("cow-triceratops.mmproj"));
   const MorphStage stage = compute_morph(doc);
   const auto& meta = stage.result.meta;
   const auto left_out = merged_null_faces(doc, stage);
