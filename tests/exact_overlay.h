@@ -13,17 +13,14 @@
 
 namespace mm::test {
 
-inline Document open_exact(const std::filesystem::path& project_file) {
+// The project file opened with the thesis's harmonic maps, and with the exact overlay if `exact`.
+inline Document open_harmonic(const std::filesystem::path& project_file, bool exact = false) {
   auto project = read_project_file(project_file);
-  project.meta_mesh.mesh = "exact";
   project.maps = "harmonic";
+  if (exact) project.meta_mesh.mesh = "exact";
   return Document::from_project(std::move(project), project_file.parent_path(), project_file.filename().string());
 }
 
-inline Document open_harmonic(const std::filesystem::path& project_file) {
-  auto project = read_project_file(project_file);
-  project.maps = "harmonic";
-  return Document::from_project(std::move(project), project_file.parent_path(), project_file.filename().string());
-}
+inline Document open_exact(const std::filesystem::path& project_file) { return open_harmonic(project_file, true); }
 
 }  // namespace mm::test
