@@ -147,7 +147,7 @@ TEST(Project, MapsSettingRoundTripsAndABadValueIsRefused) {
   p.source.mesh = "a.obj";
   p.target.mesh = "b.obj";
   EXPECT_FALSE(project_to_json(p).contains("maps"));  // the default is not written
-  EXPECT_EQ(p.maps, "low-distortion");  // the default since issue 15's second round
+  EXPECT_EQ(p.maps, "low-distortion");  // the default since 2026-12-22 (docs/performance.md)
   p.maps = "harmonic";
   EXPECT_EQ(project_from_json(project_to_json(p), "x.mmproj").maps, "harmonic");
   auto j = project_to_json(p);
