@@ -17,6 +17,10 @@ namespace mm {
 namespace {
 
 constexpr int kRefinementRounds = 6;
+// A first-tree link whose target path costs more than this times the target's cheapest path between
+// the same nodes swirls (see the first spanning tree); such candidates are tried last.
+constexpr double kSwirl = 1.2;
+constexpr double kSwirlPenalty = 1e6;  // added to a swirling candidate's cost: after every other
 
 // A sector at a node: strictly between two consecutive darts leaving the node, counter-clockwise
 // from `before` to `after`. Both -1: the node has no darts yet (any direction). before == after:
@@ -720,7 +724,20 @@ CompatibleLayouts build_layouts_once(const LayoutInput& in) {
       for (size_t c = 0; c < candidates.size() && c < 8; ++c) {
         auto [d, a, b] = candidates[c];
         const auto p = builders[0].trace(a, {}, b, {});
-        if (!p.empty()) costed.emplace_back(builders[0].path_cost_of(p), a, b);
+        if (p.empty()) continue;
+        // A candidate whose target path, held to the sector its source path leaves by, costs over
+        // kSwirl times the target's own cheapest path is tried last: it winds round its start node
+        // on the target (a "swirl", Praun et al. 2001) and every later link there winds with it. On
+        // the shared fourlegs such links twisted the target's layout round the front legs (issue
+        // 15: 381/385 157 -> 53, 381/397 124 -> 85; the other peer pairs and T-U unchanged). The
+        // same rule in the second tree made cat_horse worse (2.6 -> 4.6).
+        double cost = builders[0].path_cost_of(p);
+        const Sector at_a = builders[0].sector_of(a, builders[0].mesh().find_halfedge(p[0], p[1]));
+        const auto held = builders[1].trace(a, at_a, b, {});
+        const auto own = builders[1].trace(a, {}, b, {});
+        if (held.empty() || own.empty() || builders[1].path_cost_of(held) > kSwirl * builders[1].path_cost_of(own))
+          cost += kSwirlPenalty;
+        costed.emplace_back(cost, a, b);
       }
       std::sort(costed.begin(), costed.end());
       for (auto [d, a, b] : candidates) costed.emplace_back(std::numeric_limits<double>::infinity(), a, b);
