@@ -734,9 +734,13 @@ CompatibleLayouts build_layouts_once(const LayoutInput& in) {
         double cost = builders[0].path_cost_of(p);
         const Sector at_a = builders[0].sector_of(a, builders[0].mesh().find_halfedge(p[0], p[1]));
         const auto held = builders[1].trace(a, at_a, b, {});
-        const auto own = builders[1].trace(a, {}, b, {});
-        if (held.empty() || own.empty() || builders[1].path_cost_of(held) > kSwirl * builders[1].path_cost_of(own))
+        // A node without links yet holds the link to no sector: the held path is the target's own.
+        if (held.empty()) {
           cost += kSwirlPenalty;
+        } else if (!at_a.any()) {
+          const auto own = builders[1].trace(a, {}, b, {});
+          if (builders[1].path_cost_of(held) > kSwirl * builders[1].path_cost_of(own)) cost += kSwirlPenalty;
+        }
         costed.emplace_back(cost, a, b);
       }
       std::sort(costed.begin(), costed.end());

@@ -131,20 +131,38 @@ struct Figures {
   int folds = 0, flipped = 0;
 };
 
-// Mid-frame figures of a document's morph by one method (as report.json measures them).
-std::vector<Figures> mid_frames(const Document& doc, InterpolationMethod m) {
+// Mid-frame figures of a document's morph by the gradient and the skeleton-guided method (as
+// report.json measures them), on one computed morph.
+struct MidFrames {
+  std::vector<Figures> gradient, skeleton;
+};
+MidFrames mid_frames(const Document& doc) {
   const MorphStage stage = compute_morph(doc);
   const MetaMesh& meta = stage.result.meta;
-  FrameEvaluator ev(meta, skeleton_morph(doc, stage.global), method(m));
   const QualityMeter meter(meta.mesh, meta.source_position, meta.target_position);
   std::vector<Vector3d> out(meta.n_vertices());
-  std::vector<Figures> figures;
-  for (double t : {0.25, 0.5, 0.75}) {
-    ev.evaluate(t, out);
-    const FrameQuality q = meter.measure(out, t);
-    figures.push_back({q.volume / q.volume_blend, q.folds, q.flipped});
+  const SkeletonMorph morph = skeleton_morph(doc, stage.global);
+  MidFrames figures;
+  for (auto m : {InterpolationMethod::kGradient, InterpolationMethod::kSkeleton}) {
+    FrameEvaluator ev(meta, morph, method(m));
+    auto& of_method = m == InterpolationMethod::kGradient ? figures.gradient : figures.skeleton;
+    for (double t : {0.25, 0.5, 0.75}) {
+      ev.evaluate(t, out);
+      const FrameQuality q = meter.measure(out, t);
+      of_method.push_back({q.volume / q.volume_blend, q.folds, q.flipped});
+    }
   }
   return figures;
+}
+
+// Every mid-frame keeps at least `volume` of the end-volume blend, folds nowhere and has at most 8
+// triangles facing away from both ends.
+void expect_calm(const std::vector<Figures>& frames, double volume) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_GE(frames[i].volume_kept, volume) << "frame " << i;
+    EXPECT_EQ(frames[i].folds, 0) << "frame " << i;
+    EXPECT_LE(frames[i].flipped, 8) << "frame " << i;
+  }
 }
 
 // T-U (the headline demo) on the thesis's harmonic maps: the skeleton-guided method crumples the arms
@@ -152,15 +170,9 @@ std::vector<Figures> mid_frames(const Document& doc, InterpolationMethod m) {
 // nowhere. (With the default low-distortion maps neither method folds; the gradient method keeps
 // 91 / 88 / 93 %: TUOnTheDefaultMapsDoesNotFold.)
 TEST(GradientMorph, TUKeepsItsVolumeAndDoesNotFold) {
-  const Document doc = test::open_harmonic(test::asset("T-U.mmproj"));
-  const auto gradient = mid_frames(doc, InterpolationMethod::kGradient);
-  const auto skeleton = mid_frames(doc, InterpolationMethod::kSkeleton);
-  for (size_t i = 0; i < gradient.size(); ++i) {
-    EXPECT_GE(gradient[i].volume_kept, 0.9) << "frame " << i;
-    EXPECT_EQ(gradient[i].folds, 0) << "frame " << i;
-    EXPECT_LE(gradient[i].flipped, 8) << "frame " << i;
-  }
-  EXPECT_GT(skeleton[1].folds, 0) << "the comparison no longer shows what the gradient method mends";
+  const auto figures = mid_frames(test::open_harmonic(test::asset("T-U.mmproj")));
+  expect_calm(figures.gradient, 0.9);
+  EXPECT_GT(figures.skeleton[1].folds, 0) << "the comparison no longer shows what the gradient method mends";
 }
 
 // T-U on the default maps (low-distortion, issue 15) and meta-mesh: neither method folds, and the
@@ -168,14 +180,9 @@ TEST(GradientMorph, TUKeepsItsVolumeAndDoesNotFold) {
 TEST(GradientMorph, TUOnTheDefaultMapsDoesNotFold) {
   const Document doc = Document::open(test::asset("T-U.mmproj"));
   ASSERT_EQ(doc.project().maps, "low-distortion");
-  const auto gradient = mid_frames(doc, InterpolationMethod::kGradient);
-  const auto skeleton = mid_frames(doc, InterpolationMethod::kSkeleton);
-  for (size_t i = 0; i < gradient.size(); ++i) {
-    EXPECT_GE(gradient[i].volume_kept, 0.85) << "frame " << i;
-    EXPECT_EQ(gradient[i].folds, 0) << "frame " << i;
-    EXPECT_EQ(skeleton[i].folds, 0) << "frame " << i;
-    EXPECT_LE(gradient[i].flipped, 8) << "frame " << i;
-  }
+  const auto figures = mid_frames(doc);
+  expect_calm(figures.gradient, 0.85);
+  for (size_t i = 0; i < figures.skeleton.size(); ++i) EXPECT_EQ(figures.skeleton[i].folds, 0) << "frame " << i;
 }
 
 // cow-triceratops: at least 90 % of the end-volume blend in every mid-frame, and fewer folds than
@@ -183,8 +190,7 @@ TEST(GradientMorph, TUOnTheDefaultMapsDoesNotFold) {
 TEST(GradientMorph, CowTriceratopsKeepsItsVolumeWithFewerFolds) {
   MM_REQUIRE_DEMO_MESHES();
   const Document doc = Document::open(test::asset("cow-triceratops.mmproj"));
-  const auto gradient = mid_frames(doc, InterpolationMethod::kGradient);
-  const auto skeleton = mid_frames(doc, InterpolationMethod::kSkeleton);
+  const auto [gradient, skeleton] = mid_frames(doc);
   for (size_t i = 0; i < gradient.size(); ++i) {
     EXPECT_GE(gradient[i].volume_kept, 0.9) << "frame " << i;
     EXPECT_LT(gradient[i].folds, skeleton[i].folds) << "frame " << i;
